@@ -1,0 +1,38 @@
+"""Shared helpers: YADE is driven as a subprocess (`yade -n -x script`), one thread."""
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PROBES = os.path.join(ROOT, "tests", "probes")
+SCRIPTS = os.path.join(ROOT, "yade_scripts")
+sys.path[:0] = [ROOT, SCRIPTS]
+
+
+def run_yade(script, args=(), env=None, timeout=300, check=True):
+    """Run `yade -n -x script args...` headless at one thread; return the CompletedProcess."""
+    e = dict(os.environ, OMP_NUM_THREADS="1")
+    e.pop("DISPLAY", None)
+    e.update(env or {})
+    p = subprocess.run(["yade", "-n", "-j1", "-x", script] + list(args), env=e,
+                       capture_output=True, text=True, timeout=timeout)
+    if check and p.returncode != 0:
+        raise AssertionError("yade %s exited %d\n%s\n%s" % (script, p.returncode,
+                                                             p.stdout[-3000:], p.stderr[-3000:]))
+    return p
+
+
+def run_probe(tmp_path, name, **env):
+    """Run tests/probes/<name>.py with the given environment; return its JSON output."""
+    out = tmp_path / ("%s-%s.json" % (name, "-".join("%s" % v for v in env.values())))
+    run_yade(os.path.join(PROBES, name + ".py"), env=dict(env, OUT=str(out)))
+    with open(out) as f:
+        return json.load(f)
+
+
+@pytest.fixture(scope="session")
+def session_tmp(tmp_path_factory):
+    return tmp_path_factory.mktemp("granshear")

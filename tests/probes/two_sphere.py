@@ -1,0 +1,109 @@
+"""Two-sphere probes of a contact law, run by the tests as `yade -n -x two_sphere.py`.
+
+    PROBE=head_on|tangential|rolling LAW=<law> ROLLING=<rolling_law> OUT=<file.json>
+
+* head_on     spheres approach at v0 along x, no other motion: restitution coefficient
+              (separation speed over approach speed) and contact duration.
+* tangential  fixed overlap, sphere 2 slides along y at constant speed: shear force history
+              against the tangential displacement; initial slope kt and the Coulomb cap.
+* rolling     fixed overlap, the spheres spin in opposite senses about z (pure rolling, no
+              sliding at the contact point) at several spins: rolling torque on sphere 1.
+The contact law and its material come from yade_scripts/species.py, as in the scenes.
+"""
+import json
+import math
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(sys.argv[0]))
+sys.path[:0] = [os.path.join(HERE, "..", "..", "yade_scripts")]
+
+import parameters as P
+import species
+from yade import O, utils
+from yade._minieigenHP import Vector3
+from yade.wrapper import ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, NewtonIntegrator
+
+probe = os.environ["PROBE"]
+law = os.environ.get("LAW", "frictvisco")
+rolling = os.environ.get("ROLLING", "none")
+mu_s = float(os.environ.get("MU_S", "0.5"))
+mu_r = float(os.environ.get("MU_R", "0.1" if rolling != "none" else "0"))
+R = P.DIAMETER_M / 2.0
+m = P.particle_mass()
+tc = P.collision_time(P.KN_N_PER_M, m / 2.0, P.DAMPING_RATIO)
+
+
+def scene(dt):
+    O.reset()
+    mat = O.materials.append(species.material(law, rolling, mu_s, mu_r, P.KN_N_PER_M, P.KT_N_PER_M,
+                                              P.DAMPING_RATIO, m, P.DENSITY_KG_M3, R))
+    O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()]),
+                 species.interaction_loop(law), NewtonIntegrator(damping=0.0)]
+    O.dt = dt
+    return mat
+
+
+out = {"law": law, "rolling": rolling, "mu_s": mu_s, "mu_r": mu_r, "R": R, "mass": m,
+       "tc_paper": tc, "kn": P.KN_N_PER_M, "kt": P.KT_N_PER_M}
+
+if probe == "head_on":
+    dt = tc / 2000.0
+    mat = scene(dt)
+    v0 = 0.05
+    a = O.bodies.append(utils.sphere((0, 0, 0), R, material=mat, color=(1, 1, 1)))
+    b = O.bodies.append(utils.sphere((2 * R + 0.5 * v0 * dt * 10, 0, 0), R, material=mat, color=(1, 1, 1)))
+    O.bodies[a].state.vel = Vector3(v0 / 2, 0, 0)
+    O.bodies[b].state.vel = Vector3(-v0 / 2, 0, 0)
+    steps_in_contact, started, phys = 0, False, None
+    for _ in range(200000):
+        O.step()
+        gap = (O.bodies[b].state.pos - O.bodies[a].state.pos).norm() - 2 * R
+        if gap < 0:
+            started = True
+            steps_in_contact += 1
+            if phys is None and O.interactions.has(a, b) and O.interactions[a, b].isReal:
+                phys = species.read_back(O)
+        elif started:
+            break
+    vrel = O.bodies[a].state.vel[0] - O.bodies[b].state.vel[0]
+    out.update(restitution=-vrel / v0, duration_s=steps_in_contact * dt, dt=dt, yade_values=phys)
+
+elif probe == "tangential":
+    dt = tc / 200.0
+    mat = scene(dt)
+    overlap = 2e-6                      # Fn = kn * overlap = 0.1 N
+    a = O.bodies.append(utils.sphere((0, 0, 0), R, material=mat, fixed=True, color=(1, 1, 1)))
+    b = O.bodies.append(utils.sphere((2 * R - overlap, 0, 0), R, material=mat, fixed=True, color=(1, 1, 1)))
+    vs = 0.5
+    O.bodies[b].state.vel = Vector3(0, vs, 0)
+    O.step()
+    hist = []
+    for _ in range(400):
+        O.step()
+        i = O.interactions[a, b]
+        hist.append((O.time, i.phys.shearForce.norm(), i.phys.normalForce.norm(),
+                     i.geom.penetrationDepth))
+    out.update(history=hist, slide_speed=vs, dt=dt, yade_values=species.read_back(O))
+
+elif probe == "rolling":
+    dt = tc / 50.0
+    res = []
+    for w in (10.0, 100.0, 1000.0):
+        mat = scene(dt)
+        overlap = 2e-6
+        a = O.bodies.append(utils.sphere((0, 0, 0), R, material=mat, fixed=True, color=(1, 1, 1)))
+        b = O.bodies.append(utils.sphere((2 * R - overlap, 0, 0), R, material=mat, fixed=True, color=(1, 1, 1)))
+        O.bodies[a].state.angVel = Vector3(0, 0, w)
+        O.bodies[b].state.angVel = Vector3(0, 0, -w)
+        torques = []
+        for _ in range(1500):
+            O.step()
+            i = O.interactions[a, b]
+            torques.append((O.time, O.forces.t(a)[2], O.forces.t(a).norm(), i.phys.normalForce.norm(),
+                            i.phys.shearForce.norm()))
+        res.append({"w": w, "history": torques})
+    out.update(spins=res, dt=dt, yade_values=species.read_back(O))
+
+with open(os.environ["OUT"], "w") as f:
+    json.dump(out, f)

@@ -1,0 +1,30 @@
+"""The Lees-Edwards boundary-pair test (SPEC.md; tests/probes/boundary_pair.py).
+
+The laws species.py marks as valid under Lees-Edwards must pass it; stock ViscElPhys is a
+documented expected failure (strict), so a YADE that fixes the image velocity is noticed.
+"""
+import pytest
+
+import species
+from conftest import run_probe
+
+
+def forces(tmp_path, law):
+    r = run_probe(tmp_path, "boundary_pair", LAW=law)
+    assert r["boundary"]["cellDist"][2] != 0 and r["inner"]["cellDist"] == [0, 0, 0]
+    return r["boundary"]["shear_force_norm_N"], r["inner"]["shear_force_norm_N"]
+
+
+@pytest.mark.parametrize("law", species.LEBC_OK)
+def test_boundary_pair_passes(tmp_path, law):
+    fb, fi = forces(tmp_path, law)
+    assert fi > 1e-3                              # the pair is really sheared
+    assert fb == pytest.approx(fi, rel=1e-6)
+
+
+@pytest.mark.xfail(strict=True, reason="YADE 2023.02a ViscElPhys: wrong sign of the image "
+                   "velocity across the sheared boundary (SPEC.md); measured 19x the inner force")
+def test_boundary_pair_viscel_stock(tmp_path):
+    assert not species.LAWS["viscel"]["lebc_ok"]
+    fb, fi = forces(tmp_path, "viscel")
+    assert fb == pytest.approx(fi, rel=1e-6)

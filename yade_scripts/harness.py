@@ -1,0 +1,216 @@
+"""What every granshear scene shares around its physics: parameters in, guards, progress,
+and one result file out.
+
+* read_params(): the run's parameters from its yade-batch table line (YADE_BATCH) or the
+  command line (`yade -n -x scene.py mu_s=0.3 N=500`), validated by parameters.validate
+  before any YADE object exists.  A bad value exits with status 2 and a message naming the
+  parameter, the value and the allowed range.
+* Run: the result file, written atomically (temporary file, then rename) with every
+  parameter, the derived values, the contact values YADE used, provenance (YADE version,
+  git revision, seed), cost and the sampled data.  While the run goes on the file is
+  rewritten now and then with status 'running', so a run that dies leaves its partial
+  data, marked incomplete.  A guard trip writes status 'incomplete' with the reason and
+  exits 3; any other error writes 'failed' and exits 4.
+* Guards: NaN, runaway overlap, runaway kinetic energy, checked at every sample.
+
+Exit statuses: 0 complete, 2 bad parameters, 3 stopped by a guard, 4 failed.
+"""
+import datetime
+import json
+import math
+import os
+import platform
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import traceback
+
+import parameters
+
+FORMAT = "granshear-result/1"
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+EXIT_BAD_PARAMS, EXIT_GUARD, EXIT_FAILED = 2, 3, 4
+
+
+def _say(msg):
+    print("granshear: " + msg, flush=True)
+
+
+def read_params(scene):
+    """Validated parameters of this run, and its description (the result file's name)."""
+    from yade import utils, O
+    try:
+        utils.readParamsFromTable(noTableOk=True, unknownOk=True, **parameters.DEFAULTS)
+        from yade.params import table
+        given = {k: getattr(table, k) for k in dir(table) if not k.startswith("_")}
+        explicit = set(k.split("=", 1)[0] for k in O.tags["params"].split(",") if k)
+        for arg in sys.argv[1:]:
+            if "=" not in arg:
+                raise parameters.ParameterError("argument %r: expected name=value" % arg)
+            k, v = arg.split("=", 1)
+            try:
+                given[k] = eval(v, vars(math).copy())
+            except Exception:
+                given[k] = v            # a bare word is taken as a string
+            explicit.add(k)
+        p = parameters.validate(given, scene)
+    except parameters.ParameterError as exc:
+        _say("parameter error: %s" % exc)
+        sys.exit(EXIT_BAD_PARAMS)
+    desc = O.tags.get("description") if "YADE_BATCH" in os.environ else None
+    if not desc:
+        desc = "%s_mus%g_mur%g_phi%g_g%g_N%d_s%d" % (scene, p["mu_s"], p["mu_r"], p["phi"],
+                                                     p["gamma"], p["N"], p["seed"])
+    return p, desc, sorted(explicit)
+
+
+def git_revision():
+    try:
+        rev = subprocess.run(["git", "-C", REPO, "rev-parse", "HEAD"], capture_output=True,
+                             text=True, timeout=10).stdout.strip()
+        dirty = subprocess.run(["git", "-C", REPO, "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10).stdout.strip()
+        return (rev or "unknown") + ("+dirty" if dirty else "")
+    except Exception:
+        return "unknown"
+
+
+def provenance(description):
+    import yade.config
+    from yade import O
+    return {"yade_version": yade.config.version, "git_revision": git_revision(),
+            "python": platform.python_version(), "host": socket.gethostname(),
+            "threads": O.numThreads, "description": description,
+            "batch_line": os.environ.get("YADE_BATCH", ""), "argv": sys.argv[1:],
+            "started_utc": datetime.datetime.utcnow().strftime("%Y-%m-%dT%H:%M:%SZ")}
+
+
+def write_json_atomic(path, data):
+    """Write JSON to a temporary file in the target folder, fsync it, rename it over path."""
+    folder = os.path.dirname(os.path.abspath(path))
+    os.makedirs(folder, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".json", dir=folder)
+    try:
+        with os.fdopen(fd, "w") as f:
+            json.dump(data, f, allow_nan=True, separators=(",", ":"))
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+class GuardTripped(Exception):
+    pass
+
+
+class Guards:
+    """Stop conditions checked on each sample: a NaN, an overlap above max_overlap d, or a
+    fluctuation kinetic energy above max_ke_factor times its reference."""
+
+    def __init__(self, max_overlap_d, max_ke_factor, ke_ref_J):
+        self.max_overlap_d, self.max_ke_factor, self.ke_ref_J = max_overlap_d, max_ke_factor, ke_ref_J
+
+    def check(self, row):
+        bad = [k for k, v in row.items() if isinstance(v, float) and not math.isfinite(v)]
+        if bad:
+            raise GuardTripped("NaN or infinite value in %s" % ", ".join(bad))
+        if row["overlap_max_d"] > self.max_overlap_d:
+            raise GuardTripped("maximum overlap %.4g d exceeds max_overlap=%g d"
+                               % (row["overlap_max_d"], self.max_overlap_d))
+        if row["ke_fluct_J"] > self.max_ke_factor * self.ke_ref_J:
+            raise GuardTripped("fluctuation kinetic energy %.4g J exceeds max_ke_factor=%g times"
+                               " the reference %.4g J" % (row["ke_fluct_J"], self.max_ke_factor,
+                                                          self.ke_ref_J))
+
+
+class Run:
+    """The life of one run: progress, periodic partial results, the final result file."""
+
+    PARTIAL_EVERY_S = 60.0
+    PROGRESS_EVERY_S = 20.0
+
+    def __init__(self, scene, params, description, explicit):
+        self.result = {"format": FORMAT, "scene": scene, "status": "running", "reason": None,
+                       "params": params, "params_explicit": explicit, "derived": {},
+                       "contact": {}, "structure": {}, "provenance": provenance(description),
+                       "cost": {}, "series": None, "steady": None}
+        out_dir = os.environ.get("GRANSHEAR_RESULTS", os.path.join(os.getcwd(), "results", "single"))
+        self.path = os.path.join(out_dir, description + ".json")
+        self.description = description
+        self.t0 = time.time()
+        self.phase_t0 = self.t0
+        self._last_partial = self._last_progress = self.t0
+        self.series_fn = lambda: None
+
+    # --- progress and partial output -------------------------------------------------
+    def phase(self, name):
+        now = time.time()
+        self.result["cost"].setdefault("phases_s", {})
+        self.phase_t0 = now
+        self.phase_name = name
+        _say("%s: phase %s" % (self.description, name))
+
+    def end_phase(self, name, steps):
+        self.result["cost"].setdefault("phases_s", {})[name] = time.time() - self.phase_t0
+        self.result["cost"].setdefault("phase_steps", {})[name] = steps
+
+    def tick(self, strain, strain_end, steps_done, steps_total, N):
+        """Print gamma*t, the rate and an ETA now and then; save a partial result."""
+        now = time.time()
+        if now - self._last_progress >= self.PROGRESS_EVERY_S or steps_done >= steps_total:
+            el = now - self.phase_t0
+            rate = steps_done / el if el > 0 else float("nan")
+            eta = (steps_total - steps_done) / rate if rate > 0 else float("nan")
+            _say("%s: gamma*t = %.3f / %g  (%3.0f%%)  %.0f steps/s  %.3g particle-steps/s  ETA %s"
+                 % (self.description, strain, strain_end, 100.0 * steps_done / steps_total, rate,
+                    rate * N, _hms(eta)))
+            self._last_progress = now
+        if now - self._last_partial >= self.PARTIAL_EVERY_S:
+            self.save("running")
+            self._last_partial = now
+
+    def save(self, status, reason=None):
+        self.result["status"], self.result["reason"] = status, reason
+        self.result["series"] = self.series_fn()
+        self.result["cost"]["wall_s"] = time.time() - self.t0
+        self.result["provenance"]["written_utc"] = datetime.datetime.utcnow().strftime("%Y-%m-%dT%H:%M:%SZ")
+        write_json_atomic(self.path, self.result)
+
+    # --- the run as a context ---------------------------------------------------------
+    def __enter__(self):
+        _say("%s: result file %s" % (self.description, self.path))
+        return self
+
+    def __exit__(self, typ, exc, tb):
+        from yade import O
+        where = "at step %d, t = %.6g s" % (O.iter, O.time)
+        if typ is None:
+            self.save("complete")
+            _say("%s: complete in %s -> %s" % (self.description, _hms(time.time() - self.t0), self.path))
+            return False
+        if typ is SystemExit:
+            return False
+        if issubclass(typ, GuardTripped):
+            reason = "guard: %s %s (%s)" % (exc, where, self.result.get("where", ""))
+            self.save("incomplete", reason)
+            _say("%s: STOPPED %s; partial result kept in %s" % (self.description, reason, self.path))
+            sys.exit(EXIT_GUARD)
+        reason = "error: %s: %s %s" % (typ.__name__, exc, where)
+        self.result["traceback"] = traceback.format_exception(typ, exc, tb)[-6:]
+        self.save("failed", reason)
+        _say("%s: FAILED %s; partial result kept in %s" % (self.description, reason, self.path))
+        traceback.print_exception(typ, exc, tb)
+        sys.exit(EXIT_FAILED)
+
+
+def _hms(s):
+    if not math.isfinite(s):
+        return "?"
+    s = int(round(s))
+    return "%dh%02dm%02ds" % (s // 3600, (s % 3600) // 60, s % 60) if s >= 3600 else \
+        "%dm%02ds" % (s // 60, s % 60)

@@ -1,0 +1,98 @@
+"""The paper's packing protocol (section 2.3.2) for a fully periodic cell.
+
+Particles with random velocities sit on a regular simple-cubic lattice at filling fraction
+0.25; the cell then shrinks affinely in all three directions until the target filling
+fraction is reached exactly; the shear velocity gradient is switched on after that, which
+makes YADE add the mean shear flow to every velocity (homoDeform).
+
+Randomness comes from one numpy Generator seeded by the run's seed.  utils.sphere is
+always given a colour, because without one it reseeds Python's global random (notes P1).
+"""
+import math
+
+import numpy as np
+
+
+def lattice(O, N, phi0, R, material, rng, v_rms):
+    """Put N spheres on a simple-cubic lattice in a periodic cube at filling fraction phi0.
+
+    The lattice has n = ceil(N^(1/3)) sites a side; the n^3 - N vacancies are drawn at
+    random.  Velocities are Gaussian with rms speed v_rms and zero mean; spins are zero.
+    Returns the cell side L.
+    """
+    from yade import utils
+    from yade._minieigenHP import Vector3
+    n = int(math.ceil(N ** (1.0 / 3.0) - 1e-9))
+    L = (N * 4.0 / 3.0 * math.pi * R ** 3 / phi0) ** (1.0 / 3.0)
+    a = L / n
+    if a < 2 * R:
+        raise ValueError("lattice spacing %.3g smaller than the diameter; phi0=%g too high" % (a, phi0))
+    O.periodic = True
+    O.cell.setBox(L, L, L)
+    sites = np.sort(rng.choice(n ** 3, size=N, replace=False))
+    vel = rng.normal(0.0, v_rms / math.sqrt(3.0), size=(N, 3))
+    vel -= vel.mean(axis=0)
+    mat_id = O.materials.append(material)
+    for s, v in zip(sites, vel):
+        i, j, k = s // (n * n), (s // n) % n, s % n
+        b = utils.sphere(((i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a), R, material=mat_id,
+                         color=(0.6, 0.6, 0.6))
+        b.state.vel = Vector3(*v)
+        O.bodies.append(b)
+    return L
+
+
+def shrink_steps(phi0, phi, rate, dt):
+    """Steps K and exact rate r of the isotropic shrink from phi0 to phi at about `rate`.
+
+    YADE updates the cell as h <- (1 - r dt) h per step (measured), so after K steps the
+    volume ratio is (1 - r dt)^(3K); r is chosen so that this equals phi0/phi exactly.
+    """
+    ratio = (phi0 / phi) ** (1.0 / 3.0)           # linear size ratio L_end / L_0
+    K = max(1, int(math.ceil(-math.log(ratio) / (rate * dt))))
+    r = (1.0 - ratio ** (1.0 / K)) / dt
+    return K, r
+
+
+def shrink(O, phi0, phi, rate, dt, on_chunk=None, chunk=2000):
+    """Shrink the periodic cell isotropically from phi0 to phi; returns the steps taken.
+
+    The velocity-gradient assignment takes effect one step late (notes 1.1), so the cell is
+    updated with the shrink rate during exactly K steps: K steps run with the rate assigned
+    make K - 1 updates, and the step after the caller's next velGrad assignment makes the
+    K-th.  `on_chunk(steps_done)` is called between chunks (guards, progress).
+    """
+    from yade._minieigenHP import Matrix3
+    if phi <= phi0:
+        return 0
+    K, r = shrink_steps(phi0, phi, rate, dt)
+    O.cell.velGrad = Matrix3(-r, 0, 0, 0, -r, 0, 0, 0, -r)
+    done = 0
+    while done < K:
+        k = min(chunk, K - done)
+        O.run(k, True)
+        done += k
+        if on_chunk:
+            on_chunk(done)
+    return K
+
+
+def start_shear(O, gamma):
+    """Assign the simple-shear velocity gradient v_y = gamma z as a whole matrix (assigning
+    one component does nothing, notes P2).  Flips keep the cell skew bounded (notes P5)."""
+    from yade._minieigenHP import Matrix3
+    O.cell.velGrad = Matrix3(0, 0, 0, 0, 0, gamma, 0, 0, 0)
+    O.cell.flipFlippable = True
+
+
+def solid_fraction(O):
+    """Sphere volume over cell volume."""
+    vol = sum(4.0 / 3.0 * math.pi * b.shape.radius ** 3 for b in O.bodies)
+    return vol / O.cell.volume
+
+
+def structure_indicator(O):
+    """<max_i |n_i|> over contact normals: 1 for a simple-cubic crystal, about 0.83 for an
+    isotropic packing (0.831 measured, notes 1.2).  NaN without contacts."""
+    vals = [max(abs(x) for x in i.geom.normal) for i in O.interactions if i.isReal]
+    return float(np.mean(vals)) if vals else float("nan")

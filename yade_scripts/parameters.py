@@ -1,0 +1,248 @@
+"""Run parameters of the granshear scenes: names, units, defaults, allowed ranges, validation.
+
+This is the one source of truth for every parameter a run takes and for the particle
+constants of Persson & Frenning (2013), section 2.3 (pinned in ../shared/SPEC.md).
+
+Pure Python, no YADE import: the batch driver (studies/run_batch.py) checks a whole
+yade-batch table with these same rules before the first job starts, and a scene checks
+its own line before it creates any YADE object.
+
+Units are SI unless a name says otherwise.  Strains are shear strains gamma*t (-).
+"""
+import math
+
+import species
+
+# ---------------------------------------------------------------------------------------
+# Particle and contact constants (paper section 2.3; SPEC.md "Particles and contacts")
+# ---------------------------------------------------------------------------------------
+DIAMETER_M = 0.425e-3            # monodisperse particle diameter d
+DENSITY_KG_M3 = 1450.0           # effective particle density
+KN_N_PER_M = 5.0e4               # normal stiffness per contact (50 N/mm)
+KT_N_PER_M = 5.0e4               # tangential stiffness per contact, kt = kn
+DAMPING_RATIO = 0.3              # fraction of critical damping, normal and tangential
+LATTICE_PHI = 0.25               # filling fraction of the initial lattice (section 2.3.2)
+MIN_CELL_DIAMETERS = 5.0         # smallest allowed cell side, in particle diameters
+
+
+def particle_mass(d=DIAMETER_M, rho=DENSITY_KG_M3):
+    """m = rho * pi d^3 / 6  (5.8282e-8 kg for the paper's granules)."""
+    return rho * math.pi * d ** 3 / 6.0
+
+
+def damping_coefficient(k, m_eff, zeta=DAMPING_RATIO):
+    """Dashpot coefficient c = 2 zeta sqrt(k m_eff)  (0.02290 N s/m particle-particle)."""
+    return 2.0 * zeta * math.sqrt(k * m_eff)
+
+
+def collision_time(k=KN_N_PER_M, m_eff=None, zeta=DAMPING_RATIO):
+    """Binary collision time of the linear spring-dashpot, tc = pi / (w0 sqrt(1 - zeta^2)),
+    w0 = sqrt(k / m_eff), without the attractive-force cut-off (2.514e-6 s for the paper).
+    The paper's time step is tc/50 (Campbell 2002)."""
+    if m_eff is None:
+        m_eff = particle_mass() / 2.0
+    w0 = math.sqrt(k / m_eff)
+    return math.pi / (w0 * math.sqrt(1.0 - zeta ** 2))
+
+
+def restitution_coefficient(zeta=DAMPING_RATIO):
+    """Normal restitution of the linear spring-dashpot without cut-off,
+    e = exp(-zeta pi / sqrt(1 - zeta^2))  (0.3723 for zeta = 0.3)."""
+    return math.exp(-zeta * math.pi / math.sqrt(1.0 - zeta ** 2))
+
+
+def cell_side(N, phi, d=DIAMETER_M):
+    """Side L of a cubic cell holding N spheres of diameter d at filling fraction phi."""
+    return (N * math.pi * d ** 3 / 6.0 / phi) ** (1.0 / 3.0)
+
+
+def min_particles(phi):
+    """Smallest N whose cubic cell at phi is MIN_CELL_DIAMETERS diameters wide."""
+    return int(math.ceil(MIN_CELL_DIAMETERS ** 3 * 6.0 * phi / math.pi))
+
+
+# ---------------------------------------------------------------------------------------
+# The parameter table.  name: (type, default, unit, low, high, low_open, high_open, doc)
+# low/high None means unbounded on that side.
+# ---------------------------------------------------------------------------------------
+INF = float("inf")
+SPEC = {
+    "mu_s": (float, 0.5, "-", 0.0, 10.0, False, False,
+             "sliding (Coulomb) friction coefficient, |Ft| <= mu_s |Fn| (eq. 4)"),
+    "mu_r": (float, 0.1, "-", 0.0, 10.0, False, False,
+             "rolling friction coefficient of eq. 5, Tr = -mu_r R |Fn| w_hat"),
+    "phi": (float, 0.60, "-", 0.0, 0.74, True, True,
+            "filling fraction held during shear"),
+    "gamma": (float, 100.0, "1/s", 0.0, 1.0e5, True, False,
+              "shear rate (the paper's 0.1 1/ms = 100 1/s, 0.01 1/ms = 10 1/s)"),
+    "N": (int, 2000, "-", 1, 1000000, False, False,
+          "number of particles (lower limit: a cell at least 5 d wide at phi)"),
+    "dt_frac": (float, 1.0 / 50.0, "-", 0.0, 0.2, True, False,
+                "time step as a fraction of the binary collision time tc"),
+    "strain_end": (float, 12.0, "-", 0.0, 1.0e4, True, False,
+                   "shear strain gamma*t at which the run ends"),
+    "window_start": (float, 6.0, "-", 0.0, 1.0e4, False, False,
+                     "start of the steady-state averaging window, gamma*t"),
+    "window_end": (float, 12.0, "-", 0.0, 1.0e4, True, False,
+                   "end of the steady-state averaging window, gamma*t"),
+    "sample_strain": (float, 0.01, "-", 0.0, 1.0, True, False,
+                      "strain increment between samples of the time series"),
+    "seed": (int, 1, "-", 0, 2 ** 31 - 1, False, False,
+             "random seed of the lattice vacancies and initial velocities"),
+    "contact_law": (str, "auto", "", None, None, False, False,
+                    "contact law: auto | " + " | ".join(species.LAWS)),
+    "rolling_law": (str, "auto", "", None, None, False, False,
+                    "rolling law: auto | " + " | ".join(species.ROLLING_LAWS)),
+    "pack_rate": (float, 200.0, "1/s", 0.0, 1.0e5, True, False,
+                  "nominal isotropic shrink rate of the packing phase"),
+    "pack_v_rms": (float, 0.5, "m/s", 0.0, 100.0, True, False,
+                   "rms of the random initial lattice velocities"),
+    "max_overlap": (float, 0.4, "d", 0.0, 1.0, True, True,
+                    "guard: stop if any overlap exceeds this fraction of d"),
+    "max_ke_factor": (float, 1.0e3, "-", 1.0, INF, False, False,
+                      "guard: stop if the fluctuation kinetic energy exceeds this many times"
+                      " 1/2 N m (gamma L)^2 plus the initial one"),
+}
+DEFAULTS = {name: spec[1] for name, spec in SPEC.items()}
+
+
+class ParameterError(ValueError):
+    """A parameter value outside its allowed range, of the wrong type, or unknown."""
+
+
+def _fmt_range(name):
+    typ, _, unit, lo, hi, lo_open, hi_open, _ = SPEC[name]
+    left = "(" if lo_open or lo is None else "["
+    right = ")" if hi_open or hi is None or hi == INF else "]"
+    lo_s = "-inf" if lo is None else repr(lo)
+    hi_s = "inf" if hi is None or hi == INF else repr(hi)
+    u = "" if unit in ("", "-") else " " + unit
+    return "%s%s, %s%s%s" % (left, lo_s, hi_s, right, u)
+
+
+def _check_one(name, value):
+    typ, _, _, lo, hi, lo_open, hi_open, _ = SPEC[name]
+    if typ is str:
+        if not isinstance(value, str):
+            raise ParameterError("%s=%r: must be a string (quote it in a table: %s='...')"
+                                 % (name, value, name))
+        return value
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ParameterError("%s=%r: must be a number in %s" % (name, value, _fmt_range(name)))
+    if typ is int:
+        if float(value) != int(value):
+            raise ParameterError("%s=%r: must be an integer in %s" % (name, value, _fmt_range(name)))
+        value = int(value)
+    else:
+        value = float(value)
+        if not math.isfinite(value):
+            raise ParameterError("%s=%r: must be finite, in %s" % (name, value, _fmt_range(name)))
+    bad = ((lo is not None and (value < lo or (lo_open and value == lo))) or
+           (hi is not None and (value > hi or (hi_open and value == hi))))
+    if bad:
+        raise ParameterError("%s=%r: outside the allowed range %s" % (name, value, _fmt_range(name)))
+    return value
+
+
+def validate(given, scene="lebc"):
+    """Check a parameter set and return it complete, with 'auto' laws resolved.
+
+    `given` maps names to values (from a table line or the command line); missing names
+    take their defaults.  Raises ParameterError naming the parameter, the value and the
+    allowed range.  `scene` is 'lebc' (Lees-Edwards cell) or 'sbc' (baffled box).
+    """
+    unknown = sorted(set(given) - set(SPEC))
+    if unknown:
+        raise ParameterError("unknown parameter(s) %s; known: %s"
+                             % (", ".join(unknown), ", ".join(SPEC)))
+    p = dict(DEFAULTS)
+    p.update(given)
+    for name in SPEC:
+        p[name] = _check_one(name, p[name])
+
+    nmin = min_particles(p["phi"])
+    if p["N"] < nmin:
+        raise ParameterError("N=%d: too small for phi=%g; the cell would be %.2f d wide, the"
+                             " minimum is %g d, i.e. N >= %d"
+                             % (p["N"], p["phi"], cell_side(p["N"], p["phi"]) / DIAMETER_M,
+                                MIN_CELL_DIAMETERS, nmin))
+    if not p["window_start"] < p["window_end"] <= p["strain_end"]:
+        raise ParameterError("window_start=%g, window_end=%g, strain_end=%g: the averaging window"
+                             " must satisfy 0 <= window_start < window_end <= strain_end"
+                             % (p["window_start"], p["window_end"], p["strain_end"]))
+    span = p["window_end"] - p["window_start"]
+    if p["sample_strain"] > span / 10.0:
+        raise ParameterError("sample_strain=%g: at least 10 samples must fall in the window of"
+                             " %g, so sample_strain must be in (0, %g]"
+                             % (p["sample_strain"], span, span / 10.0))
+    law, rolling = species.resolve(p["contact_law"], p["rolling_law"], p["mu_r"], scene)
+    p["contact_law"], p["rolling_law"] = law, rolling
+    return p
+
+
+# ---------------------------------------------------------------------------------------
+# yade-batch tables (the same format and evaluation rules as yade.utils.readParamsFromTable)
+# ---------------------------------------------------------------------------------------
+def read_table(path):
+    """Read a yade-batch parameter table: [(line_number, description, {name: value})].
+
+    The first non-comment line holds the column names; values are evaluated with the math
+    module's namespace, '*' means the default, and '!NAME' columns (environment variables of
+    yade-batch) are skipped.  Line numbers are those a text editor shows, as YADE_BATCH uses.
+    """
+    rows, header = [], None
+    with open(path) as f:
+        for lineno, raw in enumerate(f, 1):
+            text = raw.split("#", 1)[0].strip()
+            if not text:
+                continue
+            cols = text.split()
+            if header is None:
+                header = cols
+                continue
+            if len(cols) != len(header):
+                raise ParameterError("%s:%d: %d values for %d columns"
+                                     % (path, lineno, len(cols), len(header)))
+            values, desc = {}, None
+            for name, txt in zip(header, cols):
+                if name == "description":
+                    desc = txt
+                    continue
+                if name.startswith("!") or txt == "*":
+                    continue
+                try:
+                    values[name] = eval(txt, vars(math).copy())
+                except Exception as exc:
+                    raise ParameterError("%s:%d: column %s: cannot evaluate %r (%s)"
+                                         % (path, lineno, name, txt, exc))
+            rows.append((lineno, desc or "line%d" % lineno, values))
+    if header is None:
+        raise ParameterError("%s: empty table (no header line)" % path)
+    return rows
+
+
+def check_table(path, scene="lebc"):
+    """Validate every line of a table; return [(line, description, params)] or raise one
+    ParameterError listing every bad line, so a batch is refused before its first job."""
+    good, errors, seen = [], [], {}
+    for lineno, desc, values in read_table(path):
+        if desc in seen:
+            errors.append("%s:%d: description %r repeats line %d" % (path, lineno, desc, seen[desc]))
+        seen[desc] = lineno
+        try:
+            good.append((lineno, desc, validate(values, scene)))
+        except ParameterError as exc:
+            errors.append("%s:%d (%s): %s" % (path, lineno, desc, exc))
+    if errors:
+        raise ParameterError("\n".join(errors))
+    return good
+
+
+def describe():
+    """The parameter table as Markdown (for the docs and --help)."""
+    out = ["| name | default | unit | allowed | meaning |", "|---|---|---|---|---|"]
+    for name, spec in SPEC.items():
+        typ, default, unit, *_rest, doc = spec
+        allowed = "see meaning" if typ is str else _fmt_range(name)
+        out.append("| %s | %r | %s | %s | %s |" % (name, default, unit, allowed, doc))
+    return "\n".join(out)

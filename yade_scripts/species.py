@@ -1,0 +1,191 @@
+"""The contact law ("species") of every granshear scene, set in this one place.
+
+The paper's model (section 2.3.1): linear spring-dashpot normal and tangential forces
+(eqs. 2-3), kn = kt = 5e4 N/m per contact, damping ratio 0.3 on both, Coulomb sliding
+(eq. 4) and the constant rolling torque Tr = -mu_r R |Fn| w_hat (eq. 5).  No stock law of
+YADE 2023.02a is that model (SPEC.md); the laws offered here, and how each deviates:
+
+* ``frictvisco``  Law2_ScGeom_FrictViscoPhys_CundallStrackVisco.  Linear normal spring and
+  normal dashpot (ratio 0.3, reduced mass m/2), linear tangential spring, Coulomb cap.
+  Deviation: no tangential dashpot, no rolling resistance; the viscous normal force is not
+  clipped, so it can pull while the spheres separate.  Correct across the sheared boundary.
+* ``cohfrict``    Law2_ScGeom6D_CohFrictPhys_CohesionMoment (non-cohesive).  Linear springs,
+  Coulomb cap; with rolling_law='elastic_plastic' an incremental rolling (bending) spring
+  kr = ALPHA_KR R^2 kt whose moment is capped at mu_r R |Fn|, the magnitude of eq. 5.
+  Deviation: no dashpots at all; the rolling moment acts on the relative rolling rotation,
+  not the particle's spin, and twisting is free.  Correct across the sheared boundary.
+* ``viscel``      Law2_ScGeom_ViscElPhys_Basic.  Linear springs and dashpots on both
+  directions (the paper's eqs. 2-3), attractive normal force clipped to 0.  Its viscous
+  rolling torque (mR) is not offered.  Under Lees-Edwards shear YADE 2023.02a adds the image
+  velocity with the wrong sign (SPEC.md), so scenes with a velocity gradient refuse it.
+
+The law metadata below is pure Python (parameters.py reads it without YADE); the functions
+that build YADE objects import YADE when called.
+"""
+import math
+
+ROLLING_LAWS = ("none", "elastic_plastic")
+
+# Rolling stiffness of the elastic-plastic rolling law, kr = ALPHA_KR * R1 R2 * kt.  YADE's
+# default; with it the elastic rolling angle before the cap is mu_r*delta/(2R), i.e. the
+# moment sits on its cap mu_r R |Fn| for any rolling beyond a few 1e-4 rad.
+ALPHA_KR = 2.0
+
+LAWS = {
+    "frictvisco": dict(
+        rolling=("none",), lebc_ok=True, dashpots="normal",
+        stored_force_is_total=True,
+        deviation="FrictViscoPhys: normal dashpot only (no tangential dashpot), no rolling"
+                  " resistance, viscous normal force not clipped"),
+    "cohfrict": dict(
+        rolling=("none", "elastic_plastic"), lebc_ok=True, dashpots="none",
+        stored_force_is_total=True,
+        deviation="CohFrictPhys: no normal or tangential dashpot; rolling (if any) is an"
+                  " elastic-plastic bending moment on the relative rotation, capped at"
+                  " mu_r R |Fn| (eq. 5 magnitude), kr = %g R^2 kt, twist free" % ALPHA_KR),
+    "viscel": dict(
+        rolling=("none",), lebc_ok=False, dashpots="normal+tangential",
+        stored_force_is_total=False,
+        deviation="ViscElPhys: the paper's springs and dashpots, attractive normal force"
+                  " clipped; wrong image velocity across a sheared periodic boundary in"
+                  " YADE 2023.02a (refused under Lees-Edwards); no rolling offered"),
+}
+
+# Which laws pass the Lees-Edwards boundary-pair test (tests/test_boundary_pair.py checks
+# that this table is true of the installed YADE).
+LEBC_OK = tuple(name for name, meta in LAWS.items() if meta["lebc_ok"])
+
+
+class LawError(ValueError):
+    pass
+
+
+def resolve(contact_law, rolling_law, mu_r, scene="lebc"):
+    """Resolve 'auto' and check the combination; return (contact_law, rolling_law).
+
+    auto: frictvisco when mu_r == 0, cohfrict with elastic_plastic rolling when mu_r > 0
+    (the stock laws that pass the boundary-pair test; see the module docstring).
+    """
+    from parameters import ParameterError
+    if contact_law not in ("auto",) + tuple(LAWS):
+        raise ParameterError("contact_law=%r: unknown; allowed: auto, %s"
+                             % (contact_law, ", ".join(LAWS)))
+    if rolling_law not in ("auto",) + ROLLING_LAWS:
+        raise ParameterError("rolling_law=%r: unknown; allowed: auto, %s"
+                             % (rolling_law, ", ".join(ROLLING_LAWS)))
+    if contact_law == "auto":
+        contact_law = "frictvisco" if mu_r == 0 else "cohfrict"
+    if rolling_law == "auto":
+        rolling_law = "none" if mu_r == 0 else "elastic_plastic"
+    meta = LAWS[contact_law]
+    if mu_r > 0 and rolling_law == "none":
+        raise ParameterError("mu_r=%g with rolling_law='none': a nonzero rolling friction needs"
+                             " a rolling law; allowed for %s: %s"
+                             % (mu_r, contact_law, ", ".join(r for r in meta["rolling"] if r != "none") or "none (use mu_r=0)"))
+    if mu_r == 0 and rolling_law != "none":
+        raise ParameterError("rolling_law=%r with mu_r=0: no rolling law is built where mu_r = 0;"
+                             " use rolling_law='none' or 'auto'" % rolling_law)
+    if rolling_law not in meta["rolling"]:
+        raise ParameterError("rolling_law=%r: not available with contact_law=%r (allowed: %s)"
+                             % (rolling_law, contact_law, ", ".join(meta["rolling"])))
+    if scene == "lebc" and not meta["lebc_ok"]:
+        raise ParameterError("contact_law=%r: fails the Lees-Edwards boundary-pair test in YADE"
+                             " 2023.02a (wrong image velocity across the sheared boundary, see"
+                             " SPEC.md); allowed under Lees-Edwards: %s"
+                             % (contact_law, ", ".join(LEBC_OK)))
+    return contact_law, rolling_law
+
+
+def material(law, rolling_law, mu_s, mu_r, kn, kt, zeta, m, rho, R):
+    """The YADE material giving a particle-particle contact of stiffness kn, kt, damping
+    ratio zeta (reduced mass m/2, as SPEC.md asks) and friction mu_s, for two identical
+    spheres of radius R.  YADE combines two materials in series (harmonic mean), so:
+
+    * FrictViscoMat / CohFrictMat: kn = E R, kt = poisson * kn  ->  E = kn/R, poisson = kt/kn;
+      FrictViscoMat's betan is the damping ratio itself (cn = betan * 2 sqrt(m_eff kn)).
+    * ViscElMat: contact value = x1 x2 / (x1 + x2)  ->  material value = 2 x contact value.
+    """
+    from yade.wrapper import FrictViscoMat, CohFrictMat, ViscElMat
+    phi_f = math.atan(mu_s)
+    if law == "frictvisco":
+        return FrictViscoMat(young=kn / R, poisson=kt / kn, frictionAngle=phi_f,
+                             density=rho, betan=zeta)
+    if law == "cohfrict":
+        roll = rolling_law == "elastic_plastic"
+        return CohFrictMat(young=kn / R, poisson=kt / kn, frictionAngle=phi_f, density=rho,
+                           isCohesive=False, momentRotationLaw=roll,
+                           etaRoll=mu_r if roll else -1.0, alphaKr=ALPHA_KR if roll else 0.0,
+                           etaTwist=-1.0, alphaKtw=0.0)
+    if law == "viscel":
+        m_eff = m / 2.0
+        cn = 2.0 * zeta * math.sqrt(kn * m_eff)
+        cs = 2.0 * zeta * math.sqrt(kt * m_eff)
+        return ViscElMat(kn=2 * kn, ks=2 * kt, cn=2 * cn, cs=2 * cs, density=rho,
+                         frictionAngle=phi_f, mR=0.0)
+    raise LawError("unknown contact law %r" % law)
+
+
+def interaction_loop(law):
+    """The InteractionLoop with the geometry, physics and law functors of `law`."""
+    from yade.wrapper import (InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ig2_Sphere_Sphere_ScGeom6D,
+                              Ip2_FrictViscoMat_FrictViscoMat_FrictViscoPhys,
+                              Law2_ScGeom_FrictViscoPhys_CundallStrackVisco,
+                              Ip2_CohFrictMat_CohFrictMat_CohFrictPhys,
+                              Law2_ScGeom6D_CohFrictPhys_CohesionMoment,
+                              Ip2_ViscElMat_ViscElMat_ViscElPhys, Law2_ScGeom_ViscElPhys_Basic)
+    if law == "frictvisco":
+        return InteractionLoop([Ig2_Sphere_Sphere_ScGeom()],
+                               [Ip2_FrictViscoMat_FrictViscoMat_FrictViscoPhys()],
+                               [Law2_ScGeom_FrictViscoPhys_CundallStrackVisco()])
+    if law == "cohfrict":
+        return InteractionLoop([Ig2_Sphere_Sphere_ScGeom6D()],
+                               [Ip2_CohFrictMat_CohFrictMat_CohFrictPhys()],
+                               [Law2_ScGeom6D_CohFrictPhys_CohesionMoment(
+                                   always_use_moment_law=True, useIncrementalForm=True)])
+    if law == "viscel":
+        return InteractionLoop([Ig2_Sphere_Sphere_ScGeom()],
+                               [Ip2_ViscElMat_ViscElMat_ViscElPhys()],
+                               [Law2_ScGeom_ViscElPhys_Basic()])
+    raise LawError("unknown contact law %r" % law)
+
+
+def read_back(O):
+    """The contact values YADE actually uses, read from the first real interaction."""
+    for i in O.interactions:
+        if not i.isReal:
+            continue
+        ph = i.phys
+        out = {"phys_class": type(ph).__name__}
+        for attr in ("kn", "ks", "cn", "cs", "kr", "ktw", "maxRollPl", "maxTwistPl",
+                     "tangensOfFrictionAngle", "momentRotationLaw", "mR"):
+            if hasattr(ph, attr):
+                v = getattr(ph, attr)
+                out[attr] = bool(v) if isinstance(v, bool) else float(v)
+        return out
+    return None
+
+
+def contact_force_on_2(O, i, law):
+    """Total contact force on body 2 of interaction i (eq. 2-4 as the law applies it).
+
+    FrictViscoPhys stores the viscous normal force inside normalForce and CohFrictPhys has
+    no dashpot, so normalForce + shearForce is the total.  ViscElPhys does not store its
+    tangential dashpot force cs*vs (SPEC.md, notes section 2): it is recomputed here exactly
+    as the law does, from the state seen by the last interaction loop.
+    """
+    from yade._minieigenHP import Vector3
+    ph = i.phys
+    f = ph.normalForce + ph.shearForce
+    if LAWS[law]["stored_force_is_total"]:
+        return f
+    b1, b2 = O.bodies[i.id1].state, O.bodies[i.id2].state
+    g = i.geom
+    n, cp = g.normal, g.contactPoint
+    cd = Vector3(*i.cellDist)
+    shift = O.cell.hSize * cd if O.periodic else Vector3.Zero
+    shift_vel = (O.cell.velGrad * O.cell.prevHSize) * cd if O.periodic else Vector3.Zero
+    c1, c2 = cp - b1.pos, cp - b2.pos - shift
+    rel_v = (b1.vel + b1.angVel.cross(c1)) - (b2.vel + b2.angVel.cross(c2)) + shift_vel
+    vs = rel_v - n.dot(rel_v) * n
+    sliding = ph.shearForce.norm() >= ph.normalForce.norm() * ph.tangensOfFrictionAngle
+    return f if sliding else f + ph.cs * vs
