@@ -10,29 +10,47 @@ import numpy as np
 MIN_BLOCKS = 8
 
 
+def block_levels(x):
+    """[(block_length, n_blocks, se, se_error)] of the Flyvbjerg-Petersen blocking levels:
+    the series averaged over neighbouring pairs again and again; se is the naive SE of the
+    mean at that level, std(blocks, ddof=1)/sqrt(n_blocks), and se_error = se/sqrt(2(n-1))."""
+    blocks = np.asarray(x, dtype=float)
+    out, length = [], 1
+    while blocks.size >= 2:
+        nb = blocks.size
+        se = float(np.std(blocks, ddof=1)) / math.sqrt(nb)
+        out.append((length, nb, se, se / math.sqrt(2.0 * (nb - 1))))
+        m = nb // 2
+        blocks = 0.5 * (blocks[: 2 * m : 2] + blocks[1 : 2 * m : 2])
+        length *= 2
+    return out
+
+
 def block_se(x, min_blocks=MIN_BLOCKS):
     """Standard error of the mean of a correlated series by block averaging.
 
-    Flyvbjerg & Petersen (1989): the series is coarse-grained by averaging neighbouring
-    pairs repeatedly; at each level the naive SE, std(blocks, ddof=1)/sqrt(n_blocks), grows
-    until the blocks are longer than the correlation time and then plateaus.  The estimate
-    returned is the largest SE over the levels that keep at least `min_blocks` blocks,
-    which is conservative.  Returns (se, n_eff) with n_eff = var(x)/se^2 the effective
-    number of independent samples.  Fewer than 2 samples gives (nan, 0).
+    Flyvbjerg & Petersen (1989): the naive SE of the block means grows with the block
+    length until the blocks are longer than the correlation time, then plateaus.  The
+    estimate is the SE of the first level whose next level is not larger by more than
+    two standard errors (the plateau); if none is found while at least `min_blocks` blocks
+    remain, the largest SE of those levels is returned (conservative, not converged).
+    Returns (se, n_eff), n_eff = var(x)/se^2 the effective number of independent samples.
+    Fewer than 2 samples gives (nan, 0).
     """
     x = np.asarray(x, dtype=float)
-    n = x.size
-    if n < 2:
+    if x.size < 2:
         return float("nan"), 0.0
+    levels = [lv for lv in block_levels(x) if lv[1] >= min_blocks]
+    se = None
+    for (_, _, s0, e0), (_, _, s1, _) in zip(levels, levels[1:]):
+        if s1 <= s0 + 2.0 * e0:
+            se = max(s0, s1)
+            break
+    if se is None:
+        se = max(lv[2] for lv in levels) if levels else block_levels(x)[0][2]
     var = float(np.var(x, ddof=1))
-    best = math.sqrt(var / n)
-    blocks = x
-    while blocks.size // 2 >= min_blocks:
-        m = blocks.size // 2
-        blocks = 0.5 * (blocks[: 2 * m : 2] + blocks[1 : 2 * m : 2])
-        best = max(best, float(np.std(blocks, ddof=1)) / math.sqrt(blocks.size))
-    n_eff = var / best ** 2 if best > 0 else float(n)
-    return best, n_eff
+    n_eff = var / se ** 2 if se > 0 else float(x.size)
+    return se, n_eff
 
 
 def mean_se(x):

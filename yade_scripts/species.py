@@ -75,24 +75,26 @@ def resolve(contact_law, rolling_law, mu_r, scene="lebc"):
                              % (rolling_law, ", ".join(ROLLING_LAWS)))
     if contact_law == "auto":
         contact_law = "frictvisco" if mu_r == 0 else "cohfrict"
-    if rolling_law == "auto":
-        rolling_law = "none" if mu_r == 0 else "elastic_plastic"
     meta = LAWS[contact_law]
+    if scene == "lebc" and not meta["lebc_ok"]:
+        raise ParameterError("contact_law=%r: fails the Lees-Edwards boundary-pair test in YADE"
+                             " 2023.02a (wrong image velocity across the sheared boundary, see"
+                             " SPEC.md); allowed under Lees-Edwards: %s"
+                             % (contact_law, ", ".join(LEBC_OK)))
+    with_rolling = [r for r in meta["rolling"] if r != "none"]
+    if rolling_law == "auto":
+        rolling_law = "none" if mu_r == 0 or not with_rolling else with_rolling[0]
     if mu_r > 0 and rolling_law == "none":
-        raise ParameterError("mu_r=%g with rolling_law='none': a nonzero rolling friction needs"
-                             " a rolling law; allowed for %s: %s"
-                             % (mu_r, contact_law, ", ".join(r for r in meta["rolling"] if r != "none") or "none (use mu_r=0)"))
+        raise ParameterError("mu_r=%g with contact_law=%r and rolling_law='none': a nonzero rolling"
+                             " friction needs a rolling law; laws with one: %s"
+                             % (mu_r, contact_law, ", ".join(n for n, m in LAWS.items()
+                                                             if len(m["rolling"]) > 1)))
     if mu_r == 0 and rolling_law != "none":
         raise ParameterError("rolling_law=%r with mu_r=0: no rolling law is built where mu_r = 0;"
                              " use rolling_law='none' or 'auto'" % rolling_law)
     if rolling_law not in meta["rolling"]:
         raise ParameterError("rolling_law=%r: not available with contact_law=%r (allowed: %s)"
                              % (rolling_law, contact_law, ", ".join(meta["rolling"])))
-    if scene == "lebc" and not meta["lebc_ok"]:
-        raise ParameterError("contact_law=%r: fails the Lees-Edwards boundary-pair test in YADE"
-                             " 2023.02a (wrong image velocity across the sheared boundary, see"
-                             " SPEC.md); allowed under Lees-Edwards: %s"
-                             % (contact_law, ", ".join(LEBC_OK)))
     return contact_law, rolling_law
 
 

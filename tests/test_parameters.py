@@ -1,0 +1,85 @@
+"""Parameter validation: each rule refuses a bad value with the name, value and range."""
+import os
+
+import pytest
+
+import parameters as P
+from conftest import SCRIPTS, run_yade
+
+
+def test_defaults_valid_and_auto_resolved():
+    p = P.validate({})
+    assert p["contact_law"] == "cohfrict" and p["rolling_law"] == "elastic_plastic"
+    p0 = P.validate({"mu_r": 0.0})
+    assert p0["contact_law"] == "frictvisco" and p0["rolling_law"] == "none"
+
+
+@pytest.mark.parametrize("given,words", [
+    ({"phi": 0.74}, ["phi", "0.74", "(0.0, 0.74)"]),
+    ({"phi": 0.0}, ["phi", "(0.0, 0.74)"]),
+    ({"mu_s": -0.1}, ["mu_s", "-0.1", "[0.0"]),
+    ({"mu_r": -1}, ["mu_r", "[0.0"]),
+    ({"gamma": 0}, ["gamma", "(0.0"]),
+    ({"dt_frac": 0.5}, ["dt_frac", "0.5", "0.2]"]),
+    ({"dt_frac": 0}, ["dt_frac", "(0.0"]),
+    ({"N": 20}, ["N=20", "N >= "]),
+    ({"N": 250.5}, ["N", "integer"]),
+    ({"window_start": 6, "window_end": 13}, ["window_end=13", "strain_end=12"]),
+    ({"window_start": 8, "window_end": 7}, ["window_start=8"]),
+    ({"sample_strain": 1.0}, ["sample_strain", "10 samples"]),
+    ({"contact_law": "hertz"}, ["contact_law", "hertz", "frictvisco"]),
+    ({"rolling_law": "viscous"}, ["rolling_law", "viscous", "elastic_plastic"]),
+    ({"contact_law": "viscel"}, ["viscel", "boundary-pair"]),
+    ({"mu_r": 0.1, "rolling_law": "none"}, ["mu_r=0.1", "rolling law", "cohfrict"]),
+    ({"mu_r": 0.1, "contact_law": "cohfrict", "rolling_law": "none"}, ["mu_r=0.1"]),
+    ({"mu_r": 0.0, "rolling_law": "elastic_plastic"}, ["mu_r=0"]),
+    ({"mu_r": 0.1, "contact_law": "frictvisco"}, ["frictvisco"]),
+    ({"phi_target": 0.6}, ["unknown parameter", "phi_target"]),
+    ({"mu_s": "0.3"}, ["mu_s", "number"]),
+    ({"gamma": float("nan")}, ["gamma", "finite"]),
+])
+def test_refused(given, words):
+    with pytest.raises(P.ParameterError) as exc:
+        P.validate(given)
+    for w in words:
+        assert w in str(exc.value), (w, str(exc.value))
+
+
+def test_viscel_allowed_without_velocity_gradient():
+    assert P.validate({"contact_law": "viscel", "mu_r": 0}, scene="sbc")["contact_law"] == "viscel"
+    with pytest.raises(P.ParameterError, match="mu_r=0.1 with contact_law='viscel'"):
+        P.validate({"contact_law": "viscel", "mu_r": 0.1}, scene="sbc")
+
+
+def test_table_checked_as_a_whole(tmp_path):
+    t = tmp_path / "t.table"
+    t.write_text("description mu_s mu_r phi contact_law\n"
+                 "ok1 0.3 0.1 0.6 'auto'\n"
+                 "bad1 0.3 0.1 0.80 'auto'   # phi too high\n"
+                 "ok2 * 0 0.58 'frictvisco'\n"
+                 "bad2 0.3 0 0.6 'viscel'\n")
+    with pytest.raises(P.ParameterError) as exc:
+        P.check_table(str(t))
+    msg = str(exc.value)
+    assert "t.table:3 (bad1)" in msg and "t.table:5 (bad2)" in msg
+    assert "ok1" not in msg and "ok2" not in msg
+    t.write_text("description mu_s mu_r\nx 0.3 0\ny 0.5 0\n")
+    rows = P.check_table(str(t))
+    assert [r[0] for r in rows] == [2, 3] and rows[1][2]["mu_s"] == 0.5
+
+
+def test_scene_refuses_before_building(tmp_path):
+    """The scene exits 2 with the message, and writes no result file."""
+    p = run_yade(os.path.join(SCRIPTS, "lebc_shear.py"), ["phi=0.8"],
+                 env={"GRANSHEAR_RESULTS": str(tmp_path)}, check=False)
+    assert p.returncode == 2
+    assert "parameter error: phi=0.8: outside the allowed range (0.0, 0.74)" in p.stdout
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_scene_refuses_unknown_table_column(tmp_path):
+    t = tmp_path / "t.table"
+    t.write_text("description mu_s colour\nx 0.3 1\n")
+    p = run_yade(os.path.join(SCRIPTS, "lebc_shear.py"), env={"YADE_BATCH": "%s:2" % t,
+                 "GRANSHEAR_RESULTS": str(tmp_path)}, check=False)
+    assert p.returncode == 2 and "unknown parameter(s) colour" in p.stdout
