@@ -59,7 +59,7 @@ def read_params(scene):
     except parameters.ParameterError as exc:
         _say("parameter error: %s" % exc)
         sys.exit(EXIT_BAD_PARAMS)
-    desc = O.tags.get("description") if "YADE_BATCH" in os.environ else None
+    desc = O.tags["description"] if "YADE_BATCH" in os.environ and "description" in O.tags.keys() else None
     if not desc:
         desc = "%s_mus%g_mur%g_phi%g_g%g_N%d_s%d" % (scene, p["mu_s"], p["mu_r"], p["phi"],
                                                      p["gamma"], p["N"], p["seed"])
@@ -146,6 +146,7 @@ class Run:
         self.phase_t0 = self.t0
         self._last_partial = self._last_progress = self.t0
         self.series_fn = lambda: None
+        self.where = "start"          # the scene says where it is: phase, gamma*t
 
     # --- progress and partial output -------------------------------------------------
     def phase(self, name):
@@ -188,7 +189,7 @@ class Run:
 
     def __exit__(self, typ, exc, tb):
         from yade import O
-        where = "at step %d, t = %.6g s" % (O.iter, O.time)
+        where = "in %s (step %d, t = %.6g s)" % (self.where, O.iter, O.time)
         if typ is None:
             self.save("complete")
             _say("%s: complete in %s -> %s" % (self.description, _hms(time.time() - self.t0), self.path))
@@ -196,7 +197,7 @@ class Run:
         if typ is SystemExit:
             return False
         if issubclass(typ, GuardTripped):
-            reason = "guard: %s %s (%s)" % (exc, where, self.result.get("where", ""))
+            reason = "guard: %s %s" % (exc, where)
             self.save("incomplete", reason)
             _say("%s: STOPPED %s; partial result kept in %s" % (self.description, reason, self.path))
             sys.exit(EXIT_GUARD)
@@ -206,6 +207,20 @@ class Run:
         _say("%s: FAILED %s; partial result kept in %s" % (self.description, reason, self.path))
         traceback.print_exception(typ, exc, tb)
         sys.exit(EXIT_FAILED)
+
+
+def advance(O, steps, every, on_chunk=None):
+    """Run `steps` steps in chunks of `every`, calling on_chunk(steps_done) after each chunk.
+    All sampling, guards and progress happen in on_chunk, between chunks, never inside the
+    step loop; with on_chunk=None this is the bare YADE loop the benchmark compares with."""
+    done = 0
+    while done < steps:
+        k = min(every, steps - done)
+        O.run(k, True)
+        done += k
+        if on_chunk is not None:
+            on_chunk(done)
+    return done
 
 
 def _hms(s):

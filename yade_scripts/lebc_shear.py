@@ -74,7 +74,7 @@ with run:
     run.phase("pack")
 
     def check_packing(done):
-        run.result["where"] = "packing, step %d" % done
+        run.where = "packing, step %d" % done
         guards.check(sampler.measure(0.0))
 
     K = packing.shrink(O, run.result["derived"]["lattice_phi"], p["phi"], p["pack_rate"], dt,
@@ -90,16 +90,15 @@ with run:
 
     # --- 3. shear and 4. sample --------------------------------------------------------
     run.phase("shear")
-    done = 0
     sampler.sample(0.0)
-    while done < shear_steps:
-        k = min(sample_every, shear_steps - done)
-        O.run(k, True)
-        done += k
+
+    def on_sample(done):
         strain = p["gamma"] * dt * done
-        run.result["where"] = "shear, gamma*t = %.4f" % strain
+        run.where = "shear, gamma*t = %.4f" % strain
         guards.check(sampler.sample(strain))
         run.tick(strain, p["strain_end"], done, shear_steps, p["N"])
+
+    harness.advance(O, shear_steps, sample_every, on_sample)
     run.end_phase("shear", shear_steps)
 
     trsf = O.cell.trsf

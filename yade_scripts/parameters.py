@@ -68,9 +68,9 @@ def min_particles(phi):
 INF = float("inf")
 SPEC = {
     "mu_s": (float, 0.5, "-", 0.0, 10.0, False, False,
-             "sliding (Coulomb) friction coefficient, |Ft| <= mu_s |Fn| (eq. 4)"),
+             "sliding (Coulomb) friction coefficient, abs(Ft) <= mu_s abs(Fn) (eq. 4)"),
     "mu_r": (float, 0.1, "-", 0.0, 10.0, False, False,
-             "rolling friction coefficient of eq. 5, Tr = -mu_r R |Fn| w_hat"),
+             "rolling friction coefficient of eq. 5, Tr = -mu_r R abs(Fn) w_hat"),
     "phi": (float, 0.60, "-", 0.0, 0.74, True, True,
             "filling fraction held during shear"),
     "gamma": (float, 100.0, "1/s", 0.0, 1.0e5, True, False,

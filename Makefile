@@ -1,0 +1,63 @@
+# granshear: the study pipeline.  Two commands on a fresh Debian 12 machine:
+#   make study    the quick profile end to end (set-up, runs, report)
+#   make test     the tests (set-up included)
+# Each target makes files from files: rerunning a study runs only the lines whose result
+# file is missing, failed or incomplete.
+SHELL  := /bin/bash
+PYTHON := /usr/bin/python3
+PROFILE ?= quick
+JOBS    ?= 2
+RESULTS ?= results
+STUDY   := $(RESULTS)/$(PROFILE)
+REPORT  ?= report/$(PROFILE)
+DEB_PACKAGES := yade python3-numpy python3-scipy python3-pandas python3-matplotlib python3-pytest
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: setup study runs report test bench cost ft4 params clean
+
+## setup: install the Debian packages that are missing (nothing when all are there)
+setup:
+	@missing=$$(for p in $(DEB_PACKAGES); do \
+	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	    echo "granshear: installing" $$missing; \
+	    $(SUDO) apt-get update -q && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -q $$missing; \
+	fi
+
+## study: the study of PROFILE (quick | paper) end to end: table, runs, report
+study: runs report
+
+$(STUDY)/study.table: studies/profiles.py yade_scripts/parameters.py | setup
+	$(PYTHON) studies/profiles.py table $(PROFILE) $@
+
+## runs: run the lines of the study table that have no complete result yet
+runs: $(STUDY)/study.table | setup
+	$(PYTHON) studies/run_batch.py $< $(STUDY) --jobs $(JOBS)
+
+## report: figures and tables from whatever results exist, beside the FT4 experiments
+report: | setup
+	$(PYTHON) -m granshear_analysis report $(STUDY) --ft4 data/ft4 --out $(REPORT)
+
+## ft4: the FT4 shear-cell analysis alone (Tables 2 and 3, yield-locus figures)
+ft4: | setup
+	$(PYTHON) -m granshear_analysis ft4 data/ft4 --out report/ft4
+
+## test: the test suite (pytest; drives YADE as a subprocess)
+test: | setup
+	$(PYTHON) -m pytest -q tests
+
+## bench: the scene's throughput against the bare YADE loop, then the profiles' cost
+bench: | setup
+	GRANSHEAR_RESULTS=$(RESULTS) OMP_NUM_THREADS=1 yade -n -j1 -x yade_scripts/bench.py N=500
+	$(PYTHON) studies/profiles.py cost --jobs $(JOBS) --bench $(RESULTS)/bench.json
+
+## cost: the estimated cost of every profile on this machine
+cost: | setup
+	$(PYTHON) studies/profiles.py cost --jobs $(JOBS) --bench $(RESULTS)/bench.json
+
+## params: the run parameters, their defaults and allowed ranges
+params:
+	@cd yade_scripts && $(PYTHON) -c "import parameters; print(parameters.describe())"
+
+clean:
+	rm -rf $(RESULTS) report .pytest_cache

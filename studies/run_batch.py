@@ -1,0 +1,104 @@
+"""Run a study table through yade-batch, and say honestly what came of every line.
+
+    /usr/bin/python3 studies/run_batch.py TABLE RESULTS_DIR [--jobs 2] [--scene SCRIPT]
+                                          [--summary-only] [--dry-run]
+
+1. Every line of TABLE is validated (yade_scripts/parameters.py); one bad line refuses the
+   whole batch before the first job starts.
+2. Each line's result file RESULTS_DIR/<description>.json is read: complete lines are
+   skipped, so rerunning runs only what is missing, failed or incomplete.
+3. The estimated cost of what will run is printed (steps x N over the measured throughput).
+4. yade-batch runs the remaining lines (--lines), one thread per job, logs in
+   RESULTS_DIR/logs (created first: a missing log folder makes yade-batch hang).
+5. yade-batch exits 0 even when jobs fail, so the outcome comes from the result files: a
+   summary of done, failed (with the reason) and missing lines; the exit status is 1 if
+   any line is not complete.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path[:0] = [HERE, os.path.join(ROOT, "yade_scripts")]
+
+import parameters as P   # noqa: E402
+import profiles          # noqa: E402
+
+
+def line_status(results_dir, desc):
+    """('complete'|'incomplete'|'failed'|'running'|'missing'|'unreadable', reason)."""
+    path = os.path.join(results_dir, desc + ".json")
+    if not os.path.exists(path):
+        return "missing", "no result file"
+    try:
+        with open(path) as f:
+            r = json.load(f)
+    except (OSError, ValueError) as exc:
+        return "unreadable", str(exc)
+    status = r.get("status", "unreadable")
+    if status == "running":
+        return "incomplete", "the run stopped without finishing (last partial write %s)" % \
+            r.get("provenance", {}).get("written_utc", "?")
+    return status, r.get("reason") or ""
+
+
+def summary(rows, results_dir):
+    """Print done / not done per line; return the list of lines not complete."""
+    counts, bad = {}, []
+    for lineno, desc, _ in rows:
+        st, reason = line_status(results_dir, desc)
+        counts[st] = counts.get(st, 0) + 1
+        if st != "complete":
+            bad.append((lineno, desc, st, reason))
+    print("batch summary (%s): %s" % (results_dir, ", ".join("%d %s" % (n, s) for s, n in sorted(counts.items()))))
+    for lineno, desc, st, reason in bad:
+        print("  line %d %-40s %-10s %s" % (lineno, desc, st.upper(), reason))
+    return bad
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("table")
+    ap.add_argument("results")
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--scene", default=os.path.join(ROOT, "yade_scripts", "lebc_shear.py"))
+    ap.add_argument("--scene-kind", default="lebc", choices=("lebc", "sbc"))
+    ap.add_argument("--bench", default=os.path.join(ROOT, "results", "bench.json"),
+                    help="benchmark file with this machine's throughput (make bench)")
+    ap.add_argument("--summary-only", action="store_true", help="only report the outcome of each line")
+    ap.add_argument("--dry-run", action="store_true", help="validate and estimate, run nothing")
+    a = ap.parse_args(argv)
+
+    try:
+        rows = P.check_table(a.table, a.scene_kind)
+    except P.ParameterError as exc:
+        print("granshear: the table is refused, nothing was run:\n%s" % exc)
+        return 2
+    if a.summary_only:
+        return 1 if summary(rows, a.results) else 0
+
+    todo = [(ln, d, p) for ln, d, p in rows if line_status(a.results, d)[0] != "complete"]
+    print("granshear: %s: %d lines, %d complete, %d to run" % (a.table, len(rows), len(rows) - len(todo), len(todo)))
+    if todo:
+        c = profiles.cost([p for _, _, p in todo], a.jobs, a.bench)
+        print("granshear: estimated cost: " + profiles.format_cost(c))
+    if todo and not a.dry_run:
+        logs = os.path.join(a.results, "logs")
+        os.makedirs(logs, exist_ok=True)
+        cmd = ["yade-batch", "-j", str(a.jobs), "--job-threads", "1",
+               "--lines", ",".join(str(ln) for ln, _, _ in todo),
+               "--log", os.path.join(logs, "@.log"), a.table, a.scene]
+        env = dict(os.environ, GRANSHEAR_RESULTS=os.path.abspath(a.results), OMP_NUM_THREADS="1")
+        env.pop("DISPLAY", None)
+        print("granshear: " + " ".join(cmd), flush=True)
+        subprocess.run(cmd, env=env, stdin=subprocess.DEVNULL)
+    if a.dry_run:
+        return 0
+    return 1 if summary(rows, a.results) else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
