@@ -40,7 +40,8 @@ def test_round_trip_to_published_tables(published, which, table):
             mean_ok = round(row[q + "_mean"], 2) == pytest.approx(p[col], abs=1e-9)
             sd_ok = round(row[q + "_std"], 2) == pytest.approx(p[sd_col], abs=1e-9)
             if (table, row.material, q) == (3, "C200", "mu_e"):
-                assert not mean_ok and abs(row[q + "_mean"] - p[col]) < 0.01
+                assert not (mean_ok and sd_ok)
+                assert abs(row[q + "_mean"] - p[col]) < 0.01 and abs(row[q + "_std"] - p[sd_col]) < 0.015
                 continue
             assert mean_ok, (table, row.material, q, row[q + "_mean"], p[col])
             assert sd_ok, (table, row.material, q, row[q + "_std"], p[sd_col])

@@ -20,7 +20,9 @@ How, for each material and each of Table 2 (incipient) and Table 3 (steady state
    amplitude RESIDUAL_kPa.
 3. One pre-shear level tau_p per replicate serves both loci (it is one measurement): the
    value whose MPS circles (through (9 kPa, tau_p), tangent to each locus) give mu_e closest
-   to the published incipient and steady mu_e, in least squares.  Not every published mu_e
+   to the published incipient and steady mu_e, in least squares, searched within -10 %/+5 %
+   of the extrapolated incipient locus at 9 kPa (steady flow at 9 kPa lies near it; a second,
+   lower branch of solutions would put the pre-shear stress below the 7 kPa points).  Not every published mu_e
    can be reached: for C100 and C200 the published incipient mu_e exceeds the largest value
    the construction allows with the published tau_c and mu_i (P on the locus), and the steady
    locus then has P above it and takes the documented end-point fallback.  The round-trip
@@ -73,7 +75,7 @@ def best_tau_pre(inc, ste, r):
     cost = lambda tp: ((mu_e_of(inc["tau_c"][r], inc["mu_i"][r], tp) - inc["mu_e"][r]) ** 2 +
                        (mu_e_of(ste["tau_c"][r], ste["mu_i"][r], tp) - ste["mu_e"][r]) ** 2)
     hi = inc["tau_c"][r] + inc["mu_i"][r] * SIGMA_PRE_kPa
-    grid = np.linspace(0.6 * hi, 1.1 * hi, 2001)
+    grid = np.linspace(0.9 * hi, 1.05 * hi, 2001)     # steady flow at 9 kPa: near the locus
     k = int(np.argmin([cost(t) for t in grid]))
     res = minimize_scalar(cost, bounds=(grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]),
                           method="bounded", options={"xatol": 1e-10})

@@ -1,0 +1,271 @@
+"""Figures: thin matplotlib layers over the analysis tables (no computation of results here).
+
+Each simulation figure function returns the PNG path it wrote, or None with nothing written
+when the runs it needs do not exist (the report then says what is missing).
+"""
+import math
+import os
+import textwrap
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from . import yieldlocus as yl  # noqa: E402
+
+COLORS = {0.1: "#1b9e77", 0.3: "#d95f02", 0.5: "#7570b3", 0.7: "#e7298a", 0.9: "#66a61e"}
+MARK = {10.0: "o", 100.0: "s", 1000.0: "^"}
+
+
+def _color(mu_s):
+    return COLORS.get(round(mu_s, 2), "k")
+
+
+def _save(fig, path, caption):
+    width = int(fig.get_figwidth() * 17)
+    text = textwrap.fill(caption, width)
+    fig.text(0.01, 0.005, text, fontsize=7, color="0.35", ha="left", va="bottom")
+    fig.tight_layout(rect=(0, 0.025 * (text.count("\n") + 1.5), 1, 1))
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return path
+
+
+def ft4_locus(res_inc, res_ste, points, material, path):
+    """Fig. 1/3 style: points, fitted locus, both Mohr circles and the effective locus, for the
+    incipient (left) and steady-state (right) data of one material, replicate 1 highlighted."""
+    fig, axes = plt.subplots(2, 1, figsize=(11, 6.4))
+    for ax, res, col, title in ((axes[0], res_inc, "tau_incipient", "incipient (maximum)"),
+                                (axes[1], res_ste, "tau_steady", "steady state (last 10 %)")):
+        sub = res[res.material == material]
+        for _, r in sub.iterrows():
+            g = points[(points.material == material) & (points.replicate == r.replicate)]
+            tau = yl.prorate(g[col].to_numpy(), g["tau_pre"].to_numpy(), r.prorating)
+            main = r.replicate == sub.replicate.min()
+            alpha = 1.0 if main else 0.35
+            ax.plot(g["sigma"], tau, "o", color="C0", alpha=alpha, ms=5,
+                    label="shear points (prorated)" if main else None)
+            ax.plot(r.sigma_p, r.tau_p, "D", color="C3", alpha=alpha, label="pre-shear point" if main else None)
+            if not main:
+                continue
+            x = np.linspace(0, r.mps_centre + r.mps_radius, 200)
+            ax.plot(x, r.tau_c + r.mu_i * x, "-", color="C0",
+                    label="yield locus: tau_c=%.2f kPa, mu_i=%.3f" % (r.tau_c, r.mu_i))
+            t = np.linspace(0, np.pi, 200)
+            ax.plot(r.mps_centre + r.mps_radius * np.cos(t), r.mps_radius * np.sin(t), "-", color="C1",
+                    label="MPS circle: sigma_1=%.2f kPa%s" % (r.sigma1, " (end-point fallback)" if r.mps_method != "tangent" else ""))
+            if r.sigma_c > 0:
+                ax.plot(r.sigma_c / 2 * (1 + np.cos(t)), r.sigma_c / 2 * np.sin(t), "-", color="C2",
+                        label="UYS circle: sigma_c=%.2f kPa" % r.sigma_c)
+            ax.plot(x, r.mu_e * x, "--", color="0.3", label="effective locus: mu_e=%.3f" % r.mu_e)
+        ax.set_title("%s, %s" % (material, title))
+        ax.set_xlabel("normal stress sigma (kPa)")
+        ax.set_ylabel("shear stress tau (kPa)")
+        big = sub[sub.replicate == sub.replicate.min()].iloc[0]
+        ax.set_xlim(0, 1.05 * (big.mps_centre + big.mps_radius))
+        ax.set_ylim(0, 1.1 * big.mps_radius)
+        ax.set_aspect("equal", adjustable="box")
+        ax.legend(fontsize=7.5, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+        ax.grid(alpha=0.3)
+    return _save(fig, path, "FT4 data: data/ft4/points.csv, DERIVED from the published fits of Persson & Frenning "
+                            "(2013), not measured. Prorating: %s." % res_inc.prorating.iloc[0])
+
+
+def ft4_loci_all(res, points, which, path):
+    """Fig. 3: the yield loci of all materials (replicate means of the points)."""
+    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    col = "tau_incipient" if which == "incipient" else "tau_steady"
+    for k, mat in enumerate(sorted(res.material.unique())):
+        sub = res[res.material == mat]
+        g = points[points.material == mat]
+        for _, r in sub.iterrows():
+            gg = g[g.replicate == r.replicate]
+            ax.plot(gg["sigma"], yl.prorate(gg[col].to_numpy(), gg["tau_pre"].to_numpy(), r.prorating),
+                    "o", color="C%d" % k, alpha=0.6, ms=4)
+        x = np.linspace(0, 9.5, 50)
+        ax.plot(x, sub.tau_c.mean() + sub.mu_i.mean() * x, "-", color="C%d" % k,
+                label="%s: mu_i = %.2f, tau_c = %.2f kPa" % (mat, sub.mu_i.mean(), sub.tau_c.mean()))
+    ax.set_xlabel("normal stress (kPa)")
+    ax.set_ylabel("shear stress (kPa)")
+    ax.set_title("FT4 yield loci, %s" % which)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    return _save(fig, path, "data/ft4/points.csv: DERIVED from the published fits, not measured; 3 replicates each.")
+
+
+def _panels(runs, key, values):
+    return [(v, runs[np.isclose(runs[key], v)]) for v in values]
+
+
+def fig4_tau_vs_phi(runs, path, label):
+    """Fig. 4: tau d/kn against phi per mu_s, one panel per mu_r (markers: shear rate)."""
+    mu_rs = sorted(runs.mu_r.unique())
+    if runs.empty:
+        return None
+    fig, axes = plt.subplots(1, len(mu_rs), figsize=(4.6 * len(mu_rs), 4), sharey=True, squeeze=False)
+    for ax, (mu_r, g) in zip(axes[0], _panels(runs, "mu_r", mu_rs)):
+        for (mu_s, gamma), s in g.groupby(["mu_s", "gamma"]):
+            ax.errorbar(s.phi, s.tau_dkn, yerr=s.tau_dkn_se, marker=MARK.get(gamma, "x"), color=_color(mu_s),
+                        capsize=2, label="mu_s=%g, %g 1/s" % (mu_s, gamma))
+        ax.set_yscale("log")
+        ax.set_title("mu_r = %g" % mu_r)
+        ax.set_xlabel("filling fraction phi")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7)
+    axes[0][0].set_ylabel("tau d / kn (-)")
+    return _save(fig, path, label)
+
+
+def fig5_friction_vs_phi(runs, crit, path, label):
+    """Fig. 5: tau/sigma against phi with the two regression lines and the critical phi."""
+    if runs.empty:
+        return None
+    mu_rs = sorted(runs.mu_r.unique())
+    fig, axes = plt.subplots(1, len(mu_rs), figsize=(4.6 * len(mu_rs), 4), sharey=True, squeeze=False)
+    for ax, (mu_r, g) in zip(axes[0], _panels(runs, "mu_r", mu_rs)):
+        for (mu_s, gamma), s in g.groupby(["mu_s", "gamma"]):
+            c = _color(mu_s)
+            ax.errorbar(s.phi, s.mu_app, yerr=s.mu_app_se, fmt=MARK.get(gamma, "x"), color=c, capsize=2,
+                        label="mu_s=%g, %g 1/s" % (mu_s, gamma))
+            cr = crit[np.isclose(crit.mu_s, mu_s) & np.isclose(crit.mu_r, mu_r) & np.isclose(crit.gamma, gamma)]
+            if len(cr) and math.isfinite(cr.phi_c.iloc[0]):
+                r = cr.iloc[0]
+                x = np.linspace(s.phi.min(), s.phi.max(), 50)
+                ax.plot(x, r.low_a + r.low_b * x, "-", color=c, lw=0.8)
+                ax.plot(x, r.high_a + r.high_b * x, "--", color=c, lw=0.8)
+                if s.phi.min() <= r.phi_c <= s.phi.max():
+                    ax.axvline(r.phi_c, color=c, lw=0.6, alpha=0.6)
+        ax.set_title("mu_r = %g" % mu_r)
+        ax.set_xlabel("filling fraction phi")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0][0].set_ylabel("apparent bulk friction tau/sigma (-)")
+    return _save(fig, path, label + "  Lines: regressions below/above the paper's split; vertical: critical phi.")
+
+
+def fig6_rate_effect(runs, path, label, mu_s=0.7, mu_r=0.1):
+    """Fig. 6: tau against phi at mu_s = 0.7, mu_r = 0.1 for each shear rate."""
+    g = runs[np.isclose(runs.mu_s, mu_s) & np.isclose(runs.mu_r, mu_r)]
+    if g.empty:
+        return None
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for gamma, s in g.groupby("gamma"):
+        ax.errorbar(s.phi, s.tau_dkn, yerr=s.tau_dkn_se, marker=MARK.get(gamma, "x"), capsize=2,
+                    label="gamma = %g 1/s (%g 1/ms)" % (gamma, gamma / 1000))
+    ax.set_yscale("log")
+    ax.set_xlabel("filling fraction phi")
+    ax.set_ylabel("tau d / kn (-)")
+    ax.set_title("shear-rate effect, mu_s = %g, mu_r = %g" % (mu_s, mu_r))
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    return _save(fig, path, label)
+
+
+def fig7_mu_i(loci, published, path, label):
+    """Fig. 7: mu_i against mu_s per mu_r, one panel per shear rate, beside the paper's
+    Table 5 (open symbols)."""
+    if loci.empty:
+        return None
+    gammas = sorted(loci.gamma.unique())
+    fig, axes = plt.subplots(1, len(gammas), figsize=(4.8 * len(gammas), 4), sharey=True, squeeze=False)
+    for ax, gamma in zip(axes[0], gammas):
+        g = loci[np.isclose(loci.gamma, gamma)]
+        for k, (mu_r, s) in enumerate(g.groupby("mu_r")):
+            ax.errorbar(s.mu_s, s.mu_i, yerr=s.mu_i_ci95, marker="o", color="C%d" % k, capsize=3,
+                        label="this study, mu_r=%g" % mu_r)
+            p = published[np.isclose(published.gamma_1_s, gamma) & np.isclose(published.mu_r, mu_r)]
+            if len(p):
+                ax.plot(p.mu_s, p.mu_i, marker="o", mfc="none", ls=":", color="C%d" % k,
+                        label="paper Table 5, mu_r=%g" % mu_r)
+        ax.axhline(0.325, color="0.4", lw=0.8, ls="--")
+        ax.text(0.02, 0.327, "regime boundary 0.325", fontsize=7, color="0.4", transform=ax.get_yaxis_transform())
+        ax.set_title("gamma = %g 1/s" % gamma)
+        ax.set_xlabel("sliding friction mu_s")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0][0].set_ylabel("internal friction mu_i (-)")
+    return _save(fig, path, label + "  Error bars: 95 % CI of the slope.")
+
+
+def fig8_overlap(runs, path, label, mu_s=0.3):
+    """Fig. 8: mean overlap against mu_r and shear rate at mu_s = 0.3."""
+    g = runs[np.isclose(runs.mu_s, mu_s)]
+    if g.empty:
+        return None
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for (mu_r, gamma), s in g.groupby(["mu_r", "gamma"]):
+        ax.errorbar(s.phi, s.overlap_d, yerr=s.overlap_d_se, marker=MARK.get(gamma, "x"),
+                    mfc="none" if gamma < 50 else None, capsize=2, label="mu_r=%g, %g 1/s" % (mu_r, gamma))
+    ax.set_yscale("log")
+    ax.set_xlabel("filling fraction phi")
+    ax.set_ylabel("mean overlap / d (-)")
+    ax.set_title("particle overlap, mu_s = %g" % mu_s)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    return _save(fig, path, label)
+
+
+def fig10_sim_loci(runs, loci, path, label, mu_s=0.3):
+    """Fig. 10: simulated yield loci at mu_s = 0.3 (tau against sigma over phi)."""
+    g = runs[np.isclose(runs.mu_s, mu_s)]
+    if g.empty:
+        return None
+    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    for k, ((mu_r, gamma), s) in enumerate(g.groupby(["mu_r", "gamma"])):
+        ax.errorbar(s.sigma_Pa / 1e6, s.tau_Pa / 1e6, xerr=s.sigma_se_Pa / 1e6, yerr=s.tau_se_Pa / 1e6,
+                    fmt=MARK.get(gamma, "x"), color="C%d" % k, mfc="none" if gamma < 50 else None, capsize=2)
+        lc = loci[np.isclose(loci.mu_s, mu_s) & np.isclose(loci.mu_r, mu_r) & np.isclose(loci.gamma, gamma)]
+        if len(lc):
+            x = np.linspace(0, s.sigma_Pa.max(), 20)
+            ax.plot(x / 1e6, (lc.tau0_Pa.iloc[0] + lc.mu_i.iloc[0] * x) / 1e6, "-", color="C%d" % k,
+                    label="mu_r=%g, %g 1/s: mu_i=%.3f, R2=%.3f" % (mu_r, gamma, lc.mu_i.iloc[0], lc.r2.iloc[0]))
+    ax.set_xlabel("normal stress sigma (MPa)")
+    ax.set_ylabel("shear stress tau (MPa)")
+    ax.set_title("simulated yield loci, mu_s = %g" % mu_s)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    return _save(fig, path, label)
+
+
+def comparison(runs, loci, ft4_res, path, label, mu_s=0.3):
+    """Simulation beside experiment, dimensionless: the yield loci scaled by the pre-shear
+    normal stress (FT4) or the largest normal stress of the series (simulation), and mu_i
+    simulated against mu_i measured (the paper compares C350 with its Fig. 10)."""
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.2))
+    for k, mat in enumerate(sorted(ft4_res.material.unique())):
+        sub = ft4_res[ft4_res.material == mat]
+        x = np.linspace(0, 1, 20)
+        ax.plot(x, (sub.tau_c.mean() + sub.mu_i.mean() * x * sub.sigma_p.mean()) / sub.sigma_p.mean(), "-",
+                color="C%d" % k, label="FT4 %s (steady), mu_i=%.2f" % (mat, sub.mu_i.mean()))
+    g = runs[np.isclose(runs.mu_s, mu_s)]
+    for k, ((mu_r, gamma), s) in enumerate(g.groupby(["mu_r", "gamma"])):
+        smax = s.sigma_Pa.max()
+        ax.plot(s.sigma_Pa / smax, s.tau_Pa / smax, MARK.get(gamma, "x"), color="C%d" % (k + 3),
+                label="DEM mu_s=%g mu_r=%g %g 1/s" % (mu_s, mu_r, gamma))
+    ax.set_xlabel("sigma / sigma_ref (-)")
+    ax.set_ylabel("tau / sigma_ref (-)")
+    ax.set_title("yield loci, dimensionless")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    names, vals, errs, cols = [], [], [], []
+    for mat in sorted(ft4_res.material.unique()):
+        sub = ft4_res[ft4_res.material == mat]
+        names.append("FT4 %s" % mat)
+        vals.append(sub.mu_i.mean())
+        errs.append(sub.mu_i.std(ddof=1))
+        cols.append("C0")
+    for _, r in loci.sort_values(["mu_r", "mu_s", "gamma"]).iterrows():
+        names.append("DEM %g/%g/%g" % (r.mu_s, r.mu_r, r.gamma))
+        vals.append(r.mu_i)
+        errs.append(r.mu_i_ci95)
+        cols.append("C1")
+    bx.barh(range(len(vals)), vals, xerr=errs, color=cols, capsize=2)
+    bx.set_yticks(range(len(vals)))
+    bx.set_yticklabels(names, fontsize=7)
+    bx.axvline(0.325, color="0.4", ls="--", lw=0.8)
+    bx.set_xlabel("internal friction mu_i (FT4: steady state, mean +- SD; DEM: slope +- 95 % CI)")
+    bx.set_title("mu_i: DEM (mu_s/mu_r/gamma) against FT4")
+    bx.grid(alpha=0.3, axis="x")
+    return _save(fig, path, label + "  FT4 points DERIVED from the published fits.")

@@ -1,0 +1,210 @@
+"""Analysis of simulated shear runs: pure functions over one tidy table (one row per run).
+
+* load_study        every result file of a folder -> (runs, skipped): complete runs as rows,
+                    incomplete or failed ones listed with their reason, never silently dropped
+* yield_loci        per (mu_s, mu_r, gamma): tau against sigma over the filling fractions,
+                    slope mu_i with its 95 % confidence interval and R^2 (Table 5)
+* critical_phi      per series: the intersection of two regression lines of tau/sigma against
+                    phi (Table 4), split at the paper's points or by the best two-segment fit
+* flow_regime       the paper's boundary mu_i = 0.325: inertial non-collisional below,
+                    elastic quasi-static above
+
+Stresses in Pa; tau is the shear stress along the imposed shear, sigma the normal stress
+along the velocity gradient (compression positive), as the result files define them.
+"""
+import glob
+import json
+import math
+import os
+
+import numpy as np
+import pandas as pd
+from scipy import stats as sps
+
+REGIME_BOUNDARY_MU_I = 0.325      # paper section 3.2
+SERIES = ["scene", "mu_s", "mu_r", "gamma"]
+
+
+def run_row(r, path):
+    """The tidy row of one complete result file."""
+    p, d, st, c = r["params"], r["derived"], r["steady"], r["contact"]
+    d_m, kn = d["d_m"], d["kn_target_N_m"]
+    tau, sig = st["tau_Pa"], st["sigma_Pa"]
+    row = {"file": os.path.basename(path), "description": r["provenance"]["description"],
+           "scene": r["scene"], "mu_s": p["mu_s"], "mu_r": p["mu_r"], "phi": p["phi"],
+           "gamma": p["gamma"], "N": p["N"], "dt_frac": p["dt_frac"], "strain_end": p["strain_end"],
+           "window_start": p["window_start"], "window_end": p["window_end"], "seed": p["seed"],
+           "contact_law": c["law"], "rolling_law": c["rolling_law"],
+           "tau_Pa": tau["mean"], "tau_se_Pa": tau["se"], "sigma_Pa": sig["mean"], "sigma_se_Pa": sig["se"],
+           "tau_dkn": tau["mean"] * d_m / kn, "tau_dkn_se": tau["se"] * d_m / kn,
+           "sigma_dkn": sig["mean"] * d_m / kn, "sigma_dkn_se": sig["se"] * d_m / kn,
+           "mu_app": st["mu_app"]["mean"], "mu_app_se": st["mu_app"]["se"],
+           "overlap_d": st["overlap_mean_d"]["mean"], "overlap_d_se": st["overlap_mean_d"]["se"],
+           "Z": st["Z"]["mean"], "Z_se": st["Z"]["se"],
+           "kinetic_zz_Pa": st["kinetic_zz_Pa"]["mean"],
+           "inertial_number": (p["gamma"] * d_m / math.sqrt(sig["mean"] / d["density_kg_m3"])
+                               if sig["mean"] > 0 else math.inf),
+           "structure_end": r["structure"].get("end", math.nan),
+           "wall_s": r["cost"].get("wall_s", math.nan),
+           "particle_steps_per_s": r["cost"].get("shear_particle_steps_per_s", math.nan),
+           "yade_version": r["provenance"]["yade_version"], "git_revision": r["provenance"]["git_revision"]}
+    for k, v in (r.get("geometry") or {}).items():
+        row["geom_" + k] = v
+    return row
+
+
+def load_study(folder):
+    """(runs, skipped): a DataFrame of the complete runs of `folder`, and a list of
+    (file, status, reason) for the files that are not complete or not readable."""
+    rows, skipped = [], []
+    for path in sorted(glob.glob(os.path.join(folder, "*.json"))):
+        if os.path.basename(path).startswith(".") or os.path.basename(path) == "bench.json":
+            continue
+        try:
+            with open(path) as f:
+                r = json.load(f)
+        except (OSError, ValueError) as exc:
+            skipped.append((os.path.basename(path), "unreadable", str(exc)))
+            continue
+        if not str(r.get("format", "")).startswith("granshear-result/"):
+            skipped.append((os.path.basename(path), "not a result file", ""))
+            continue
+        status = r.get("status")
+        if status != "complete":
+            reason = r.get("reason") or ("still running or died without a final write"
+                                          if status == "running" else "")
+            skipped.append((os.path.basename(path), status, reason))
+            continue
+        rows.append(run_row(r, path))
+    df = pd.DataFrame(rows)
+    if not df.empty:
+        df = df.sort_values(SERIES + ["phi"]).reset_index(drop=True)
+    return df, skipped
+
+
+def linear_fit(x, y):
+    """OLS y = a + b x: dict with a, b, their SEs and covariance, R^2, n, and the 95 %
+    half-width of b (Student t with n - 2 degrees of freedom)."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    n = x.size
+    X = np.column_stack([np.ones(n), x])
+    coef, *_ = np.linalg.lstsq(X, y, rcond=None)
+    resid = y - X @ coef
+    dof = n - 2
+    s2 = float(resid @ resid) / dof if dof > 0 else math.nan
+    cov = s2 * np.linalg.inv(X.T @ X) if dof > 0 else np.full((2, 2), math.nan)
+    ss = float(((y - y.mean()) ** 2).sum())
+    r2 = 1 - float(resid @ resid) / ss if ss > 0 else 1.0
+    t = sps.t.ppf(0.975, dof) if dof > 0 else math.nan
+    return {"a": float(coef[0]), "b": float(coef[1]), "se_a": math.sqrt(cov[0, 0]), "se_b": math.sqrt(cov[1, 1]),
+            "cov_ab": float(cov[0, 1]), "r2": r2, "n": n, "ci95_b": t * math.sqrt(cov[1, 1])}
+
+
+def yield_loci(runs, min_points=3):
+    """Per (scene, mu_s, mu_r, gamma) with at least `min_points` filling fractions: the
+    simulated yield locus tau = tau_0 + mu_i sigma (Table 5 layout), with its CI and R^2."""
+    out = []
+    for key, g in runs.groupby(SERIES, sort=True):
+        if len(g) < min_points:
+            continue
+        f = linear_fit(g["sigma_Pa"], g["tau_Pa"])
+        out.append(dict(zip(SERIES, key), mu_i=f["b"], mu_i_se=f["se_b"], mu_i_ci95=f["ci95_b"],
+                        tau0_Pa=f["a"], r2=f["r2"], n=f["n"], phi_min=g["phi"].min(), phi_max=g["phi"].max(),
+                        regime=flow_regime(f["b"])))
+    return pd.DataFrame(out)
+
+
+def flow_regime(mu_i):
+    """The paper's regime boundary: mu_i < 0.325 inertial non-collisional, above elastic
+    quasi-static (section 3.2)."""
+    return "elastic quasi-static" if mu_i > REGIME_BOUNDARY_MU_I else "inertial non-collisional"
+
+
+def paper_split(mu_s):
+    """The paper's split points of the two regression lines (phi <= lo, phi >= hi), or None
+    for mu_s = 0.1 (inertial at every filling fraction)."""
+    if mu_s < 0.2:
+        return None
+    if mu_s < 0.4:
+        return 0.59, 0.60
+    return 0.58, 0.59
+
+
+def intersect(f1, f2):
+    """Intersection x* of two independent lines a1 + b1 x and a2 + b2 x, with the SE of x*
+    by the delta method: x* = (a2 - a1)/(b1 - b2)."""
+    db = f1["b"] - f2["b"]
+    if db == 0:
+        return math.nan, math.nan
+    x = (f2["a"] - f1["a"]) / db
+    # gradients of x* w.r.t. (a1, b1) and (a2, b2)
+    g1 = np.array([-1.0 / db, -x / db])
+    g2 = np.array([1.0 / db, x / db])
+    c1 = np.array([[f1["se_a"] ** 2, f1["cov_ab"]], [f1["cov_ab"], f1["se_b"] ** 2]])
+    c2 = np.array([[f2["se_a"] ** 2, f2["cov_ab"]], [f2["cov_ab"], f2["se_b"] ** 2]])
+    var = float(g1 @ c1 @ g1 + g2 @ c2 @ g2)
+    return x, math.sqrt(var) if var >= 0 else math.nan
+
+
+def critical_phi(runs, split="paper"):
+    """Per series: the critical filling fraction, the intersection of the regression lines
+    of tau/sigma against phi below and above the split (Table 4 layout).
+
+    split='paper' uses the paper's split points; split='auto' picks the split that
+    minimises the total squared residual of the two lines (each with >= 2 points).
+    A series without enough points on a side gets NaN with the reason in 'note'."""
+    out = []
+    for key, g in runs.groupby(SERIES, sort=True):
+        g = g.sort_values("phi")
+        phi, mu = g["phi"].to_numpy(), g["mu_app"].to_numpy()
+        rec = dict(zip(SERIES, key), phi_c=math.nan, phi_c_se=math.nan, split=split, note="")
+        if split == "paper":
+            sp = paper_split(key[1])
+            if sp is None:
+                rec["note"] = "inertial non-collisional at every phi (paper: no critical phi)"
+                out.append(rec)
+                continue
+            lo, hi = phi <= sp[0] + 1e-9, phi >= sp[1] - 1e-9
+        else:
+            best = None
+            for k in range(2, len(phi) - 1):
+                lo_m, hi_m = np.arange(len(phi)) < k, np.arange(len(phi)) >= k
+                if lo_m.sum() < 2 or hi_m.sum() < 2:
+                    continue
+                sse = sum(((mu[m] - np.polyval(np.polyfit(phi[m], mu[m], 1), phi[m])) ** 2).sum()
+                          for m in (lo_m, hi_m))
+                if best is None or sse < best[0]:
+                    best = (sse, lo_m, hi_m)
+            if best is None:
+                rec["note"] = "fewer than 4 filling fractions"
+                out.append(rec)
+                continue
+            _, lo, hi = best
+        if lo.sum() < 2 or hi.sum() < 2:
+            rec["note"] = "needs 2 points on each side of the split, has %d and %d" % (lo.sum(), hi.sum())
+            out.append(rec)
+            continue
+        f1, f2 = linear_fit(phi[lo], mu[lo]), linear_fit(phi[hi], mu[hi])
+        x, se = intersect(f1, f2)
+        rec.update(phi_c=x, phi_c_se=se, low_a=f1["a"], low_b=f1["b"], high_a=f2["a"], high_b=f2["b"],
+                   n_low=int(lo.sum()), n_high=int(hi.sum()))
+        notes = []
+        if not math.isfinite(se):
+            notes.append("a line through 2 points has no error estimate")
+        if not phi.min() <= x <= phi.max():
+            notes.append("the lines meet outside the simulated phi range (no transition seen)")
+        rec["note"] = "; ".join(notes)
+        out.append(rec)
+    return pd.DataFrame(out)
+
+
+def deviations(ours, published, value, se_col, keys=("mu_s", "mu_r", "gamma")):
+    """Our values beside the published ones: difference, and whether it exceeds our
+    combined uncertainty (the paper gives none, so ours is all there is): |diff| > 2 SE."""
+    pub = published.rename(columns={"gamma_1_s": "gamma"})
+    m = pd.merge(ours, pub, on=list(keys), how="inner", suffixes=("", "_paper"))
+    if m.empty:
+        return m
+    m["diff"] = m[value] - m[value + "_paper"]
+    m["exceeds_2se"] = m["diff"].abs() > 2 * m[se_col]
+    return m
