@@ -7,7 +7,7 @@ One packing is prepared as in the scene and saved in memory.  Then, from that sa
 the two loops run in alternating rounds (A B A B ...) so that machine noise hits both alike:
 A is harness.advance with the scene's on-sample callback (contact stress, overlaps, guards,
 progress), B is harness.advance with none.  Prints particle-steps/s of each, their ratio
-(goal >= 0.95), and writes $GRANSHEAR_RESULTS/bench.json for the cost estimates.
+(goal >= 0.95) from the medians of wall time and of CPU time, and writes $GRANSHEAR_RESULTS/bench.json for the cost estimates.
 """
 import json
 import os
@@ -25,7 +25,7 @@ import species
 
 bench_args = dict(a.split("=", 1) for a in sys.argv[1:])
 N = int(bench_args.get("N", 500))
-rounds = int(bench_args.get("rounds", 4))
+rounds = int(bench_args.get("rounds", 6))
 laws = bench_args.get("laws", "cohfrict,frictvisco").split(",")
 phi, gamma, strain_per_round = 0.60, 100.0, float(bench_args.get("strain", 0.1))
 
@@ -64,26 +64,31 @@ for law in laws:
         run.tick(gamma * dt * done, strain_per_round, done, steps, N)
 
     t = {"scene": [], "bare": []}
+    cpu = {"scene": [], "bare": []}
     for k in range(rounds):
         for name, cb in (("scene", on_sample), ("bare", None)) if k % 2 == 0 else \
                         (("bare", None), ("scene", on_sample)):
             O.loadTmp("bench")
             run.phase_t0 = time.time()
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             harness.advance(O, steps, every, cb)
             t[name].append(time.perf_counter() - t0)
-    ps = {name: N * steps * len(v) / sum(v) for name, v in t.items()}
+            cpu[name].append(time.process_time() - c0)
+    # medians: robust to the other jobs of a shared machine; CPU time excludes waiting
+    ps = {name: N * steps / float(np.median(v)) for name, v in t.items()}
+    ps_cpu = {name: N * steps / float(np.median(v)) for name, v in cpu.items()}
     sample_cost = []
     for _ in range(5):
         t0 = time.perf_counter()
         sampler.sample(0.0)
         sample_cost.append(time.perf_counter() - t0)
     res = {"scene_particle_steps_per_s": ps["scene"], "bare_particle_steps_per_s": ps["bare"],
-           "ratio": ps["scene"] / ps["bare"], "round_times_s": t,
+           "ratio": ps["scene"] / ps["bare"], "ratio_cpu": ps_cpu["scene"] / ps_cpu["bare"],
+           "round_times_s": t, "round_cpu_s": cpu,
            "one_sample_s": float(np.median(sample_cost)), "contacts": sampler.rows[-1]["n_contacts"]}
     out["laws"][law] = res
-    print("BENCH %-10s N=%d  scene %.3g particle-steps/s  bare %.3g  ratio %.3f  (one sample %.1f ms,"
-          " every %d steps, %d contacts)" % (law, N, ps["scene"], ps["bare"], res["ratio"],
+    print("BENCH %-10s N=%d  scene %.3g particle-steps/s  bare %.3g  ratio %.3f (CPU time: %.3f)  (one sample"
+          " %.1f ms, every %d steps, %d contacts)" % (law, N, ps["scene"], ps["bare"], res["ratio"], res["ratio_cpu"],
                                             1e3 * res["one_sample_s"], every, res["contacts"]), flush=True)
 
     if os.path.exists(run.path):
