@@ -7,7 +7,8 @@ One packing is prepared as in the scene and saved in memory.  Then, from that sa
 the two loops run in alternating rounds (A B A B ...) so that machine noise hits both alike:
 A is harness.advance with the scene's on-sample callback (contact stress, overlaps, guards,
 progress), B is harness.advance with none.  Prints particle-steps/s of each, their ratio
-(goal >= 0.95) from the medians of wall time and of CPU time, and writes $GRANSHEAR_RESULTS/bench.json for the cost estimates.
+(goal >= 0.95) from the medians of wall time and of CPU time, the share of CPU time spent
+inside the sampling callback itself (the figure machine noise does not blur), and writes $GRANSHEAR_RESULTS/bench.json for the cost estimates.
 """
 import json
 import os
@@ -25,9 +26,9 @@ import species
 
 bench_args = dict(a.split("=", 1) for a in sys.argv[1:])
 N = int(bench_args.get("N", 500))
-rounds = int(bench_args.get("rounds", 6))
+rounds = int(bench_args.get("rounds", 12))
 laws = bench_args.get("laws", "cohfrict,frictvisco").split(",")
-phi, gamma, strain_per_round = 0.60, 100.0, float(bench_args.get("strain", 0.1))
+phi, gamma, strain_per_round = 0.60, 100.0, float(bench_args.get("strain", 0.04))
 
 import numpy as np
 from yade import O
@@ -59,13 +60,17 @@ for law in laws:
     run = harness.Run("bench", {"law": law}, "bench-partial-" + law, [])
     run.series_fn = sampler.series                     # partial saves cost what they cost
 
+    inside = [0.0]
+
     def on_sample(done):
+        t0 = time.process_time()
         guards.check(sampler.sample(gamma * dt * done))
         run.tick(gamma * dt * done, strain_per_round, done, steps, N)
+        inside[0] += time.process_time() - t0
 
     t = {"scene": [], "bare": []}
     cpu = {"scene": [], "bare": []}
-    for k in range(rounds):
+    for k in range(rounds):                       # A B B A A B ...: each first equally often
         for name, cb in (("scene", on_sample), ("bare", None)) if k % 2 == 0 else \
                         (("bare", None), ("scene", on_sample)):
             O.loadTmp("bench")
@@ -85,11 +90,13 @@ for law in laws:
     res = {"scene_particle_steps_per_s": ps["scene"], "bare_particle_steps_per_s": ps["bare"],
            "ratio": ps["scene"] / ps["bare"], "ratio_cpu": ps_cpu["scene"] / ps_cpu["bare"],
            "round_times_s": t, "round_cpu_s": cpu,
-           "one_sample_s": float(np.median(sample_cost)), "contacts": sampler.rows[-1]["n_contacts"]}
+           "one_sample_s": float(np.median(sample_cost)), "contacts": sampler.rows[-1]["n_contacts"],
+           "sampling_cpu_fraction": inside[0] / sum(cpu["scene"])}
     out["laws"][law] = res
-    print("BENCH %-10s N=%d  scene %.3g particle-steps/s  bare %.3g  ratio %.3f (CPU time: %.3f)  (one sample"
-          " %.1f ms, every %d steps, %d contacts)" % (law, N, ps["scene"], ps["bare"], res["ratio"], res["ratio_cpu"],
-                                            1e3 * res["one_sample_s"], every, res["contacts"]), flush=True)
+    print("BENCH %-10s N=%d  scene %.3g particle-steps/s  bare %.3g  ratio %.3f (CPU time: %.3f);"
+          " time spent sampling %.2f %% of the scene's CPU (one sample %.1f ms every %d steps, %d contacts)"
+          % (law, N, ps["scene"], ps["bare"], res["ratio"], res["ratio_cpu"], 100 * res["sampling_cpu_fraction"],
+             1e3 * res["one_sample_s"], every, res["contacts"]), flush=True)
 
     if os.path.exists(run.path):
         os.unlink(run.path)

@@ -57,13 +57,18 @@ def read_params(scene):
             explicit.add(k)
         p = parameters.validate(given, scene)
     except parameters.ParameterError as exc:
-        _say("parameter error: %s" % exc)
-        sys.exit(EXIT_BAD_PARAMS)
+        refuse(exc)
     desc = O.tags["description"] if "YADE_BATCH" in os.environ and "description" in O.tags.keys() else None
     if not desc:
         desc = "%s_mus%g_mur%g_phi%g_g%g_N%d_s%d" % (scene, p["mu_s"], p["mu_r"], p["phi"],
                                                      p["gamma"], p["N"], p["seed"])
     return p, desc, sorted(explicit)
+
+
+def refuse(exc):
+    """Print a parameter refusal and exit with status 2."""
+    _say("parameter error: %s" % exc)
+    sys.exit(EXIT_BAD_PARAMS)
 
 
 def git_revision():
@@ -175,6 +180,18 @@ class Run:
             self.save("running")
             self._last_partial = now
 
+    def elapsed(self):
+        return time.time() - self.t0
+
+    def resumed(self, state):
+        """Continue the bookkeeping of a run resumed from a checkpoint."""
+        for key, val in state["result"].items():
+            self.result[key] = val
+        self.t0 = time.time() - state["wall_s"]
+        self.result["provenance"].setdefault("resumed", []).append(
+            {"at_shear_step": state["done"], "utc": datetime.datetime.utcnow().strftime("%Y-%m-%dT%H:%M:%SZ")})
+        _say("%s: resumed from its checkpoint at shear step %d" % (self.description, state["done"]))
+
     def save(self, status, reason=None):
         self.result["status"], self.result["reason"] = status, reason
         self.result["series"] = self.series_fn()
@@ -209,11 +226,107 @@ class Run:
         sys.exit(EXIT_FAILED)
 
 
-def advance(O, steps, every, on_chunk=None):
+class Checkpoint:
+    """Checkpoint and resume of a run: YADE's saved scene plus the run's own state.
+
+    Files, beside the result file: <description>.ckpt.json (the state, written atomically)
+    naming <description>.ckpt-<iter>.yade.bin.gz (O.save's binary form).  A new scene file is
+    written under a new name before the JSON that points to it replaces the old one, and
+    only then is the old scene file removed, so a kill at any moment leaves one consistent
+    pair.
+
+    Reload discipline: right after saving, the live run reloads the scene it just saved.
+    A resumed run starts from exactly the same loaded state, and YADE's loop is
+    deterministic at one thread, so an interrupted and resumed run is bitwise identical to
+    an uninterrupted one (tests/test_checkpoint.py).  Without the reload the two would
+    differ at round-off (about 1e-13 after 4000 steps, measured), because loading rebuilds
+    the collider and the interaction order.
+    """
+
+    def __init__(self, run):
+        self.run = run
+        base = os.path.splitext(run.path)[0]
+        self.json_path = base + ".ckpt.json"
+        self.base = base
+
+    def _identity(self, params):
+        return {k: v for k, v in params.items() if k not in parameters.RUN_CONTROL}
+
+    def load(self, params):
+        """The saved state, or None if there is no checkpoint.  Refuses (ParameterError) a
+        checkpoint made with other parameters."""
+        if not os.path.exists(self.json_path):
+            return None
+        with open(self.json_path) as f:
+            state = json.load(f)
+        old, new = self._identity(state["params"]), self._identity(params)
+        diff = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
+        if diff:
+            raise parameters.ParameterError(
+                "checkpoint %s was made with other parameters (%s); delete it, or run with the"
+                " same parameters to resume" % (self.json_path, ", ".join(
+                    "%s: %r there, %r now" % (k, old.get(k), new.get(k)) for k in diff)))
+        scene = os.path.join(os.path.dirname(self.json_path), state["scene_file"])
+        if not os.path.exists(scene):
+            raise RuntimeError("checkpoint %s names a missing scene file %s" % (self.json_path, scene))
+        return state
+
+    def restore(self, O, state):
+        O.load(os.path.join(os.path.dirname(self.json_path), state["scene_file"]))
+
+    def save(self, O, state):
+        """Save the scene and `state` (JSON-able), then reload the scene (reload discipline)."""
+        folder = os.path.dirname(self.json_path)
+        os.makedirs(folder, exist_ok=True)
+        name = os.path.basename(self.base) + ".ckpt-%d.yade.bin.gz" % O.iter
+        scene = os.path.join(folder, name)
+        O.save(scene + ".tmp.bin.gz")
+        os.replace(scene + ".tmp.bin.gz", scene)
+        old = None
+        if os.path.exists(self.json_path):
+            with open(self.json_path) as f:
+                old = json.load(f).get("scene_file")
+        write_json_atomic(self.json_path, dict(state, scene_file=name))
+        if old and old != name and os.path.exists(os.path.join(folder, old)):
+            os.unlink(os.path.join(folder, old))
+        O.load(scene)
+
+    def remove(self):
+        if not os.path.exists(self.json_path):
+            return
+        with open(self.json_path) as f:
+            scene = json.load(f).get("scene_file")
+        os.unlink(self.json_path)
+        if scene and os.path.exists(os.path.join(os.path.dirname(self.json_path), scene)):
+            os.unlink(os.path.join(os.path.dirname(self.json_path), scene))
+
+
+def inject_fault(O, strain):
+    """Test hook: GRANSHEAR_FAULT='nan@S' or 'kick@S' damages the state once gamma*t >= S,
+    so that the guards can be made to trip on purpose (tests/test_guards.py)."""
+    spec = os.environ.get("GRANSHEAR_FAULT")
+    if not spec:
+        return
+    kind, at = spec.split("@")
+    if strain < float(at) or getattr(inject_fault, "done", False):
+        return
+    inject_fault.done = True
+    from yade._minieigenHP import Vector3
+    if kind == "nan":
+        O.bodies[0].state.vel = Vector3(float("nan"), 0, 0)
+    elif kind == "kick":
+        for b in O.bodies:
+            b.state.vel = b.state.vel * 1e3
+    else:
+        raise ValueError("GRANSHEAR_FAULT=%r: expected nan@S or kick@S" % spec)
+
+
+def advance(O, steps, every, on_chunk=None, start=0):
     """Run `steps` steps in chunks of `every`, calling on_chunk(steps_done) after each chunk.
     All sampling, guards and progress happen in on_chunk, between chunks, never inside the
-    step loop; with on_chunk=None this is the bare YADE loop the benchmark compares with."""
-    done = 0
+    step loop; with on_chunk=None this is the bare YADE loop the benchmark compares with.
+    `start` is the number of steps already done (a resumed run)."""
+    done = start
     while done < steps:
         k = min(every, steps - done)
         O.run(k, True)

@@ -13,7 +13,9 @@ Phases, as in the paper's method section:
 4. sample  every sample_strain: the contact stress tensor of eq. 6 and the kinetic stress,
            coordination, overlap, sliding fraction; steady-state means over the window.
 
-Parameters: yade_scripts/parameters.py (or `make params`).  Contact law: species.py.
+The shear phase checkpoints every checkpoint_strain; started again with the same
+parameters, the run resumes from its last checkpoint (bitwise identical at one thread).
+Parameters: yade_scripts/parameters.py (`make params`).  Contact law: species.py.
 Result file: docs/RESULT_FORMAT.md; it goes to $GRANSHEAR_RESULTS/<description>.json.
 """
 import os
@@ -36,80 +38,109 @@ from yade.wrapper import ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, 
 
 R = P.DIAMETER_M / 2.0
 m = P.particle_mass()
-tc = P.collision_time(P.KN_N_PER_M, m / 2.0, P.DAMPING_RATIO)
+kn, kt = P.KN_N_PER_M * p["stiffness_scale"], P.KT_N_PER_M * p["stiffness_scale"]
+tc = P.collision_time(kn, m / 2.0, P.DAMPING_RATIO)
 dt = p["dt_frac"] * tc
 L = P.cell_side(p["N"], p["phi"])
 shear_steps = int(round(p["strain_end"] / (p["gamma"] * dt)))
 sample_every = max(1, int(round(p["sample_strain"] / (p["gamma"] * dt))))
+ckpt_every = int(round(p["checkpoint_strain"] / p["sample_strain"])) if p["checkpoint_strain"] > 0 else 0
 law = species.LAWS[p["contact_law"]]
 
 run = harness.Run("lebc_shear", p, description, explicit)
+checkpoint = harness.Checkpoint(run)
 run.result["derived"] = {"d_m": P.DIAMETER_M, "R_m": R, "density_kg_m3": P.DENSITY_KG_M3,
-                         "mass_kg": m, "kn_target_N_m": P.KN_N_PER_M, "kt_target_N_m": P.KT_N_PER_M,
+                         "mass_kg": m, "kn_target_N_m": kn, "kt_target_N_m": kt,
                          "damping_ratio": P.DAMPING_RATIO, "tc_s": tc, "dt_s": dt,
                          "L_m": L, "H_m": L, "lattice_phi": min(P.LATTICE_PHI, p["phi"]),
                          "shear_steps": shear_steps, "sample_every_steps": sample_every}
 run.result["contact"] = {"law": p["contact_law"], "rolling_law": p["rolling_law"],
                          "deviation_from_paper": law["deviation"], "dashpots": law["dashpots"]}
+sampler = sampling.Sampler(O, p["contact_law"], law["stored_force_is_total"], P.DIAMETER_M, p["N"])
+ke_ref = 0.5 * p["N"] * m * ((p["gamma"] * L) ** 2 + p["pack_v_rms"] ** 2)
+guards = harness.Guards(p["max_overlap"], p["max_ke_factor"], ke_ref)
+run.series_fn = sampler.series
 
-with run:
-    # --- 1. build --------------------------------------------------------------------
-    run.phase("build")
+
+def build():
+    """N spheres on the lattice at 0.25 with random velocities; the engines of the law."""
     rng = np.random.default_rng(p["seed"])
     mat = species.material(p["contact_law"], p["rolling_law"], p["mu_s"], p["mu_r"],
-                           P.KN_N_PER_M, P.KT_N_PER_M, P.DAMPING_RATIO, m, P.DENSITY_KG_M3, R)
+                           kn, kt, P.DAMPING_RATIO, m, P.DENSITY_KG_M3, R)
     packing.lattice(O, p["N"], run.result["derived"]["lattice_phi"], R, mat, rng, p["pack_v_rms"])
     O.engines = [ForceResetter(),
                  InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.1 * R),
                  species.interaction_loop(p["contact_law"]),
                  NewtonIntegrator(damping=0.0)]
     O.dt = dt
-    sampler = sampling.Sampler(O, p["contact_law"], law["stored_force_is_total"], P.DIAMETER_M, p["N"])
-    ke_ref = 0.5 * p["N"] * m * ((p["gamma"] * L) ** 2 + p["pack_v_rms"] ** 2)
-    guards = harness.Guards(p["max_overlap"], p["max_ke_factor"], ke_ref)
-    run.series_fn = sampler.series
-    run.end_phase("build", 0)
 
-    # --- 2. pack -----------------------------------------------------------------------
-    run.phase("pack")
 
-    def check_packing(done):
+def pack():
+    """Shrink to phi exactly, then switch the shear on (homoDeform adds the mean flow)."""
+    def check(done):
         run.where = "packing, step %d" % done
         guards.check(sampler.measure(0.0))
 
-    K = packing.shrink(O, run.result["derived"]["lattice_phi"], p["phi"], p["pack_rate"], dt,
-                       on_chunk=check_packing)
+    K = packing.shrink(O, run.result["derived"]["lattice_phi"], p["phi"], p["pack_rate"], dt, on_chunk=check)
     packing.start_shear(O, p["gamma"])      # takes effect at the next step (the K-th shrink update)
     O.run(1, True)
-    shear_iter0 = O.iter                     # first step sheared with gamma (deferred velGrad)
-    run.result["derived"]["pack_steps"] = K
-    run.result["derived"]["phi_after_pack"] = packing.solid_fraction(O)
+    d = run.result["derived"]
+    d.update(pack_steps=K, shear_iter0=O.iter, phi_after_pack=packing.solid_fraction(O))
     run.result["structure"]["after_pack"] = packing.structure_indicator(O)
     run.result["contact"]["yade_values"] = species.read_back(O)
-    run.end_phase("pack", K)
 
-    # --- 3. shear and 4. sample --------------------------------------------------------
-    run.phase("shear")
-    sampler.sample(0.0)
 
+def shear(start):
+    """Shear from `start` steps to shear_steps, sampling every sample_every steps and
+    checkpointing every ckpt_every samples."""
     def on_sample(done):
         strain = p["gamma"] * dt * done
         run.where = "shear, gamma*t = %.4f" % strain
+        harness.inject_fault(O, strain)
         guards.check(sampler.sample(strain))
         run.tick(strain, p["strain_end"], done, shear_steps, p["N"])
+        if ckpt_every and (done // sample_every) % ckpt_every == 0 and done < shear_steps:
+            checkpoint.save(O, {"params": p, "done": done, "rows": sampler.rows,
+                                "result": {k: run.result[k] for k in ("derived", "contact", "structure", "cost")},
+                                "wall_s": run.elapsed()})
 
-    harness.advance(O, shear_steps, sample_every, on_sample)
-    run.end_phase("shear", shear_steps)
+    if start == 0:
+        sampler.sample(0.0)
+    harness.advance(O, shear_steps, sample_every, on_sample, start=start)
 
+
+with run:
+    try:
+        state = checkpoint.load(p)
+    except P.ParameterError as exc:
+        harness.refuse(exc)
+    if state is None:
+        run.phase("build")
+        build()
+        run.end_phase("build", 0)
+        run.phase("pack")
+        pack()
+        run.end_phase("pack", run.result["derived"]["pack_steps"])
+        start = 0
+    else:
+        checkpoint.restore(O, state)
+        sampler.rows = state["rows"]
+        run.resumed(state)
+        start = state["done"]
+    run.phase("shear")
+    shear(start)
+    run.end_phase("shear", shear_steps - start)
+
+    d = run.result["derived"]
     trsf = O.cell.trsf
-    run.result["derived"].update({
-        "cell_strain": trsf[1, 2] / trsf[2, 2], "strain_from_steps": p["gamma"] * dt * (O.iter - shear_iter0),
-        "phi_end": packing.solid_fraction(O)})
+    d.update(cell_strain=trsf[1, 2] / trsf[2, 2],
+             strain_from_steps=p["gamma"] * dt * (O.iter - d["shear_iter0"]),
+             phi_end=packing.solid_fraction(O))
     run.result["structure"]["end"] = packing.structure_indicator(O)
     run.result["structure"]["indicator"] = "<max_i |n_i|> of contact normals: 1 crystal, 0.83 isotropic"
     run.result["steady"] = sampling.steady_state(sampler.series(), p["window_start"], p["window_end"])
-    total_steps = K + 1 + shear_steps
-    wall_shear = run.result["cost"]["phases_s"]["shear"]
-    run.result["cost"].update({"steps": total_steps,
-                               "shear_particle_steps_per_s": p["N"] * shear_steps / wall_shear,
-                               "particle_steps": p["N"] * total_steps})
+    steps = d["pack_steps"] + 1 + shear_steps
+    run.result["cost"].update({"steps": steps, "particle_steps": p["N"] * steps,
+                               "shear_particle_steps_per_s": p["N"] * (shear_steps - start) / run.result["cost"]["phases_s"]["shear"]})
+    if not p["keep_checkpoint"]:
+        checkpoint.remove()

@@ -97,6 +97,12 @@ SPEC = {
                   "nominal isotropic shrink rate of the packing phase"),
     "pack_v_rms": (float, 0.5, "m/s", 0.0, 100.0, True, False,
                    "rms of the random initial lattice velocities"),
+    "stiffness_scale": (float, 1.0, "-", 0.0, 1.0e4, True, False,
+                        "multiplies kn and kt (stiff cases); dt follows from the new tc"),
+    "checkpoint_strain": (float, 0.5, "-", 0.0, 1.0e4, False, False,
+                          "strain between checkpoints of the shear phase (0: none)"),
+    "keep_checkpoint": (int, 0, "-", 0, 1, False, False,
+                        "1: keep the checkpoint after the run completes, 0: remove it"),
     "max_overlap": (float, 0.4, "d", 0.0, 1.0, True, True,
                     "guard: stop if any overlap exceeds this fraction of d"),
     "max_ke_factor": (float, 1.0e3, "-", 1.0, INF, False, False,
@@ -104,6 +110,8 @@ SPEC = {
                       " 1/2 N m (gamma L)^2 plus the initial one"),
 }
 DEFAULTS = {name: spec[1] for name, spec in SPEC.items()}
+# Parameters that do not change the trajectory: a checkpoint may be resumed with others
+RUN_CONTROL = ("keep_checkpoint",)
 
 
 class ParameterError(ValueError):

@@ -1,0 +1,42 @@
+"""The batch driver: yade-batch exits 0 even when jobs fail, so the outcome is read from
+the result files; a bad table is refused before any job; reruns run only what is missing."""
+import os
+import subprocess
+
+from conftest import ROOT
+
+DRIVER = os.path.join(ROOT, "studies", "run_batch.py")
+COLS = "description N phi strain_end window_start window_end sample_strain checkpoint_strain max_overlap\n"
+
+
+def drive(table, results, *extra):
+    return subprocess.run(["/usr/bin/python3", DRIVER, str(table), str(results), "--jobs", "2"] + list(extra),
+                          capture_output=True, text=True, timeout=300)
+
+
+def test_one_failing_line(tmp_path):
+    t = tmp_path / "t.table"
+    t.write_text(COLS + "good 150 0.58 0.05 0 0.05 0.005 0 0.4\n"
+                        "tripped 150 0.62 0.05 0 0.05 0.005 0 0.001\n")
+    res = tmp_path / "res"
+    p = drive(t, res)
+    assert p.returncode == 1, p.stdout
+    assert "estimated cost: 2 runs" in p.stdout
+    assert "batch summary (%s): 1 complete, 1 incomplete" % res in p.stdout
+    assert "line 3 tripped" in p.stdout and "exceeds max_overlap=0.001 d" in p.stdout
+    assert (res / "logs" / "good.log").exists()
+    # rerun: only the line that is not complete runs again
+    p2 = drive(t, res)
+    assert "2 lines, 1 complete, 1 to run" in p2.stdout and "--lines 3 " in p2.stdout
+    s = drive(t, res, "--summary-only")
+    assert s.returncode == 1 and "1 complete, 1 incomplete" in s.stdout
+
+
+def test_bad_table_refused_before_any_job(tmp_path):
+    t = tmp_path / "t.table"
+    t.write_text(COLS + "ok 150 0.58 0.05 0 0.05 0.005 0 0.4\n"
+                        "bad 150 0.80 0.05 0 0.05 0.005 0 0.4\n")
+    p = drive(t, tmp_path / "res")
+    assert p.returncode == 2
+    assert "the table is refused, nothing was run" in p.stdout and "t.table:3 (bad): phi=0.8" in p.stdout
+    assert not (tmp_path / "res").exists()

@@ -1,0 +1,72 @@
+"""Checkpoint and resume: kill -9 a run in the middle, start it again, and get the same
+final averages as an uninterrupted run (bitwise, at one thread: reload discipline)."""
+import json
+import os
+import signal
+import subprocess
+import time
+
+import pytest
+
+from conftest import SCRIPTS, run_yade
+
+SCENE = os.path.join(SCRIPTS, "lebc_shear.py")
+ARGS = ["N=150", "phi=0.6", "mu_s=0.5", "mu_r=0.1", "strain_end=0.4", "window_start=0.2",
+        "window_end=0.4", "sample_strain=0.01", "checkpoint_strain=0.1", "seed=5"]
+
+
+def only_result(folder):
+    (f,) = [x for x in os.listdir(folder) if x.endswith(".json") and ".ckpt" not in x]
+    with open(os.path.join(folder, f)) as fh:
+        return json.load(fh)
+
+
+def test_kill_and_resume_is_bitwise_identical(tmp_path):
+    ref_dir, cut_dir = tmp_path / "ref", tmp_path / "cut"
+    run_yade(SCENE, ARGS, env={"GRANSHEAR_RESULTS": str(ref_dir)})
+    ref = only_result(ref_dir)
+    assert not [f for f in os.listdir(ref_dir) if ".ckpt" in f]          # removed after success
+
+    env = dict(os.environ, GRANSHEAR_RESULTS=str(cut_dir), OMP_NUM_THREADS="1")
+    env.pop("DISPLAY", None)
+    proc = subprocess.Popen(["yade", "-n", "-j1", "-x", SCENE] + ARGS, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    ckpt = None
+    while time.time() < deadline and proc.poll() is None:
+        found = [f for f in os.listdir(cut_dir) if f.endswith(".ckpt.json")] if cut_dir.exists() else []
+        if found:
+            ckpt = found[0]
+            break
+        time.sleep(0.05)
+    assert ckpt, "no checkpoint appeared"
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    with open(cut_dir / ckpt) as f:
+        done_at_kill = json.load(f)["done"]
+    assert 0 < done_at_kill < ref["derived"]["shear_steps"]
+
+    p = run_yade(SCENE, ARGS, env={"GRANSHEAR_RESULTS": str(cut_dir)})
+    assert "resumed from its checkpoint" in p.stdout
+    cut = only_result(cut_dir)
+    assert cut["status"] == "complete"
+    assert cut["provenance"]["resumed"][0]["at_shear_step"] == done_at_kill
+    assert cut["steady"] == ref["steady"]                                 # bitwise: same floats
+    assert cut["series"] == ref["series"]
+
+
+def test_checkpoint_with_other_parameters_refused(tmp_path):
+    args = ARGS[:-1] + ["seed=6", "keep_checkpoint=1"]
+    run_yade(SCENE, args, env={"GRANSHEAR_RESULTS": str(tmp_path)})
+    ck = [f for f in os.listdir(tmp_path) if f.endswith(".ckpt.json")]
+    assert ck, "keep_checkpoint=1 keeps the checkpoint"
+    # same description (set explicitly through a table line), different mu_s
+    t = tmp_path / "t.table"
+    desc = os.path.basename(ck[0]).replace(".ckpt.json", "")
+    names = [a.split("=")[0] for a in args]
+    vals = [a.split("=")[1] for a in args]
+    vals[names.index("mu_s")] = "0.3"
+    t.write_text("description " + " ".join(names) + "\n" + desc + " " + " ".join(vals) + "\n")
+    p = run_yade(SCENE, env={"GRANSHEAR_RESULTS": str(tmp_path), "YADE_BATCH": "%s:2" % t}, check=False)
+    assert p.returncode == 2
+    assert "was made with other parameters (mu_s: 0.5 there, 0.3 now)" in p.stdout
