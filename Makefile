@@ -13,7 +13,7 @@ REPORT  ?= report/$(PROFILE)
 DEB_PACKAGES := yade python3-numpy python3-scipy python3-pandas python3-matplotlib python3-pytest
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: setup study runs report test bench cost ft4 params clean
+.PHONY: setup study runs report test bench cost ft4 params stability clean
 
 ## setup: install the Debian packages that are missing (nothing when all are there)
 setup:
@@ -50,6 +50,10 @@ test: | setup
 bench: | setup
 	GRANSHEAR_RESULTS=$(RESULTS) OMP_NUM_THREADS=1 yade -n -j1 -x yade_scripts/bench.py N=500
 	$(PYTHON) studies/profiles.py cost --jobs $(JOBS) --bench $(RESULTS)/bench.json
+
+## stability: stiff and extreme cases -> results/stability/stability.md
+stability: | setup
+	$(PYTHON) studies/stability.py $(RESULTS)/stability --jobs $(JOBS)
 
 ## cost: the estimated cost of every profile on this machine
 cost: | setup

@@ -16,13 +16,16 @@ WD = W0 * math.sqrt(1 - ZETA ** 2)
 CN = P.damping_coefficient(KN, M_EFF, ZETA)
 
 
-def clipped_lsd():
+def clipped_lsd(m_eff=M_EFF):
     """Head-on linear spring-dashpot with the attractive force clipped (ViscElPhys).
 
     Overlap x(t) = (v0/wd) exp(-zeta w0 t) sin(wd t) until the force kn x + cn x' reaches
     zero at t*; then no force acts and the spheres fly apart at x'(t*), the overlap reaching
     zero at t* + x(t*)/(-x'(t*)).  Returns (restitution, duration) for v0 = 1.
     """
+    W0 = math.sqrt(KN / m_eff)
+    WD = W0 * math.sqrt(1 - ZETA ** 2)
+    CN = P.damping_coefficient(KN, m_eff, ZETA)
     x = lambda t: math.exp(-ZETA * W0 * t) * math.sin(WD * t) / WD
     xd = lambda t: math.exp(-ZETA * W0 * t) * (math.cos(WD * t) - ZETA * W0 / WD * math.sin(WD * t))
     f = lambda t: KN * x(t) + CN * xd(t)
@@ -98,3 +101,30 @@ def test_no_rolling_law_no_torque(tmp_path, law):
     r = run_probe(tmp_path, "two_sphere", PROBE="rolling", LAW=law, ROLLING="none")
     for spin in r["spins"]:
         assert all(tnorm == 0.0 for _, _, tnorm, _, _ in spin["history"])
+
+
+# A sphere on a fixed tile: effective mass m (the wall's is infinite), damping ratio 0.3
+W0_WALL = math.sqrt(KN / M)
+WALL = {
+    "frictvisco": (P.restitution_coefficient(), P.collision_time(KN, M, ZETA)),
+    "viscel": clipped_lsd(m_eff=M),
+    "cohfrict": (1.0, math.pi / W0_WALL),
+}
+
+
+@pytest.mark.parametrize("law", sorted(species.LAWS))
+def test_wall_contact_damping_and_friction(tmp_path, law):
+    """Wall contacts: kn as for particles, damping ratio 0.3 with the particle mass as the
+    effective mass (ViscElMat's naive setting would give 0.3/sqrt(2)), friction 60 %."""
+    rolling = "elastic_plastic" if law == "cohfrict" else "none"
+    r = run_probe(tmp_path, "two_sphere", PROBE="wall_bounce", LAW=law, ROLLING=rolling, MU_S="0.5")
+    e, t = WALL[law]
+    assert r["restitution"] == pytest.approx(e, rel=0.01)
+    assert r["duration_s"] == pytest.approx(t, rel=0.01)
+    yv = r["yade_values"]
+    assert yv["kn"] == pytest.approx(KN, rel=1e-9)
+    assert yv["tangensOfFrictionAngle"] == pytest.approx(0.6 * 0.5, rel=1e-9)
+    if species.LAWS[law]["dashpots"] != "none":
+        assert yv["cn"] == pytest.approx(P.damping_coefficient(KN, M, ZETA), rel=1e-9)
+    if rolling != "none":
+        assert yv["maxRollPl"] == pytest.approx(0.6 * 0.1 * P.DIAMETER_M / 2, rel=1e-9)

@@ -114,8 +114,9 @@ class GuardTripped(Exception):
 
 
 class Guards:
-    """Stop conditions checked on each sample: a NaN, an overlap above max_overlap d, or a
-    fluctuation kinetic energy above max_ke_factor times its reference."""
+    """Stop conditions checked on each sample: a NaN, an overlap above max_overlap d, a
+    particle escaped from the baffled box, or a fluctuation kinetic energy above
+    max_ke_factor times its reference."""
 
     def __init__(self, max_overlap_d, max_ke_factor, ke_ref_J):
         self.max_overlap_d, self.max_ke_factor, self.ke_ref_J = max_overlap_d, max_ke_factor, ke_ref_J
@@ -127,6 +128,8 @@ class Guards:
         if row["overlap_max_d"] > self.max_overlap_d:
             raise GuardTripped("maximum overlap %.4g d exceeds max_overlap=%g d"
                                % (row["overlap_max_d"], self.max_overlap_d))
+        if row.get("escapes", 0) > 0:
+            raise GuardTripped("%d particle(s) escaped the gap between base and lid" % row["escapes"])
         if row["ke_fluct_J"] > self.max_ke_factor * self.ke_ref_J:
             raise GuardTripped("fluctuation kinetic energy %.4g J exceeds max_ke_factor=%g times"
                                " the reference %.4g J" % (row["ke_fluct_J"], self.max_ke_factor,
@@ -334,6 +337,30 @@ def advance(O, steps, every, on_chunk=None, start=0):
         if on_chunk is not None:
             on_chunk(done)
     return done
+
+
+def shear_loop(O, run, checkpoint, sampler, guards, p, dt, shear_steps, start):
+    """The shear phase shared by the scenes: from `start` steps to shear_steps, sampling
+    every sample_strain, checking the guards at every sample, checkpointing every
+    checkpoint_strain (with the reload discipline of Checkpoint)."""
+    sample_every = max(1, int(round(p["sample_strain"] / (p["gamma"] * dt))))
+    ckpt_every = int(round(p["checkpoint_strain"] / p["sample_strain"])) if p["checkpoint_strain"] > 0 else 0
+
+    def on_sample(done):
+        strain = p["gamma"] * dt * done
+        run.where = "shear, gamma*t = %.4f" % strain
+        inject_fault(O, strain)
+        guards.check(sampler.sample(strain))
+        run.tick(strain, p["strain_end"], done, shear_steps, sampler.N)
+        if ckpt_every and (done // sample_every) % ckpt_every == 0 and done < shear_steps:
+            checkpoint.save(O, {"params": p, "done": done, "rows": sampler.rows,
+                                "result": {k: run.result[k] for k in ("derived", "contact", "structure", "cost", "geometry")
+                                           if k in run.result},
+                                "wall_s": run.elapsed()})
+
+    if start == 0:
+        sampler.sample(0.0)
+    advance(O, shear_steps, sample_every, on_sample, start=start)
 
 
 def _hms(s):

@@ -44,7 +44,6 @@ dt = p["dt_frac"] * tc
 L = P.cell_side(p["N"], p["phi"])
 shear_steps = int(round(p["strain_end"] / (p["gamma"] * dt)))
 sample_every = max(1, int(round(p["sample_strain"] / (p["gamma"] * dt))))
-ckpt_every = int(round(p["checkpoint_strain"] / p["sample_strain"])) if p["checkpoint_strain"] > 0 else 0
 law = species.LAWS[p["contact_law"]]
 
 run = harness.Run("lebc_shear", p, description, explicit)
@@ -90,25 +89,6 @@ def pack():
     run.result["contact"]["yade_values"] = species.read_back(O)
 
 
-def shear(start):
-    """Shear from `start` steps to shear_steps, sampling every sample_every steps and
-    checkpointing every ckpt_every samples."""
-    def on_sample(done):
-        strain = p["gamma"] * dt * done
-        run.where = "shear, gamma*t = %.4f" % strain
-        harness.inject_fault(O, strain)
-        guards.check(sampler.sample(strain))
-        run.tick(strain, p["strain_end"], done, shear_steps, p["N"])
-        if ckpt_every and (done // sample_every) % ckpt_every == 0 and done < shear_steps:
-            checkpoint.save(O, {"params": p, "done": done, "rows": sampler.rows,
-                                "result": {k: run.result[k] for k in ("derived", "contact", "structure", "cost")},
-                                "wall_s": run.elapsed()})
-
-    if start == 0:
-        sampler.sample(0.0)
-    harness.advance(O, shear_steps, sample_every, on_sample, start=start)
-
-
 with run:
     try:
         state = checkpoint.load(p)
@@ -128,7 +108,7 @@ with run:
         run.resumed(state)
         start = state["done"]
     run.phase("shear")
-    shear(start)
+    harness.shear_loop(O, run, checkpoint, sampler, guards, p, dt, shear_steps, start)
     run.end_phase("shear", shear_steps - start)
 
     d = run.result["derived"]

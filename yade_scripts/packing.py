@@ -91,8 +91,10 @@ def solid_fraction(O):
     return vol / O.cell.volume
 
 
-def structure_indicator(O):
-    """<max_i |n_i|> over contact normals: 1 for a simple-cubic crystal, about 0.83 for an
-    isotropic packing (0.831 measured, notes 1.2).  NaN without contacts."""
-    vals = [max(abs(x) for x in i.geom.normal) for i in O.interactions if i.isReal]
+def structure_indicator(O, select=None):
+    """<max_i |n_i|> over contact normals (of the interactions select() accepts): 1 for a
+    simple-cubic crystal, about 0.83 for an isotropic packing (0.831 measured, notes 1.2).
+    NaN without contacts."""
+    vals = [max(abs(x) for x in i.geom.normal) for i in O.interactions
+            if i.isReal and (select is None or select(i))]
     return float(np.mean(vals)) if vals else float("nan")

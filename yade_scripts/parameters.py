@@ -56,6 +56,27 @@ def cell_side(N, phi, d=DIAMETER_M):
     return (N * math.pi * d ** 3 / 6.0 / phi) ** (1.0 / 3.0)
 
 
+BAFFLE_HEIGHT_D = 2.0            # baffles of height h = 2 d on base and lid (sec. 2.3.2)
+BAFFLE_THICKNESS_D = 1.0         # their thickness along the flow, one diameter (not given in the paper)
+
+
+def sbc_geometry(N, phi, aspect, d=DIAMETER_M):
+    """(L, H) of the baffled box: N spheres fill the free volume between the base and lid
+    planes, baffles excluded, at filling fraction phi:
+        N pi d^3/6 / phi = L^2 H - 2 L t h,   H = aspect L,
+    t and h the baffle thickness and height (one baffle across the cell on base and lid).
+    Solved for L by bisection (the right side grows monotonically for L above the root)."""
+    v = N * math.pi * d ** 3 / 6.0 / phi
+    t, h = BAFFLE_THICKNESS_D * d, BAFFLE_HEIGHT_D * d
+    f = lambda L: aspect * L ** 3 - 2.0 * L * t * h - v
+    lo, hi = (2.0 * t * h / aspect) ** 0.5, max(1.0, 10 * (v / aspect) ** (1 / 3.0))
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if f(mid) < 0 else (lo, mid)
+    L = 0.5 * (lo + hi)
+    return L, aspect * L
+
+
 def min_particles(phi):
     """Smallest N whose cubic cell at phi is MIN_CELL_DIAMETERS diameters wide."""
     return int(math.ceil(MIN_CELL_DIAMETERS ** 3 * 6.0 * phi / math.pi))
@@ -97,6 +118,8 @@ SPEC = {
                   "nominal isotropic shrink rate of the packing phase"),
     "pack_v_rms": (float, 0.5, "m/s", 0.0, 100.0, True, False,
                    "rms of the random initial lattice velocities"),
+    "aspect": (float, 1.0, "-", 0.25, 16.0, False, False,
+               "H/L of the baffled box (sbc only; the Lees-Edwards cell is cubic)"),
     "stiffness_scale": (float, 1.0, "-", 0.0, 1.0e4, True, False,
                         "multiplies kn and kt (stiff cases); dt follows from the new tc"),
     "checkpoint_strain": (float, 0.5, "-", 0.0, 1.0e4, False, False,
@@ -168,8 +191,17 @@ def validate(given, scene="lebc"):
     for name in SPEC:
         p[name] = _check_one(name, p[name])
 
+    if scene == "lebc" and p["aspect"] != 1.0:
+        raise ParameterError("aspect=%g: the Lees-Edwards cell is cubic; aspect applies to the"
+                             " baffled box (sbc) only" % p["aspect"])
+    if scene == "sbc":
+        L, H = sbc_geometry(p["N"], p["phi"], p["aspect"])
+        if L < MIN_CELL_DIAMETERS * DIAMETER_M:
+            raise ParameterError("N=%d: too small for phi=%g and aspect=%g; the box would be %.2f d"
+                                 " wide, the minimum is %g d" % (p["N"], p["phi"], p["aspect"],
+                                                                 L / DIAMETER_M, MIN_CELL_DIAMETERS))
     nmin = min_particles(p["phi"])
-    if p["N"] < nmin:
+    if scene == "lebc" and p["N"] < nmin:
         raise ParameterError("N=%d: too small for phi=%g; the cell would be %.2f d wide, the"
                              " minimum is %g d, i.e. N >= %d"
                              % (p["N"], p["phi"], cell_side(p["N"], p["phi"]) / DIAMETER_M,

@@ -26,6 +26,9 @@ COLUMNS = ("strain", "time_s", "iter",
 
 
 class Sampler:
+    """Samples of a fully periodic cell (the Lees-Edwards scene)."""
+    columns = COLUMNS
+
     def __init__(self, O, law, stored_force_is_total, d, N):
         self.O, self.law, self.total, self.d, self.N = O, law, stored_force_is_total, d, N
         self.rows = []
@@ -33,47 +36,71 @@ class Sampler:
     def contact_stress(self):
         """Compressive-positive contact stress tensor (3x3 numpy array), eq. 6."""
         from yade import utils
-        O = self.O
         if self.total:
             return -np.array(utils.getStress())
+        return self._stress_sum(lambda i: True, self.O.cell.volume)
+
+    def _stress_sum(self, use, volume):
+        """-(1/volume) sum F (x) l over the real interactions for which use(i) is true,
+        with the full contact force (species.contact_force_on_2)."""
         import species
         from yade._minieigenHP import Vector3
+        O = self.O
         acc = np.zeros((3, 3))
         for i in O.interactions:
-            if not i.isReal:
+            if not i.isReal or not use(i):
                 continue
             f = species.contact_force_on_2(O, i, self.law)
             l = O.bodies[i.id1].state.pos - O.bodies[i.id2].state.pos
             if O.periodic:
                 l = l - O.cell.hSize * Vector3(*i.cellDist)
             acc += np.outer(tuple(f), tuple(l))
-        return -acc / O.cell.volume
+        return -acc / volume
 
-    def measure(self, strain):
-        """One row of COLUMNS for the current state."""
+    def kinetic_stress(self):
+        """(1/V) sum m v' (x) v' (utils.getTotalDynamicStress returns +sum m v'v'/V)."""
         from yade import utils
-        O = self.O
-        s = self.contact_stress()
-        k = np.array(utils.getTotalDynamicStress())
-        ke = 0.5 * O.cell.volume * float(np.trace(k))
+        return np.array(utils.getTotalDynamicStress())
+
+    def counted(self, i):
+        """Whether an interaction counts for Z, overlaps and sliding (all, here)."""
+        return True
+
+    def contact_stats(self):
         over, slide = [], 0
-        for i in O.interactions:
-            if not i.isReal:
+        for i in self.O.interactions:
+            if not i.isReal or not self.counted(i):
                 continue
             ph = i.phys
             over.append(i.geom.penetrationDepth)
             fn = ph.normalForce.norm()
             if fn > 0 and ph.shearForce.norm() >= fn * ph.tangensOfFrictionAngle * (1 - 1e-9):
                 slide += 1
-        nc = len(over)
-        over = np.asarray(over) / self.d
+        return np.asarray(over) / self.d, slide
+
+    def kinetic_volume(self):
+        return self.O.cell.volume
+
+    def extra(self):
+        return {}
+
+    def measure(self, strain):
+        """One row of self.columns for the current state."""
+        O = self.O
+        s = self.contact_stress()
+        k = self.kinetic_stress()
+        ke = 0.5 * self.kinetic_volume() * float(np.trace(k))
+        over, slide = self.contact_stats()
+        nc = over.size
         row = (strain, O.time, O.iter,
                s[0, 0], s[0, 1], s[0, 2], s[1, 0], s[1, 1], s[1, 2], s[2, 0], s[2, 1], s[2, 2],
                k[0, 0], k[1, 1], k[2, 2], k[0, 1], k[0, 2], k[1, 2],
                2.0 * nc / self.N, nc,
                float(over.mean()) if nc else 0.0, float(over.max()) if nc else 0.0,
                slide / nc if nc else 0.0, ke)
-        return dict(zip(COLUMNS, row))
+        out = dict(zip(COLUMNS, row))
+        out.update(self.extra())
+        return out
 
     def sample(self, strain):
         row = self.measure(strain)
@@ -82,7 +109,55 @@ class Sampler:
 
     def series(self):
         """{column: [values]} of everything sampled."""
-        return {c: [r[c] for r in self.rows] for c in COLUMNS}
+        return {c: [r[c] for r in self.rows] for c in self.columns}
+
+
+WALL_COLUMNS = COLUMNS + ("lid_fx_N", "lid_fy_N", "lid_fz_N", "base_fx_N", "base_fy_N", "base_fz_N",
+                          "tau_lid_Pa", "sigma_lid_Pa", "tau_base_Pa", "sigma_base_Pa", "escapes")
+
+
+class WallSampler(Sampler):
+    """Samples of the baffled box.  The contact stress tensor is that of the central region
+    (the middle half of the gap: contacts whose contact point lies there, over its volume
+    L^2 H/2); Z, overlaps and sliding count particle-particle contacts only; the kinetic
+    stress is over the free volume.  The wall stresses, as an experimental shear cell
+    measures them: tau_lid = -F_lid,y/L^2 (the particles drag the lid back), sigma_lid =
+    F_lid,z/L^2; the base's, tau_base = F_base,y/L^2, sigma_base = -F_base,z/L^2, balance
+    them in steady state."""
+    columns = WALL_COLUMNS
+
+    def __init__(self, O, law, stored_force_is_total, d, particles, box):
+        Sampler.__init__(self, O, law, stored_force_is_total, d, len(particles))
+        self.particles, self.box = list(particles), box
+
+    def counted(self, i):
+        return i.id1 not in self.box.walls and i.id2 not in self.box.walls
+
+    def contact_stress(self):
+        zb, zl = self.box.z_base, self.box.z_lid
+        lo, hi = zb + 0.25 * (zl - zb), zl - 0.25 * (zl - zb)
+        vol = self.box.L ** 2 * (hi - lo)
+        return self._stress_sum(lambda i: self.counted(i) and lo <= i.geom.contactPoint[2] <= hi, vol)
+
+    def kinetic_volume(self):
+        return self.box.free_volume()
+
+    def kinetic_stress(self):
+        acc = np.zeros((3, 3))
+        for b in self.particles:
+            st = self.O.bodies[b].state
+            v = np.array(tuple(st.vel))
+            acc += st.mass * np.outer(v, v)
+        return acc / self.box.free_volume()
+
+    def extra(self):
+        A = self.box.L ** 2
+        fl, fb = self.box.forces(self.box.lid), self.box.forces(self.box.base)
+        return {"lid_fx_N": fl[0], "lid_fy_N": fl[1], "lid_fz_N": fl[2],
+                "base_fx_N": fb[0], "base_fy_N": fb[1], "base_fz_N": fb[2],
+                "tau_lid_Pa": -fl[1] / A, "sigma_lid_Pa": fl[2] / A,
+                "tau_base_Pa": fb[1] / A, "sigma_base_Pa": -fb[2] / A,
+                "escapes": self.box.escapes(self.particles)}
 
 
 def steady_state(series, window_start, window_end):
@@ -104,4 +179,8 @@ def steady_state(series, window_start, window_end):
            "Z": mean_se(col["Z"]), "overlap_mean_d": mean_se(col["overlap_mean_d"]),
            "overlap_max_d": {"max": float(col["overlap_max_d"].max()) if sel.any() else math.nan},
            "sliding_frac": mean_se(col["sliding_frac"]), "ke_fluct_J": mean_se(col["ke_fluct_J"])}
+    if "tau_lid_Pa" in col:
+        for q in ("tau_lid_Pa", "sigma_lid_Pa", "tau_base_Pa", "sigma_base_Pa"):
+            out[q] = mean_se(col[q])
+        out["mu_lid"] = ratio_se(col["tau_lid_Pa"], col["sigma_lid_Pa"])
     return out

@@ -127,8 +127,46 @@ def material(law, rolling_law, mu_s, mu_r, kn, kt, zeta, m, rho, R):
     raise LawError("unknown contact law %r" % law)
 
 
-def interaction_loop(law):
-    """The InteractionLoop with the geometry, physics and law functors of `law`."""
+WALL_FRICTION_SHARE = 0.6        # wall mu_s and mu_r are 60 % of the particle values (sec. 2.3.2)
+
+
+def wall_material(law, rolling_law, mu_s, mu_r, kn, kt, zeta, m, rho, R):
+    """The material of walls (base, lid, baffles): friction and rolling 60 % of the particle
+    values, the same stiffness, and damping ratio zeta with the particle mass as the
+    effective mass (the wall's mass is infinite).
+
+    YADE takes the smaller friction angle and the smaller rolling cap of the two materials,
+    so 60 % values on the wall give the 60 % rule.  FrictViscoMat computes the critical
+    damping from the dynamic body's mass alone when the other is fixed, so betan = zeta is
+    right as it is.  ViscElMat combines cn in series whatever the masses: the naive wall cn
+    would give zeta/sqrt(2); the wall material gets cn_w with
+    1/(1/(2 cn_pp) + 1/cn_w) = 2 zeta sqrt(kn m), i.e. cn_w = 4.83 cn_pp (tests/test_walls.py).
+    """
+    mat = material(law, rolling_law, WALL_FRICTION_SHARE * mu_s, WALL_FRICTION_SHARE * mu_r,
+                   kn, kt, zeta, m, rho, R)
+    if law == "viscel":
+        target_n = 2.0 * zeta * math.sqrt(kn * m)
+        target_s = 2.0 * zeta * math.sqrt(kt * m)
+        mat.cn = 1.0 / (1.0 / target_n - 1.0 / (2.0 * 2.0 * zeta * math.sqrt(kn * m / 2.0)))
+        mat.cs = 1.0 / (1.0 / target_s - 1.0 / (2.0 * 2.0 * zeta * math.sqrt(kt * m / 2.0)))
+    mat.density = 0.0
+    return mat
+
+
+def interaction_loop(law, walls=False):
+    """The InteractionLoop with the geometry, physics and law functors of `law`; with
+    walls=True also the box-sphere geometry (base, lid and baffle tiles are boxes)."""
+    from yade.wrapper import Ig2_Box_Sphere_ScGeom, Ig2_Box_Sphere_ScGeom6D
+    loop = _interaction_loop(law)
+    if walls:
+        from yade.wrapper import InteractionLoop
+        box = Ig2_Box_Sphere_ScGeom6D() if law == "cohfrict" else Ig2_Box_Sphere_ScGeom()
+        loop = InteractionLoop(list(loop.geomDispatcher.functors) + [box], list(loop.physDispatcher.functors),
+                               list(loop.lawDispatcher.functors))
+    return loop
+
+
+def _interaction_loop(law):
     from yade.wrapper import (InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ig2_Sphere_Sphere_ScGeom6D,
                               Ip2_FrictViscoMat_FrictViscoMat_FrictViscoPhys,
                               Law2_ScGeom_FrictViscoPhys_CundallStrackVisco,
@@ -151,10 +189,11 @@ def interaction_loop(law):
     raise LawError("unknown contact law %r" % law)
 
 
-def read_back(O):
-    """The contact values YADE actually uses, read from the first real interaction."""
+def read_back(O, select=None):
+    """The contact values YADE actually uses, read from the first real interaction (for
+    which select(interaction) is true, if given)."""
     for i in O.interactions:
-        if not i.isReal:
+        if not i.isReal or (select is not None and not select(i)):
             continue
         ph = i.phys
         out = {"phys_class": type(ph).__name__}

@@ -69,6 +69,35 @@ if probe == "head_on":
     vrel = O.bodies[a].state.vel[0] - O.bodies[b].state.vel[0]
     out.update(restitution=-vrel / v0, duration_s=steps_in_contact * dt, dt=dt, yade_values=phys)
 
+elif probe == "wall_bounce":
+    # a sphere falling at v0 onto a fixed tile made of the wall material
+    dt = tc / 2000.0
+    O.reset()
+    pm = O.materials.append(species.material(law, rolling, mu_s, mu_r, P.KN_N_PER_M, P.KT_N_PER_M,
+                                             P.DAMPING_RATIO, m, P.DENSITY_KG_M3, R))
+    wm = O.materials.append(species.wall_material(law, rolling, mu_s, mu_r, P.KN_N_PER_M, P.KT_N_PER_M,
+                                                  P.DAMPING_RATIO, m, P.DENSITY_KG_M3, R))
+    from yade.wrapper import Bo1_Box_Aabb
+    O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Box_Aabb()]),
+                 species.interaction_loop(law, walls=True), NewtonIntegrator(damping=0.0)]
+    O.dt = dt
+    v0 = 0.05
+    tile = O.bodies.append(utils.box((0, 0, -R / 2), (4 * R, 4 * R, R / 2), fixed=True, material=wm, color=(1, 1, 1)))
+    s = O.bodies.append(utils.sphere((0, 0, R + 1e-8), R, material=pm, color=(1, 1, 1)))
+    O.bodies[s].state.vel = Vector3(0, 0, -v0)
+    steps_in_contact, started, phys = 0, False, None
+    for _ in range(400000):
+        O.step()
+        if O.bodies[s].state.pos[2] < R:
+            started = True
+            steps_in_contact += 1
+            if phys is None and O.interactions.has(tile, s) and O.interactions[tile, s].isReal:
+                phys = species.read_back(O)
+        elif started:
+            break
+    out.update(restitution=O.bodies[s].state.vel[2] / v0, duration_s=steps_in_contact * dt, dt=dt,
+               yade_values=phys)
+
 elif probe == "tangential":
     dt = tc / 200.0
     mat = scene(dt)
