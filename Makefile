@@ -6,9 +6,13 @@
 SHELL  := /bin/bash
 PYTHON := /usr/bin/python3
 PROFILE ?= quick
+SCENE   ?= lebc
 JOBS    ?= 2
 RESULTS ?= results
-STUDY   := $(RESULTS)/$(PROFILE)
+# the baffled box's studies are the profiles sbc_quick and sbc_paper
+STUDY_NAME := $(if $(filter sbc,$(SCENE)),sbc_$(PROFILE),$(PROFILE))
+STUDY   := $(RESULTS)/$(STUDY_NAME)
+SCRIPT  := yade_scripts/$(SCENE)_shear.py
 REPORT  ?= report/$(PROFILE)
 DEB_PACKAGES := yade python3-numpy python3-scipy python3-pandas python3-matplotlib python3-pytest
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
@@ -24,19 +28,22 @@ setup:
 	    $(SUDO) apt-get update -q && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -q $$missing; \
 	fi
 
-## study: the study of PROFILE (quick | paper) end to end: table, runs, report
+## study: the study of PROFILE (quick | paper) end to end: table, runs, report;
+##        SCENE=sbc runs the baffled box's study of that profile instead
 study: runs report
 
 $(STUDY)/study.table: studies/profiles.py yade_scripts/parameters.py | setup
-	$(PYTHON) studies/profiles.py table $(PROFILE) $@
+	$(PYTHON) studies/profiles.py table $(STUDY_NAME) $@
 
 ## runs: run the lines of the study table that have no complete result yet
 runs: $(STUDY)/study.table | setup
-	$(PYTHON) studies/run_batch.py $< $(STUDY) --jobs $(JOBS)
+	$(PYTHON) studies/run_batch.py $< $(STUDY) --jobs $(JOBS) --scene $(SCRIPT) --scene-kind $(SCENE)
 
-## report: figures and tables from whatever results exist, beside the FT4 experiments
+## report: figures and tables from whatever results exist (Lees-Edwards, and the baffled
+##         box's results/sbc_PROFILE for Fig. 9 when they exist), beside the FT4 experiments
 report: | setup
-	$(PYTHON) -m granshear_analysis report $(STUDY) --ft4 data/ft4 --out $(REPORT)
+	$(PYTHON) -m granshear_analysis report $(RESULTS)/$(PROFILE) --sbc $(RESULTS)/sbc_$(PROFILE) \
+	    --ft4 data/ft4 --out $(REPORT)
 
 ## ft4: the FT4 shear-cell analysis alone (Tables 2 and 3, yield-locus figures)
 ft4: | setup

@@ -1,7 +1,8 @@
 """Command line of granshear_analysis.  Run with Debian's Python:
 
     /usr/bin/python3 -m granshear_analysis ft4 data/ft4 [--out report/ft4] [--prorating efce|none]
-    /usr/bin/python3 -m granshear_analysis report results/quick [--ft4 data/ft4] [--out report/quick]
+    /usr/bin/python3 -m granshear_analysis report results/quick [--ft4 data/ft4] [--sbc results/sbc_quick]
+                                                  [--out report/quick]
 """
 import argparse
 import os
@@ -40,6 +41,7 @@ def main(argv=None):
     r = sub.add_parser("report", help="the comparison report from a study's result files")
     r.add_argument("study", help="folder of result files (results/<profile>)")
     r.add_argument("--ft4", default=None, help="FT4 data folder to compare with (data/ft4)")
+    r.add_argument("--sbc", default=None, help="folder of baffled-box results, for Fig. 9 (results/sbc_<profile>)")
     r.add_argument("--out", default=None, help="output folder (default report/<profile>)")
     r.add_argument("--profile", default=None, help="profile name shown on every figure (default: folder name)")
     a = ap.parse_args(argv)
@@ -54,7 +56,7 @@ def main(argv=None):
                 fh.write(md + "\n")
         else:
             out = a.out or os.path.join("report", os.path.basename(os.path.normpath(a.study)))
-            path = report.build(a.study, a.ft4, out, a.profile)
+            path = report.build(a.study, a.ft4, out, a.profile, a.sbc)
     except ft4_io.FT4FormatError as exc:
         print("granshear_analysis: bad FT4 input: %s" % exc, file=sys.stderr)
         return 2

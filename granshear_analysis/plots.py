@@ -269,3 +269,25 @@ def comparison(runs, loci, ft4_res, path, label, mu_s=0.3):
     bx.set_title("mu_i: DEM (mu_s/mu_r/gamma) against FT4")
     bx.grid(alpha=0.3, axis="x")
     return _save(fig, path, label + "  FT4 points DERIVED from the published fits.")
+
+
+def fig9_boundaries(sbc, lebc, path, label, mu_s=0.5, mu_r=0.1):
+    """Fig. 9: shear stress against phi in the baffled box (lid stress; one curve per H/L and
+    N) beside the Lees-Edwards cell at the same friction, per shear rate."""
+    if sbc.empty:
+        return None
+    fig, ax = plt.subplots(figsize=(6, 4.3))
+    for k, ((aspect, N, gamma), s) in enumerate(sbc.groupby(["aspect", "N", "gamma"])):
+        ax.errorbar(s.phi, s.tau_dkn, yerr=s.tau_dkn_se, marker=MARK.get(gamma, "x"), color="C%d" % k,
+                    capsize=2, label="SBC H/L=%g, N=%d, %g 1/s" % (aspect, N, gamma))
+    le = lebc[np.isclose(lebc.mu_s, mu_s) & np.isclose(lebc.mu_r, mu_r)] if not lebc.empty else lebc
+    for gamma, s in (le.groupby("gamma") if len(le) else []):
+        ax.errorbar(s.phi, s.tau_dkn, yerr=s.tau_dkn_se, marker=MARK.get(gamma, "x"), color="k", ls="--",
+                    capsize=2, label="LEBC N=%d, %g 1/s" % (s.N.iloc[0], gamma))
+    ax.set_yscale("log")
+    ax.set_xlabel("filling fraction phi")
+    ax.set_ylabel("tau d / kn (-)")
+    ax.set_title("boundaries and system size, mu_s = %g, mu_r = %g" % (mu_s, mu_r))
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    return _save(fig, path, label + ("" if len(le) else "  No Lees-Edwards runs at this friction in this profile."))

@@ -74,6 +74,25 @@ def profile_label(runs):
     return ", ".join(parts)
 
 
+def sbc_section(sbc_dir, lebc_runs, out, profile):
+    """The baffled box: its runs (lid stresses, base balance) and Fig. 9."""
+    runs, skipped = sim.load_study(sbc_dir)
+    md = ["## Baffled box (standard boundaries): %s" % os.path.relpath(sbc_dir, ROOT), ""]
+    if skipped:
+        md += ["Skipped (not complete): %d file(s)" % len(skipped), ""] + ["- `%s`: %s %s" % s for s in skipped] + [""]
+    if runs.empty:
+        md += ["_missing: no baffled-box (standard boundary) results yet_ (`make study SCENE=sbc`)", ""]
+        return "\n".join(md), False
+    label = "Profile %s, baffled box: %s." % (profile, profile_label(runs))
+    runs.to_csv(os.path.join(out, "runs_sbc.csv"), index=False)
+    md += ["**%s** Stresses are the lid's (force over area); the base's balance them." % label, "",
+           _md(runs[["aspect", "N", "mu_s", "mu_r", "phi", "gamma", "tau_dkn", "mu_app", "tau_Pa", "tau_base_Pa",
+                     "tau_region_Pa", "wall_s"]]), ""]
+    f = plots.fig9_boundaries(runs, lebc_runs, os.path.join(out, "fig9_boundaries.png"), label)
+    md += ["#### Fig. 9: baffled box against Lees-Edwards", "", "![Fig. 9](%s)" % os.path.basename(f), ""]
+    return "\n".join(md), True
+
+
 def sim_section(study_dir, out, profile, ft4_steady):
     runs, skipped = sim.load_study(study_dir)
     md = ["## Simulations: %s" % os.path.relpath(study_dir, ROOT), ""]
@@ -82,7 +101,7 @@ def sim_section(study_dir, out, profile, ft4_steady):
         md += ["- `%s`: %s %s" % s for s in skipped] + [""]
     if runs.empty:
         md += ["**No complete runs yet.** Run `make study` (quick) or `make study PROFILE=paper`.", ""]
-        return "\n".join(md)
+        return "\n".join(md), runs
     label = "Profile %s: %s; laws %s. %s" % (
         profile, profile_label(runs), "/".join(sorted(set(runs.contact_law + "+" + runs.rolling_law))),
         "NOT the paper's setting (reduced profile)." if profile != "paper" else "")
@@ -126,9 +145,6 @@ def sim_section(study_dir, out, profile, ft4_steady):
     md += ["### Figures", ""]
     for title, f in figs:
         md += ["#### " + title, "", "![%s](%s)" % (title, os.path.basename(f)) if f else "_missing: no runs for it yet_", ""]
-    md += ["#### Fig. 9: baffled box against Lees-Edwards", "",
-           "_missing: no baffled-box (standard boundary) results yet_" if "sbc_shear" not in set(runs.scene)
-           else "see sbc report", ""]
     have = set(zip(runs.mu_s, runs.mu_r, runs.gamma))
     missing_mu_r = [m for m in (0.0, 0.1, 0.2) if m not in set(runs.mu_r)]
     if missing_mu_r:
@@ -138,18 +154,25 @@ def sim_section(study_dir, out, profile, ft4_steady):
         md += ["Not yet run: gamma = %s 1/s." % ", ".join("%g" % g for g in missing_g), ""]
     md += ["Series present: %d (mu_s, mu_r, gamma) combinations, %d runs; cost %.2f core-hours." %
            (len(have), len(runs), runs.wall_s.sum() / 3600.0), ""]
-    return "\n".join(md)
+    return "\n".join(md), runs
 
 
-def build(study_dir, ft4_dir, out, profile=None):
+def build(study_dir, ft4_dir, out, profile=None, sbc_dir=None):
     os.makedirs(out, exist_ok=True)
     profile = profile or os.path.basename(os.path.normpath(study_dir))
     parts = ["# granshear report: profile %s" % profile, "",
              "Reproduction of Persson & Frenning (2013), Eur. J. Pharm. Sci. 49:241-250. "
              "Built by `python3 -m granshear_analysis report`.", ""]
     ft4_md, ft4_steady = ft4_section(ft4_dir, out) if ft4_dir else ("", None)
+    lebc = None
     if study_dir:
-        parts.append(sim_section(study_dir, out, profile, ft4_steady))
+        md, lebc = sim_section(study_dir, out, profile, ft4_steady)
+        parts.append(md)
+    if sbc_dir and os.path.isdir(sbc_dir):
+        parts.append(sbc_section(sbc_dir, lebc if lebc is not None else pd.DataFrame(), out, profile)[0])
+    else:
+        parts += ["#### Fig. 9: baffled box against Lees-Edwards", "",
+                  "_missing: no baffled-box (standard boundary) results yet_ (`make study SCENE=sbc`)", ""]
     parts.append(ft4_md)
     path = os.path.join(out, "index.md")
     with open(path + ".tmp", "w") as f:

@@ -29,7 +29,10 @@ def run_row(r, path):
     """The tidy row of one complete result file."""
     p, d, st, c = r["params"], r["derived"], r["steady"], r["contact"]
     d_m, kn = d["d_m"], d["kn_target_N_m"]
-    tau, sig = st["tau_Pa"], st["sigma_Pa"]
+    box = r["scene"] == "sbc_shear"
+    # the baffled box reports the lid's stresses, as a shear cell measures (paper sec. 2.3.2)
+    tau, sig = (st["tau_lid_Pa"], st["sigma_lid_Pa"]) if box else (st["tau_Pa"], st["sigma_Pa"])
+    mu = st["mu_lid"] if box else st["mu_app"]
     row = {"file": os.path.basename(path), "description": r["provenance"]["description"],
            "scene": r["scene"], "mu_s": p["mu_s"], "mu_r": p["mu_r"], "phi": p["phi"],
            "gamma": p["gamma"], "N": p["N"], "dt_frac": p["dt_frac"], "strain_end": p["strain_end"],
@@ -38,7 +41,8 @@ def run_row(r, path):
            "tau_Pa": tau["mean"], "tau_se_Pa": tau["se"], "sigma_Pa": sig["mean"], "sigma_se_Pa": sig["se"],
            "tau_dkn": tau["mean"] * d_m / kn, "tau_dkn_se": tau["se"] * d_m / kn,
            "sigma_dkn": sig["mean"] * d_m / kn, "sigma_dkn_se": sig["se"] * d_m / kn,
-           "mu_app": st["mu_app"]["mean"], "mu_app_se": st["mu_app"]["se"],
+           "mu_app": mu["mean"], "mu_app_se": mu["se"],
+           "aspect": p.get("aspect", 1.0),
            "overlap_d": st["overlap_mean_d"]["mean"], "overlap_d_se": st["overlap_mean_d"]["se"],
            "Z": st["Z"]["mean"], "Z_se": st["Z"]["se"],
            "kinetic_zz_Pa": st["kinetic_zz_Pa"]["mean"],
@@ -48,8 +52,9 @@ def run_row(r, path):
            "wall_s": r["cost"].get("wall_s", math.nan),
            "particle_steps_per_s": r["cost"].get("shear_particle_steps_per_s", math.nan),
            "yade_version": r["provenance"]["yade_version"], "git_revision": r["provenance"]["git_revision"]}
-    for k, v in (r.get("geometry") or {}).items():
-        row["geom_" + k] = v
+    if box:
+        row.update(tau_region_Pa=st["tau_Pa"]["mean"], tau_base_Pa=st["tau_base_Pa"]["mean"],
+                   tau_base_se_Pa=st["tau_base_Pa"]["se"], sigma_base_Pa=st["sigma_base_Pa"]["mean"])
     return row
 
 

@@ -12,6 +12,9 @@ Profiles
          N = 250, dt = tc/25, gamma*t to 3, averages over 1.5..3 (16 runs).  Its numbers
          are not the paper's: smaller cell, coarser step, shorter window (the error-against-
          run-time study, issue 7, measures what that costs in accuracy).
+* sbc_paper, sbc_quick  The baffled box (yade_scripts/sbc_shear.py): H/L = 1, 2, 4 with
+         N = 2000, 4000, 8000, mu_s = 0.5, mu_r = 0.1, both shear rates, phi 0.56..0.62
+         (42 runs); the quick variant H/L = 1, 2 with N = 250, 500 at 100 1/s (8 runs).
 Every line is an independent job with its own result file, named by its description, so
 any scheduler can run the same lines.
 """
@@ -38,17 +41,37 @@ PROFILES = {
                             gamma=(100.0,)),
                   fixed=dict(N=250, dt_frac=1.0 / 25.0, strain_end=3.0, window_start=1.5,
                              window_end=3.0, sample_strain=0.01)),
+    # the baffled box (sbc_shear.py): H/L = 1, 2, 4 with N = 2000, 4000, 8000 (section 2.3.2)
+    "sbc_paper": dict(scene="sbc",
+                      grid=dict(size=((1.0, 2000), (2.0, 4000), (4.0, 8000)), mu_s=(0.5,), mu_r=(0.1,),
+                                phi=PHI_PAPER, gamma=(10.0, 100.0)),
+                      fixed=dict(dt_frac=1.0 / 50.0, strain_end=12.0, window_start=6.0,
+                                 window_end=12.0, sample_strain=0.01)),
+    "sbc_quick": dict(scene="sbc",
+                      grid=dict(size=((1.0, 250), (2.0, 500)), mu_s=(0.5,), mu_r=(0.1,),
+                                phi=(0.56, 0.58, 0.60, 0.62), gamma=(100.0,)),
+                      fixed=dict(dt_frac=1.0 / 25.0, strain_end=3.0, window_start=1.5,
+                                 window_end=3.0, sample_strain=0.01)),
 }
 
 # Throughput (particle-steps per second, one core) used for cost estimates when no
 # benchmark of this machine exists yet (results/bench.json, written by `make bench`).
 # Measured on this platform (2-vCPU AMD EPYC, YADE 2023.02a, N = 500, phi = 0.60,
-# gamma = 100 1/s, dt = tc/50, sampling on) by yade_scripts/bench.py on 2026-12-13.
-DEFAULT_THROUGHPUT = {"cohfrict": 1.13e6, "frictvisco": 1.53e6, "viscel": 1.4e6}
+# gamma = 100 1/s, dt = tc/50, sampling on) by yade_scripts/bench.py on 2026-12-13 (12 rounds,
+# medians; viscel not benchmarked, taken as frictvisco's).  Throughput falls slowly with N
+# (SPEC.md: 1.8e6 at N = 250 to 1.4e6 at 2000 for frictvisco), so estimates for N = 2000-8000
+# are optimistic by 10-40 %.
+DEFAULT_THROUGHPUT = {"cohfrict": 1.03e6, "frictvisco": 1.33e6, "viscel": 1.3e6}
 
 
 def description(row):
-    return "mus%g_mur%g_phi%.2f_g%g_N%d" % (row["mu_s"], row["mu_r"], row["phi"], row["gamma"], row["N"])
+    return ("A%g_" % row["aspect"] if "aspect" in row else "") + \
+        "mus%g_mur%g_phi%.2f_g%g_N%d" % (row["mu_s"], row["mu_r"], row["phi"], row["gamma"], row["N"])
+
+
+def scene_of(profile):
+    """'lebc' or 'sbc': which scene runs the profile's lines."""
+    return PROFILES[profile].get("scene", "lebc")
 
 
 def lines(profile):
@@ -58,7 +81,9 @@ def lines(profile):
     out = []
     for values in itertools.product(*(spec["grid"][n] for n in names)):
         row = dict(zip(names, values), **spec["fixed"])
-        P.validate(row)
+        if "size" in row:                        # (aspect, N) pairs of the baffled box
+            row["aspect"], row["N"] = row.pop("size")
+        P.validate(row, scene_of(profile))
         out.append(row)
     return out
 
@@ -78,10 +103,14 @@ def write_table(profile, path):
     return rows
 
 
-def steps(p):
-    """Time steps of one run: the isotropic shrink plus the shear to strain_end."""
+def steps(p, scene="lebc"):
+    """Time steps of one run: the packing (isotropic shrink, or the baffled box's lid
+    travelling (phi/0.25 - 1) H at pack_rate H) plus the shear to strain_end."""
     m = P.particle_mass()
-    dt = p["dt_frac"] * P.collision_time(P.KN_N_PER_M, m / 2.0)
+    dt = p["dt_frac"] * P.collision_time(P.KN_N_PER_M * p["stiffness_scale"], m / 2.0)
+    if scene == "sbc":
+        pack = (p["phi"] / P.LATTICE_PHI - 1.0) / (p["pack_rate"] * dt)
+        return int(pack) + int(round(p["strain_end"] / (p["gamma"] * dt)))
     K, _ = packing.shrink_steps(min(P.LATTICE_PHI, p["phi"]), p["phi"], p["pack_rate"], dt) \
         if p["phi"] > P.LATTICE_PHI else (0, 0)
     return K + 1 + int(round(p["strain_end"] / (p["gamma"] * dt)))
@@ -100,12 +129,12 @@ def throughput(bench_path=None):
     return tp, source
 
 
-def cost(rows, jobs, bench_path=None):
+def cost(rows, jobs, bench_path=None, scene="lebc"):
     """Estimated cost of a list of validated parameter dicts: core-hours and wall time at
     `jobs` parallel single-thread jobs (steps x N / throughput per run; the longest runs are
     not packed optimally, so the wall time is total/jobs bounded below by the longest run)."""
     tp, source = throughput(bench_path)
-    secs = [steps(p) * p["N"] / tp[p["contact_law"]] for p in rows]
+    secs = [steps(p, scene) * p["N"] / tp[p["contact_law"]] for p in rows]
     total = sum(secs)
     wall = max(total / max(jobs, 1), max(secs) if secs else 0.0)
     return {"runs": len(rows), "core_hours": total / 3600.0, "wall_hours": wall / 3600.0,
@@ -130,6 +159,8 @@ def _dur(hours):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
+    sc = sub.add_parser("scene", help="print the scene (lebc or sbc) of a profile")
+    sc.add_argument("profile", choices=sorted(PROFILES))
     t = sub.add_parser("table", help="write the yade-batch table of a profile")
     t.add_argument("profile", choices=sorted(PROFILES))
     t.add_argument("path")
@@ -137,13 +168,15 @@ def main(argv=None):
     c.add_argument("--jobs", type=int, default=2)
     c.add_argument("--bench", default=os.path.join("results", "bench.json"))
     a = ap.parse_args(argv)
-    if a.cmd == "table":
+    if a.cmd == "scene":
+        print(scene_of(a.profile))
+    elif a.cmd == "table":
         rows = write_table(a.profile, a.path)
         print("wrote %s (%d lines)" % (a.path, len(rows)))
     else:
         for prof in sorted(PROFILES):
-            rows = [P.validate(r) for r in lines(prof)]
-            print("%-6s %s" % (prof, format_cost(cost(rows, a.jobs, a.bench))))
+            rows = [P.validate(r, scene_of(prof)) for r in lines(prof)]
+            print("%-9s %s" % (prof, format_cost(cost(rows, a.jobs, a.bench, scene_of(prof)))))
     return 0
 
 

@@ -83,7 +83,7 @@ def main(argv=None):
     todo = [(ln, d, p) for ln, d, p in rows if line_status(a.results, d)[0] != "complete"]
     print("granshear: %s: %d lines, %d complete, %d to run" % (a.table, len(rows), len(rows) - len(todo), len(todo)))
     if todo:
-        c = profiles.cost([p for _, _, p in todo], a.jobs, a.bench)
+        c = profiles.cost([p for _, _, p in todo], a.jobs, a.bench, a.scene_kind)
         print("granshear: estimated cost: " + profiles.format_cost(c))
     if todo and not a.dry_run:
         logs = os.path.join(a.results, "logs")

@@ -305,8 +305,9 @@ class Checkpoint:
 
 
 def inject_fault(O, strain):
-    """Test hook: GRANSHEAR_FAULT='nan@S' or 'kick@S' damages the state once gamma*t >= S,
-    so that the guards can be made to trip on purpose (tests/test_guards.py)."""
+    """Test hook: GRANSHEAR_FAULT='nan@S', 'kick@S' or 'escape@S' damages the state once
+    gamma*t >= S (a NaN velocity, all velocities x 1000, the last body moved far above the
+    lid), so that each guard can be made to trip on purpose (tests/test_guards.py)."""
     spec = os.environ.get("GRANSHEAR_FAULT")
     if not spec:
         return
@@ -320,8 +321,11 @@ def inject_fault(O, strain):
     elif kind == "kick":
         for b in O.bodies:
             b.state.vel = b.state.vel * 1e3
+    elif kind == "escape":
+        b = O.bodies[len(O.bodies) - 1]
+        b.state.pos = b.state.pos + Vector3(0, 0, 0.5 * O.cell.hSize[2, 2])
     else:
-        raise ValueError("GRANSHEAR_FAULT=%r: expected nan@S or kick@S" % spec)
+        raise ValueError("GRANSHEAR_FAULT=%r: expected nan@S, kick@S or escape@S" % spec)
 
 
 def advance(O, steps, every, on_chunk=None, start=0):
