@@ -15,18 +15,32 @@ STUDY   := $(RESULTS)/$(STUDY_NAME)
 SCRIPT  := yade_scripts/$(SCENE)_shear.py
 REPORT  ?= report/$(PROFILE)
 DEB_PACKAGES := yade python3-numpy python3-scipy python3-pandas python3-matplotlib python3-pytest
+SLURM_PACKAGES := slurm-wlm munge
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+# BACKEND=slurm submits the study as one SLURM job array (studies/slurm.py); options for a
+# real cluster: SLURM_PARTITION, SLURM_ACCOUNT, SLURM_EXTRA (more sbatch options),
+# SLURM_PREAMBLE (shell lines before yade, e.g. module load), SLURM_MARGIN (time-limit factor)
+BACKEND ?= yade-batch
+SLURM_MARGIN ?= 1.5
 
-.PHONY: setup study runs report test bench cost ft4 params stability clean
+.PHONY: setup setup-slurm test-slurm study runs report test bench cost ft4 params stability error-vs-runtime clean
 
-## setup: install the Debian packages that are missing (nothing when all are there)
-setup:
-	@missing=$$(for p in $(DEB_PACKAGES); do \
+# install the Debian packages of $(1) that are missing; nothing when all are there
+define install_missing
+	@missing=$$(for p in $(1); do \
 	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	    echo "granshear: installing" $$missing; \
 	    $(SUDO) apt-get update -q && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -q $$missing; \
 	fi
+endef
+
+## setup: install the Debian packages that are missing (nothing when all are there)
+setup:
+	$(call install_missing,$(DEB_PACKAGES))
+
+setup-slurm:
+	$(call install_missing,$(SLURM_PACKAGES))
 
 ## study: the study of PROFILE (quick | paper) end to end: table, runs, report;
 ##        SCENE=sbc runs the baffled box's study of that profile instead
@@ -37,7 +51,11 @@ $(STUDY)/study.table: studies/profiles.py yade_scripts/parameters.py | setup
 
 ## runs: run the lines of the study table that have no complete result yet
 runs: $(STUDY)/study.table | setup
+ifeq ($(BACKEND),slurm)
+	$(PYTHON) studies/slurm.py submit $< $(STUDY) --scene-kind $(SCENE) --margin $(SLURM_MARGIN) --wait
+else
 	$(PYTHON) studies/run_batch.py $< $(STUDY) --jobs $(JOBS) --scene $(SCRIPT) --scene-kind $(SCENE)
+endif
 
 ## report: figures and tables from whatever results exist (Lees-Edwards, and the baffled
 ##         box's results/sbc_PROFILE for Fig. 9 when they exist), beside the FT4 experiments
@@ -53,6 +71,12 @@ ft4: | setup
 test: | setup
 	$(PYTHON) -m pytest -q tests
 
+## test-slurm: the study tables on a real local SLURM cluster (installs slurm-wlm and munge;
+##             starts and stops munged, slurmctld and slurmd itself), then the 1-vs-2-core figure
+test-slurm: | setup setup-slurm
+	$(PYTHON) -m pytest -q tests_slurm
+	$(PYTHON) studies/slurm_scale.py
+
 ## bench: the scene's throughput against the bare YADE loop, then the profiles' cost
 bench: | setup
 	GRANSHEAR_RESULTS=$(RESULTS) OMP_NUM_THREADS=1 yade -n -j1 -x yade_scripts/bench.py N=500
@@ -61,6 +85,15 @@ bench: | setup
 ## stability: stiff and extreme cases -> results/stability/stability.md
 stability: | setup
 	$(PYTHON) studies/stability.py $(RESULTS)/stability --jobs $(JOBS)
+
+## error-vs-runtime: the accuracy-cost frontier (long: resumes from checkpoints), then its
+##                   tables and plot; the summary tables are also written to studies/reference
+error-vs-runtime: $(RESULTS)/frontier/study.table | setup
+	-$(PYTHON) studies/run_batch.py $< $(RESULTS)/frontier --jobs $(JOBS)
+	$(PYTHON) studies/frontier.py analyse $(RESULTS)/frontier --reference-out studies/reference
+
+$(RESULTS)/frontier/study.table: studies/frontier.py yade_scripts/parameters.py | setup
+	$(PYTHON) studies/frontier.py table $@
 
 ## cost: the estimated cost of every profile on this machine
 cost: | setup

@@ -211,7 +211,7 @@ def validate(given, scene="lebc"):
                              " must satisfy 0 <= window_start < window_end <= strain_end"
                              % (p["window_start"], p["window_end"], p["strain_end"]))
     span = p["window_end"] - p["window_start"]
-    if p["sample_strain"] > span / 10.0:
+    if p["sample_strain"] > span / 10.0 * (1.0 + 1e-9):          # tolerate decimal round-off
         raise ParameterError("sample_strain=%g: at least 10 samples must fall in the window of"
                              " %g, so sample_strain must be in (0, %g]"
                              % (p["sample_strain"], span, span / 10.0))

@@ -1,0 +1,239 @@
+"""The accuracy-cost frontier: what a cheaper setting costs in accuracy, measured.
+
+    /usr/bin/python3 studies/frontier.py table results/frontier/study.table
+    /usr/bin/python3 studies/frontier.py analyse results/frontier [--out results/frontier/report]
+                                                [--reference-out studies/reference]
+
+Reference cases (issue 7): mu_s = 0.5, mu_r = 0.1 at phi = 0.58 and 0.60, gamma = 100 1/s;
+the phi = 0.60 case at gamma = 10 1/s; the phi = 0.60 case without rolling friction.
+For each case the finest setting is the paper's (N = 2000, dt = tc/50, window 6..12, a
+sample every 0.01), and one setting at a time is varied from it:
+* the time step: tc/25, tc/15, tc/10 (new runs);
+* N: 1000, 500, 250 (new runs);
+* the averaging window: 3..6, 4..8, 6..9, 9..12 (recomputed from the finest run's series:
+  sampling never changes the trajectory; a window ending at W costs W/12 of the run);
+* the sampling interval: every 0.02, 0.05, 0.1 (subsampled from the same series).
+The table lists the cheap lines first, so a study cut short still measures something; the
+analysis uses, per case, the finest setting that exists and says which.  Runs checkpoint, so
+`make error-vs-runtime` resumes a cut-off study where it stopped.
+"""
+import argparse
+import datetime
+import json
+import math
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path[:0] = [ROOT, os.path.join(ROOT, "yade_scripts")]
+
+import numpy as np  # noqa: E402
+
+import parameters as P  # noqa: E402
+from granshear_analysis import frontier as fr  # noqa: E402
+from granshear_analysis.stats import mean_se, ratio_se  # noqa: E402
+
+CASES = {
+    "c1": dict(mu_s=0.5, mu_r=0.1, phi=0.60, gamma=100.0),
+    "c2": dict(mu_s=0.5, mu_r=0.1, phi=0.58, gamma=100.0),
+    "c3": dict(mu_s=0.5, mu_r=0.0, phi=0.60, gamma=100.0),
+    "c4": dict(mu_s=0.5, mu_r=0.1, phi=0.60, gamma=10.0),
+}
+FINEST = dict(N=2000, dt_frac=1.0 / 50.0, strain_end=12.0, window_start=6.0, window_end=12.0,
+              sample_strain=0.01)
+RUN_VARIANTS = [("N250", dict(N=250)), ("N500", dict(N=500)), ("dt10", dict(dt_frac=0.1)),
+                ("dt15", dict(dt_frac=1.0 / 15.0)), ("N1000", dict(N=1000)), ("dt25", dict(dt_frac=0.04)),
+                ("fin", {})]
+WINDOWS = [(3.0, 6.0), (4.0, 8.0), (6.0, 9.0), (9.0, 12.0)]
+SAMPLINGS = [2, 5, 10]
+REFERENCE_ORDER = ["fin", "N1000", "dt25", "N500"]     # the finest first
+
+
+def table_lines():
+    """(description, params) of every run, cheapest cases and lines first."""
+    out = []
+    for case in ("c1", "c2", "c3", "c4"):
+        for name, over in RUN_VARIANTS:
+            p = dict(FINEST, **CASES[case], **over)
+            P.validate(p)
+            out.append(("%s_%s" % (case, name), p))
+    return out
+
+
+def write_table(path):
+    rows = table_lines()
+    cols = list(rows[0][1])
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    with open(path + ".tmp", "w") as f:
+        f.write("# granshear error-against-run-time study (studies/frontier.py); one line per run\n")
+        f.write(" ".join(["description"] + cols) + "\n")
+        for desc, p in rows:
+            f.write(" ".join([desc] + [repr(p[c]) for c in cols]) + "\n")
+    os.replace(path + ".tmp", path)
+    print("wrote %s (%d lines)" % (path, len(rows)))
+
+
+def _results(folder):
+    """{description: result dict} of the complete runs."""
+    out = {}
+    for f in sorted(os.listdir(folder)) if os.path.isdir(folder) else []:
+        if not f.endswith(".json") or ".ckpt" in f:
+            continue
+        with open(os.path.join(folder, f)) as fh:
+            try:
+                r = json.load(fh)
+            except ValueError:
+                continue
+        if r.get("status") == "complete":
+            out[f[:-5]] = r
+    return out
+
+
+def _values(series, d_m, kn):
+    """(tau/sigma mean, se), (tau d/kn mean, se) of a (selected) series."""
+    tau = -np.asarray(series["s_yz"], dtype=float)
+    sig = np.asarray(series["s_zz"], dtype=float)
+    mu = ratio_se(tau, sig)
+    t = mean_se(tau * d_m / kn)
+    return (mu["mean"], mu["se"]), (t["mean"], t["se"])
+
+
+def analyse(folder):
+    """The frontier table: one row per (case, setting) that exists."""
+    res = _results(folder)
+    rows = []
+    for case in CASES:
+        have = {k.split("_", 1)[1]: r for k, r in res.items() if k.startswith(case + "_")}
+        ref_name = next((n for n in REFERENCE_ORDER if n in have), None)
+        if ref_name is None:
+            continue
+        ref = have[ref_name]
+        ref_vals = window_variant_values(ref, FINEST["window_start"], FINEST["window_end"])
+
+        def row(setting, kind, vals, wall, psteps, run):
+            (mu, mu_se), (t, t_se) = vals
+            dm, rel, nse = fr.errors(mu, mu_se, ref_vals[0][0], ref_vals[0][1])
+            dt_, relt, nset = fr.errors(t, t_se, ref_vals[1][0], ref_vals[1][1])
+            return {"case": case, **CASES[case], "setting": setting, "kind": kind, "reference": ref_name,
+                    "N": run["params"]["N"], "dt_frac": run["params"]["dt_frac"],
+                    "mu_app": mu, "mu_app_se": mu_se, "diff_mu_app": dm, "rel_diff_mu_app": rel,
+                    "diff_mu_app_in_se": nse, "combined_se_mu_app": math.hypot(mu_se, ref_vals[0][1]),
+                    "tau_dkn": t, "tau_dkn_se": t_se, "rel_diff_tau_dkn": relt, "diff_tau_dkn_in_se": nset,
+                    "wall_s": wall, "particle_steps": psteps, "ref_se_mu_app": ref_vals[0][1]}
+
+        for name, r in have.items():
+            vals = window_variant_values(r, FINEST["window_start"], FINEST["window_end"])
+            rows.append(row(name, "run", vals, r["cost"]["wall_s"], r["cost"]["particle_steps"], r))
+        wall, ps = ref["cost"]["wall_s"], ref["cost"]["particle_steps"]
+        for ws, we in WINDOWS:
+            frac = we / ref["params"]["strain_end"]
+            rows.append(row("%s_win%g-%g" % (ref_name, ws, we), "window", window_variant_values(ref, ws, we),
+                            wall * frac, ps * frac, ref))
+        for k in SAMPLINGS:
+            sub = dict(ref, series=fr.subsample(ref["series"], k))
+            rows.append(row("%s_sample%g" % (ref_name, k * ref["params"]["sample_strain"]), "sampling",
+                            window_variant_values(sub, FINEST["window_start"], FINEST["window_end"]), wall, ps, ref))
+    df = fr.as_frame(rows)
+    if not df.empty:
+        df["abs_diff"] = df["diff_mu_app"].abs()
+        df["pareto"] = False
+        for case, g in df.groupby("case"):
+            df.loc[g.index, "pareto"] = fr.pareto_front(g["wall_s"], g["abs_diff"].where(g["abs_diff"] > 0, 1e-6))
+    return df
+
+
+def window_variant_values(r, ws, we):
+    d = r["derived"]
+    return fr.window_variant(r["series"], ws, we, lambda s: _values(s, d["d_m"], d["kn_target_N_m"]))
+
+
+def recommend(df):
+    """Per case: the paper-equivalent setting (the cheapest run whose tau/sigma is within
+    2 combined SEs of the reference, i.e. indistinguishable at 95 %) and a quick setting
+    (the cheapest within 10 % relative error)."""
+    out = []
+    runs = df[df.kind == "run"].copy()
+    for case, g in runs.groupby("case"):
+        g = g.assign(bound_2se=2 * g["combined_se_mu_app"], rel=g["rel_diff_mu_app"].abs())
+        pe = fr.select_cheapest(g, "bound_2se", None)
+        q = fr.select_cheapest(g, None, 0.10, error_col="rel")
+        out.append({"case": case, "reference": g["reference"].iloc[0],
+                    "paper_equivalent": pe["setting"] if pe is not None else "none measured",
+                    "paper_equivalent_error": pe["diff_mu_app"] if pe is not None else math.nan,
+                    "paper_equivalent_wall_s": pe["wall_s"] if pe is not None else math.nan,
+                    "quick": q["setting"] if q is not None else "none measured",
+                    "quick_rel_error": q["rel_diff_mu_app"] if q is not None else math.nan,
+                    "quick_wall_s": q["wall_s"] if q is not None else math.nan})
+    return fr.as_frame(out)
+
+
+def plot(df, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 5))
+    marks = {"run": "o", "window": "s", "sampling": "^"}
+    for k, (case, g) in enumerate(df.groupby("case")):
+        for kind, s in g.groupby("kind"):
+            ax.scatter(s.wall_s, s.abs_diff.clip(lower=1e-5), marker=marks[kind], color="C%d" % k, alpha=0.8,
+                       label="%s %s" % (case, kind))
+        front = g[g.pareto].sort_values("wall_s")
+        ax.plot(front.wall_s, front.abs_diff.clip(lower=1e-5), "-", color="C%d" % k, lw=1)
+        for _, r in g.iterrows():
+            ax.annotate(r.setting.split("_", 1)[-1] if r.kind != "run" else r.setting, (r.wall_s, max(r.abs_diff, 1e-5)),
+                        fontsize=6, alpha=0.7)
+        ax.axhline(2 * g["ref_se_mu_app"].iloc[0], color="C%d" % k, ls=":", lw=0.8)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("wall time of the run (s, one core)")
+    ax.set_ylabel("|tau/sigma - reference|")
+    ax.set_title("error against run time (lines: Pareto front; dotted: 2 SE of the reference)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    t = sub.add_parser("table")
+    t.add_argument("path")
+    a_ = sub.add_parser("analyse")
+    a_.add_argument("results")
+    a_.add_argument("--out", default=None)
+    a_.add_argument("--reference-out", default=None, help="also write the summary tables here (to commit)")
+    a = ap.parse_args(argv)
+    if a.cmd == "table":
+        write_table(a.path)
+        return 0
+    out = a.out or os.path.join(a.results, "report")
+    os.makedirs(out, exist_ok=True)
+    df = analyse(a.results)
+    if df.empty:
+        print("granshear: no complete frontier runs in %s yet" % a.results)
+        return 1
+    rec = recommend(df)
+    cols = ["case", "setting", "kind", "reference", "N", "dt_frac", "mu_app", "mu_app_se", "diff_mu_app",
+            "diff_mu_app_in_se", "rel_diff_tau_dkn", "diff_tau_dkn_in_se", "wall_s", "particle_steps", "pareto"]
+    stamp = datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M UTC")
+    prov = ("Measured by studies/frontier.py on this machine (2 vCPU, YADE 2023.02a), %s, from %d complete"
+            " runs in %s.  Reference per case: the finest setting that exists (column reference)." %
+            (stamp, int((df.kind == "run").sum()), a.results))
+    md = ["# Error against run time", "", prov, "", fr.table_markdown(df, cols), "", "## Recommended settings", "",
+          fr.table_markdown(rec, list(rec.columns)), ""]
+    for folder in [out] + ([a.reference_out] if a.reference_out else []):
+        os.makedirs(folder, exist_ok=True)
+        df[cols].to_csv(os.path.join(folder, "frontier.csv"), index=False)
+        rec.to_csv(os.path.join(folder, "frontier_recommended.csv"), index=False)
+        with open(os.path.join(folder, "frontier.md"), "w") as f:
+            f.write("\n".join(md))
+    plot(df, os.path.join(out, "frontier.png"))
+    print("\n".join(md))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

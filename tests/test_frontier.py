@@ -1,0 +1,36 @@
+"""The frontier and profile-selection code, on synthetic numbers with a known answer."""
+import math
+
+import numpy as np
+import pandas as pd
+
+from granshear_analysis import frontier as fr
+
+
+def test_pareto_known_front():
+    cost = [1, 2, 3, 4, 5, 2.5, 1.5]
+    err = [10, 5, 2, 1, 0.5, 6, 12]
+    on = fr.pareto_front(cost, err)
+    assert list(on) == [True, True, True, True, True, False, False]
+    # ties: an equal point does not dominate; a point equal in cost but worse in error is off
+    assert list(fr.pareto_front([1, 1, 2], [3, 3, 1])) == [True, True, True]
+    assert list(fr.pareto_front([1, 1], [3, 4])) == [True, False]
+    assert list(fr.pareto_front([1, float("nan")], [1, 0])) == [True, False]
+
+
+def test_select_cheapest_inside_bound():
+    t = pd.DataFrame({"setting": ["a", "b", "c", "d"], "wall_s": [10, 20, 5, 40],
+                      "abs_diff": [0.03, 0.01, 0.2, 0.0], "bound": [0.02, 0.02, 0.02, 0.02]})
+    assert fr.select_cheapest(t, "bound", None)["setting"] == "b"      # a and c are outside
+    assert fr.select_cheapest(t, None, 0.05)["setting"] == "a"
+    assert fr.select_cheapest(t, None, 1e-9)["setting"] == "d"
+    assert fr.select_cheapest(t, None, -1) is None
+
+
+def test_errors_and_variants():
+    d, rel, nse = fr.errors(0.33, 0.003, 0.30, 0.004)
+    assert d == 0.33 - 0.30 and math.isclose(rel, 0.1) and math.isclose(nse, 0.03 / 0.005)
+    series = {"strain": list(np.arange(0, 1.01, 0.1)), "x": list(range(11))}
+    m = fr.window_variant(series, 0.5, 1.0, lambda s: s["x"].mean())
+    assert m == np.mean([5, 6, 7, 8, 9, 10])
+    assert fr.subsample(series, 5)["x"] == [0, 5, 10]
