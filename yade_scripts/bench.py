@@ -74,7 +74,7 @@ for law in laws:
         for name, cb in (("scene", on_sample), ("bare", None)) if k % 2 == 0 else \
                         (("bare", None), ("scene", on_sample)):
             O.loadTmp("bench")
-            run.phase_t0 = time.time()
+            run.phase("bench " + name)
             t0, c0 = time.perf_counter(), time.process_time()
             harness.advance(O, steps, every, cb)
             t[name].append(time.perf_counter() - t0)

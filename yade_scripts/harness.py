@@ -153,15 +153,14 @@ class Run:
         self.t0 = time.time()
         self.phase_t0 = self.t0
         self._last_partial = self._last_progress = self.t0
+        self._last_steps = 0
         self.series_fn = lambda: None
         self.where = "start"          # the scene says where it is: phase, gamma*t
 
     # --- progress and partial output -------------------------------------------------
-    def phase(self, name):
-        now = time.time()
-        self.result["cost"].setdefault("phases_s", {})
-        self.phase_t0 = now
-        self.phase_name = name
+    def phase(self, name, steps_done=0):
+        self.phase_t0 = self._last_progress = time.time()
+        self._last_steps = steps_done
         _say("%s: phase %s" % (self.description, name))
 
     def end_phase(self, name, steps):
@@ -172,8 +171,9 @@ class Run:
         """Print gamma*t, the rate and an ETA now and then; save a partial result."""
         now = time.time()
         if now - self._last_progress >= self.PROGRESS_EVERY_S or steps_done >= steps_total:
-            el = now - self.phase_t0
-            rate = steps_done / el if el > 0 else float("nan")
+            el = now - self._last_progress          # the rate since the last line
+            rate = (steps_done - self._last_steps) / el if el > 0 else float("nan")
+            self._last_steps = steps_done
             eta = (steps_total - steps_done) / rate if rate > 0 else float("nan")
             _say("%s: gamma*t = %.3f / %g  (%3.0f%%)  %.0f steps/s  %.3g particle-steps/s  ETA %s"
                  % (self.description, strain, strain_end, 100.0 * steps_done / steps_total, rate,
@@ -341,6 +341,39 @@ def advance(O, steps, every, on_chunk=None, start=0):
         if on_chunk is not None:
             on_chunk(done)
     return done
+
+
+def start_or_resume(O, run, checkpoint, p, build, pack, restore):
+    """Build and pack a new run, or restore one from its checkpoint (refused, exit 2, if it
+    was made with other parameters).  Returns the number of shear steps already done."""
+    try:
+        state = checkpoint.load(p)
+    except parameters.ParameterError as exc:
+        refuse(exc)
+    if state is None:
+        run.phase("build")
+        build()
+        run.end_phase("build", 0)
+        run.phase("pack")
+        pack()
+        run.end_phase("pack", run.result["derived"]["pack_steps"])
+        return 0
+    checkpoint.restore(O, state)
+    restore(state)
+    run.resumed(state)
+    return state["done"]
+
+
+def finish(run, checkpoint, p, sampler, steps, shear_steps, start):
+    """Steady-state averages, the cost figures, and the checkpoint removed (unless kept)."""
+    import sampling
+    run.result["structure"]["indicator"] = "<max_i |n_i|> of contact normals: 1 crystal, 0.83 isotropic"
+    run.result["steady"] = sampling.steady_state(sampler.series(), p["window_start"], p["window_end"])
+    run.result["cost"].update({"steps": steps, "particle_steps": p["N"] * steps,
+                               "shear_particle_steps_per_s":
+                                   p["N"] * (shear_steps - start) / run.result["cost"]["phases_s"]["shear"]})
+    if not p["keep_checkpoint"]:
+        checkpoint.remove()
 
 
 def shear_loop(O, run, checkpoint, sampler, guards, p, dt, shear_steps, start):

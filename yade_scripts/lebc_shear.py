@@ -89,25 +89,13 @@ def pack():
     run.result["contact"]["yade_values"] = species.read_back(O)
 
 
+def restore(state):
+    sampler.rows = state["rows"]
+
+
 with run:
-    try:
-        state = checkpoint.load(p)
-    except P.ParameterError as exc:
-        harness.refuse(exc)
-    if state is None:
-        run.phase("build")
-        build()
-        run.end_phase("build", 0)
-        run.phase("pack")
-        pack()
-        run.end_phase("pack", run.result["derived"]["pack_steps"])
-        start = 0
-    else:
-        checkpoint.restore(O, state)
-        sampler.rows = state["rows"]
-        run.resumed(state)
-        start = state["done"]
-    run.phase("shear")
+    start = harness.start_or_resume(O, run, checkpoint, p, build, pack, restore)
+    run.phase("shear", start)
     harness.shear_loop(O, run, checkpoint, sampler, guards, p, dt, shear_steps, start)
     run.end_phase("shear", shear_steps - start)
 
@@ -117,10 +105,4 @@ with run:
              strain_from_steps=p["gamma"] * dt * (O.iter - d["shear_iter0"]),
              phi_end=packing.solid_fraction(O))
     run.result["structure"]["end"] = packing.structure_indicator(O)
-    run.result["structure"]["indicator"] = "<max_i |n_i|> of contact normals: 1 crystal, 0.83 isotropic"
-    run.result["steady"] = sampling.steady_state(sampler.series(), p["window_start"], p["window_end"])
-    steps = d["pack_steps"] + 1 + shear_steps
-    run.result["cost"].update({"steps": steps, "particle_steps": p["N"] * steps,
-                               "shear_particle_steps_per_s": p["N"] * (shear_steps - start) / run.result["cost"]["phases_s"]["shear"]})
-    if not p["keep_checkpoint"]:
-        checkpoint.remove()
+    harness.finish(run, checkpoint, p, sampler, d["pack_steps"] + 1 + shear_steps, shear_steps, start)

@@ -117,44 +117,28 @@ def pack():
     run.result["contact"]["yade_values_wall"] = species.read_back(O, lambda i: i.id1 in walls_ or i.id2 in walls_)
 
 
+def restore(state):
+    """Re-attach the walls and the sampler to a scene loaded from a checkpoint."""
+    global box, sampler
+    d = state["result"]["derived"]
+    box = walls.Box.reattach(O, state["result"]["geometry"], d["wall_ids"], H, P.DIAMETER_M)
+    ids = range(d["particle_ids"][0], d["particle_ids"][1] + 1)
+    sampler = sampling.WallSampler(O, p["contact_law"], law["stored_force_is_total"], P.DIAMETER_M, ids, box)
+    sampler.rows = state["rows"]
+    run.series_fn = sampler.series
+
+
 with run:
-    try:
-        state = checkpoint.load(p)
-    except P.ParameterError as exc:
-        harness.refuse(exc)
-    if state is None:
-        run.phase("build")
-        build()
-        run.end_phase("build", 0)
-        run.phase("pack")
-        pack()
-        run.end_phase("pack", run.result["derived"]["pack_steps"])
-        start = 0
-    else:
-        checkpoint.restore(O, state)
-        d = state["result"]["derived"]
-        ids = range(d["particle_ids"][0], d["particle_ids"][1] + 1)
-        box = walls.Box.reattach(O, state["result"]["geometry"], d["wall_ids"], H, P.DIAMETER_M)
-        sampler = sampling.WallSampler(O, p["contact_law"], law["stored_force_is_total"], P.DIAMETER_M, ids, box)
-        run.series_fn = sampler.series
-        sampler.rows = state["rows"]
-        run.resumed(state)
-        start = state["done"]
-    run.phase("shear")
+    start = harness.start_or_resume(O, run, checkpoint, p, build, pack, restore)
+    run.phase("shear", start)
     box.set_lid_velocity((0.0, v_lid, 0.0))
     harness.shear_loop(O, run, checkpoint, sampler, guards, p, dt, shear_steps, start)
     run.end_phase("shear", shear_steps - start)
 
     d = run.result["derived"]
-    lid0 = O.bodies[box.lid[0]].state
-    d.update(lid_travel_m=lid0.pos[1] - d["lid_y0_m"], lid_travel_expected_m=v_lid * dt * shear_steps,
-             strain_from_steps=p["gamma"] * dt * (O.iter - d["shear_iter0"]),
-             phi_end=sum(4.0 / 3.0 * np.pi * O.bodies[b].shape.radius ** 3 for b in sampler.particles) / box.free_volume())
+    vol = sum(4.0 / 3.0 * np.pi * O.bodies[b].shape.radius ** 3 for b in sampler.particles)
+    d.update(lid_travel_m=O.bodies[box.lid[0]].state.pos[1] - d["lid_y0_m"],
+             lid_travel_expected_m=v_lid * dt * shear_steps,
+             strain_from_steps=p["gamma"] * dt * (O.iter - d["shear_iter0"]), phi_end=vol / box.free_volume())
     run.result["structure"]["end"] = packing.structure_indicator(O, sampler.counted)
-    run.result["structure"]["indicator"] = "<max_i |n_i|> of contact normals: 1 crystal, 0.83 isotropic"
-    run.result["steady"] = sampling.steady_state(sampler.series(), p["window_start"], p["window_end"])
-    steps = d["pack_steps"] + shear_steps
-    run.result["cost"].update({"steps": steps, "particle_steps": p["N"] * steps,
-                               "shear_particle_steps_per_s": p["N"] * (shear_steps - start) / run.result["cost"]["phases_s"]["shear"]})
-    if not p["keep_checkpoint"]:
-        checkpoint.remove()
+    harness.finish(run, checkpoint, p, sampler, d["pack_steps"] + shear_steps, shear_steps, start)
