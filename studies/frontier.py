@@ -13,8 +13,8 @@ sample every 0.01), and one setting at a time is varied from it:
 * the averaging window: 3..6, 4..8, 6..9, 9..12 (recomputed from the finest run's series:
   sampling never changes the trajectory; a window ending at W costs W/12 of the run);
 * the sampling interval: every 0.02, 0.05, 0.1 (subsampled from the same series).
-The table lists the cheap lines first, so a study cut short still measures something; the
-analysis uses, per case, the finest setting that exists and says which.  Runs checkpoint, so
+Per case the table lists the reference first and then the variants from the cheapest up;
+the analysis uses, per case, the finest setting that exists and says which.  Runs checkpoint, so
 `make error-vs-runtime` resumes a cut-off study where it stopped.
 """
 import argparse
@@ -42,9 +42,11 @@ CASES = {
 }
 FINEST = dict(N=2000, dt_frac=1.0 / 50.0, strain_end=12.0, window_start=6.0, window_end=12.0,
               sample_strain=0.01)
-RUN_VARIANTS = [("N250", dict(N=250)), ("N500", dict(N=500)), ("dt10", dict(dt_frac=0.1)),
-                ("dt15", dict(dt_frac=1.0 / 15.0)), ("N1000", dict(N=1000)), ("dt25", dict(dt_frac=0.04)),
-                ("fin", {})]
+# per case: the reference first (the longest run, in one job slot), then the variants from
+# the cheapest up (in the other slot), so a study cut short has a reference and its cheap
+# neighbours rather than many variants and nothing to compare them with
+RUN_VARIANTS = [("fin", {}), ("N250", dict(N=250)), ("N500", dict(N=500)), ("dt10", dict(dt_frac=0.1)),
+                ("dt15", dict(dt_frac=1.0 / 15.0)), ("N1000", dict(N=1000)), ("dt25", dict(dt_frac=0.04))]
 WINDOWS = [(3.0, 6.0), (4.0, 8.0), (6.0, 9.0), (9.0, 12.0)]
 SAMPLINGS = [2, 5, 10]
 REFERENCE_ORDER = ["fin", "N1000", "dt25", "N500"]     # the finest first

@@ -106,8 +106,7 @@ def write_table(profile, path):
 def steps(p, scene="lebc"):
     """Time steps of one run: the packing (isotropic shrink, or the baffled box's lid
     travelling (phi/0.25 - 1) H at pack_rate H) plus the shear to strain_end."""
-    m = P.particle_mass()
-    dt = p["dt_frac"] * P.collision_time(P.KN_N_PER_M * p["stiffness_scale"], m / 2.0)
+    dt = P.contact_values(p)["dt_s"]
     if scene == "sbc":
         pack = (p["phi"] / P.LATTICE_PHI - 1.0) / (p["pack_rate"] * dt)
         return int(pack) + int(round(p["strain_end"] / (p["gamma"] * dt)))

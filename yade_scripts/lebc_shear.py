@@ -36,11 +36,8 @@ import numpy as np
 from yade import O
 from yade.wrapper import ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, NewtonIntegrator
 
-R = P.DIAMETER_M / 2.0
-m = P.particle_mass()
-kn, kt = P.KN_N_PER_M * p["stiffness_scale"], P.KT_N_PER_M * p["stiffness_scale"]
-tc = P.collision_time(kn, m / 2.0, P.DAMPING_RATIO)
-dt = p["dt_frac"] * tc
+cv = P.contact_values(p)
+R, m, kn, kt, dt = cv["R_m"], cv["mass_kg"], cv["kn_target_N_m"], cv["kt_target_N_m"], cv["dt_s"]
 L = P.cell_side(p["N"], p["phi"])
 shear_steps = int(round(p["strain_end"] / (p["gamma"] * dt)))
 sample_every = max(1, int(round(p["sample_strain"] / (p["gamma"] * dt))))
@@ -48,11 +45,8 @@ law = species.LAWS[p["contact_law"]]
 
 run = harness.Run("lebc_shear", p, description, explicit)
 checkpoint = harness.Checkpoint(run)
-run.result["derived"] = {"d_m": P.DIAMETER_M, "R_m": R, "density_kg_m3": P.DENSITY_KG_M3,
-                         "mass_kg": m, "kn_target_N_m": kn, "kt_target_N_m": kt,
-                         "damping_ratio": P.DAMPING_RATIO, "tc_s": tc, "dt_s": dt,
-                         "L_m": L, "H_m": L, "lattice_phi": min(P.LATTICE_PHI, p["phi"]),
-                         "shear_steps": shear_steps, "sample_every_steps": sample_every}
+run.result["derived"] = dict(cv, L_m=L, H_m=L, lattice_phi=min(P.LATTICE_PHI, p["phi"]),
+                             shear_steps=shear_steps, sample_every_steps=sample_every)
 run.result["contact"] = {"law": p["contact_law"], "rolling_law": p["rolling_law"],
                          "deviation_from_paper": law["deviation"], "dashpots": law["dashpots"]}
 sampler = sampling.Sampler(O, p["contact_law"], law["stored_force_is_total"], P.DIAMETER_M, p["N"])

@@ -51,6 +51,17 @@ def restitution_coefficient(zeta=DAMPING_RATIO):
     return math.exp(-zeta * math.pi / math.sqrt(1.0 - zeta ** 2))
 
 
+def contact_values(p):
+    """The particle and contact values of a validated run (SI): d, R, density, mass, kn
+    and kt (scaled by stiffness_scale), the damping ratio, tc for m_eff = m/2 and dt."""
+    m = particle_mass()
+    kn, kt = KN_N_PER_M * p["stiffness_scale"], KT_N_PER_M * p["stiffness_scale"]
+    tc = collision_time(kn, m / 2.0, DAMPING_RATIO)
+    return {"d_m": DIAMETER_M, "R_m": DIAMETER_M / 2.0, "density_kg_m3": DENSITY_KG_M3, "mass_kg": m,
+            "kn_target_N_m": kn, "kt_target_N_m": kt, "damping_ratio": DAMPING_RATIO, "tc_s": tc,
+            "dt_s": p["dt_frac"] * tc}
+
+
 def cell_side(N, phi, d=DIAMETER_M):
     """Side L of a cubic cell holding N spheres of diameter d at filling fraction phi."""
     return (N * math.pi * d ** 3 / 6.0 / phi) ** (1.0 / 3.0)

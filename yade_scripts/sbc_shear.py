@@ -38,11 +38,8 @@ from yade import O, utils
 from yade._minieigenHP import Vector3
 from yade.wrapper import ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, Bo1_Box_Aabb, NewtonIntegrator
 
-R = P.DIAMETER_M / 2.0
-m = P.particle_mass()
-kn, kt = P.KN_N_PER_M * p["stiffness_scale"], P.KT_N_PER_M * p["stiffness_scale"]
-tc = P.collision_time(kn, m / 2.0, P.DAMPING_RATIO)
-dt = p["dt_frac"] * tc
+cv = P.contact_values(p)
+R, m, kn, kt, dt = cv["R_m"], cv["mass_kg"], cv["kn_target_N_m"], cv["kt_target_N_m"], cv["dt_s"]
 L, H = P.sbc_geometry(p["N"], p["phi"], p["aspect"])
 v_lid = p["gamma"] * H
 shear_steps = int(round(p["strain_end"] / (p["gamma"] * dt)))
@@ -50,11 +47,8 @@ law = species.LAWS[p["contact_law"]]
 
 run = harness.Run("sbc_shear", p, description, explicit)
 checkpoint = harness.Checkpoint(run)
-run.result["derived"] = {"d_m": P.DIAMETER_M, "R_m": R, "density_kg_m3": P.DENSITY_KG_M3,
-                         "mass_kg": m, "kn_target_N_m": kn, "kt_target_N_m": kt,
-                         "damping_ratio": P.DAMPING_RATIO, "tc_s": tc, "dt_s": dt, "L_m": L, "H_m": H,
-                         "lid_speed_m_s": v_lid, "lattice_phi": min(P.LATTICE_PHI, p["phi"]),
-                         "shear_steps": shear_steps}
+run.result["derived"] = dict(cv, L_m=L, H_m=H, lid_speed_m_s=v_lid, lattice_phi=min(P.LATTICE_PHI, p["phi"]),
+                             shear_steps=shear_steps)
 run.result["contact"] = {"law": p["contact_law"], "rolling_law": p["rolling_law"],
                          "deviation_from_paper": law["deviation"], "dashpots": law["dashpots"],
                          "wall_friction_share": species.WALL_FRICTION_SHARE}

@@ -44,6 +44,22 @@ def scene(dt):
     return mat
 
 
+def collide(a, b, overlapping, max_steps):
+    """Step until the contact a-b has opened again: (steps with geometric overlap, the
+    contact values YADE used)."""
+    steps_in_contact, started, phys = 0, False, None
+    for _ in range(max_steps):
+        O.step()
+        if overlapping():
+            started = True
+            steps_in_contact += 1
+            if phys is None and O.interactions.has(a, b) and O.interactions[a, b].isReal:
+                phys = species.read_back(O)
+        elif started:
+            break
+    return steps_in_contact, phys
+
+
 out = {"law": law, "rolling": rolling, "mu_s": mu_s, "mu_r": mu_r, "R": R, "mass": m,
        "tc_paper": tc, "kn": P.KN_N_PER_M, "kt": P.KT_N_PER_M}
 
@@ -55,17 +71,8 @@ if probe == "head_on":
     b = O.bodies.append(utils.sphere((2 * R + 0.5 * v0 * dt * 10, 0, 0), R, material=mat, color=(1, 1, 1)))
     O.bodies[a].state.vel = Vector3(v0 / 2, 0, 0)
     O.bodies[b].state.vel = Vector3(-v0 / 2, 0, 0)
-    steps_in_contact, started, phys = 0, False, None
-    for _ in range(200000):
-        O.step()
-        gap = (O.bodies[b].state.pos - O.bodies[a].state.pos).norm() - 2 * R
-        if gap < 0:
-            started = True
-            steps_in_contact += 1
-            if phys is None and O.interactions.has(a, b) and O.interactions[a, b].isReal:
-                phys = species.read_back(O)
-        elif started:
-            break
+    steps_in_contact, phys = collide(
+        a, b, lambda: (O.bodies[b].state.pos - O.bodies[a].state.pos).norm() < 2 * R, 200000)
     vrel = O.bodies[a].state.vel[0] - O.bodies[b].state.vel[0]
     out.update(restitution=-vrel / v0, duration_s=steps_in_contact * dt, dt=dt, yade_values=phys)
 
@@ -85,16 +92,7 @@ elif probe == "wall_bounce":
     tile = O.bodies.append(utils.box((0, 0, -R / 2), (4 * R, 4 * R, R / 2), fixed=True, material=wm, color=(1, 1, 1)))
     s = O.bodies.append(utils.sphere((0, 0, R + 1e-8), R, material=pm, color=(1, 1, 1)))
     O.bodies[s].state.vel = Vector3(0, 0, -v0)
-    steps_in_contact, started, phys = 0, False, None
-    for _ in range(400000):
-        O.step()
-        if O.bodies[s].state.pos[2] < R:
-            started = True
-            steps_in_contact += 1
-            if phys is None and O.interactions.has(tile, s) and O.interactions[tile, s].isReal:
-                phys = species.read_back(O)
-        elif started:
-            break
+    steps_in_contact, phys = collide(tile, s, lambda: O.bodies[s].state.pos[2] < R, 400000)
     out.update(restitution=O.bodies[s].state.vel[2] / v0, duration_s=steps_in_contact * dt, dt=dt,
                yade_values=phys)
 
