@@ -16,6 +16,7 @@ SCRIPT  := yade_scripts/$(SCENE)_shear.py
 REPORT  ?= report/$(PROFILE)
 DEB_PACKAGES := yade python3-numpy python3-scipy python3-pandas python3-matplotlib python3-pytest
 SLURM_PACKAGES := slurm-wlm munge
+LAMMPS_PACKAGES := lammps
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 # BACKEND=slurm submits the study as one SLURM job array (studies/slurm.py); options for a
 # real cluster: SLURM_PARTITION, SLURM_ACCOUNT, SLURM_EXTRA (more sbatch options),
@@ -23,7 +24,7 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 BACKEND ?= yade-batch
 SLURM_MARGIN ?= 1.5
 
-.PHONY: setup setup-slurm test-slurm study runs report test bench cost ft4 params stability error-vs-runtime clean
+.PHONY: setup setup-slurm setup-lammps crosscheck test-slurm study runs report test bench cost ft4 params stability error-vs-runtime clean
 
 # install the Debian packages of $(1) that are missing; nothing when all are there
 define install_missing
@@ -41,6 +42,9 @@ setup:
 
 setup-slurm:
 	$(call install_missing,$(SLURM_PACKAGES))
+
+setup-lammps:
+	$(call install_missing,$(LAMMPS_PACKAGES))
 
 ## study: the study of PROFILE (quick | paper) end to end: table, runs, report;
 ##        SCENE=sbc runs the baffled box's study of that profile instead
@@ -76,6 +80,11 @@ test: | setup
 test-slurm: | setup setup-slurm
 	$(PYTHON) -m pytest -q tests_slurm
 	$(PYTHON) studies/slurm_scale.py
+
+## crosscheck: LAMMPS as the reference engine (installs Debian's lammps): the exporter read
+##             back, and a tiny run of the same physics in both engines
+crosscheck: | setup setup-lammps
+	$(PYTHON) -m pytest -q tests_lammps
 
 ## bench: the scene's throughput against the bare YADE loop, then the profiles' cost
 bench: | setup

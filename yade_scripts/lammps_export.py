@@ -1,0 +1,116 @@
+"""Export a sheared periodic YADE cell to LAMMPS, the reference engine (issue 3).
+
+LAMMPS's triclinic box is a = (Lx, 0, 0), b = (xy, Ly, 0), c = (xz, yz, Lz); YADE's
+simple shear v_y = gamma z tilts the cell's third vector to (0, hSize[1,2], Lz), so the box
+is [0, L]^3 with tilt yz = hSize[1,2] (after YADE's flips, |yz| <= L/2 as LAMMPS wants).
+YADE never wraps positions; they are wrapped into the cell here, and the velocity of a
+particle moved by k periods along z changes by -k gamma Lz along y (Lees-Edwards images
+move with v = gamma Lz), so the velocity field stays the same physical one.
+
+The LAMMPS input uses pair_style granular with the physics of a granshear contact law:
+* frictvisco: hooke kn, eta_n = cn (damping velocity; not clipped, like FrictViscoPhys),
+  tangential linear_history kt with x_gamma_t = 0 (no tangential dashpot), mu_s;
+* paper-like (the paper's model): the same with x_gamma_t = 1 (tangential dashpot cs = cn)
+  and rolling sds with LAMMPS's rolling radius R/2, i.e. coefficient 2 mu_r.
+and shears with fix deform yz erate gamma remap v, comm_modify vel yes.
+"""
+import math
+
+import numpy as np
+
+
+def wrapped_state(O, gamma):
+    """Positions wrapped into the sheared cell, velocities consistent with them, spins."""
+    h = np.array(O.cell.hSize)
+    hinv = np.linalg.inv(h)
+    pos, vel, spin, rad, mass = [], [], [], [], []
+    for b in O.bodies:
+        x = np.array(tuple(b.state.pos))
+        v = np.array(tuple(b.state.vel))
+        s = hinv @ x                                 # fractional coordinates
+        k = np.floor(s)
+        s -= k
+        x_w = h @ s
+        v_w = v.copy()
+        v_w[1] -= gamma * (x[2] - x_w[2])            # the mean flow at the new height
+        pos.append(x_w)
+        vel.append(v_w)
+        spin.append(tuple(b.state.angVel))
+        rad.append(b.shape.radius)
+        mass.append(b.state.mass)
+    return h, np.array(pos), np.array(vel), np.array(spin), np.array(rad), np.array(mass)
+
+
+def write_data(path, h, pos, vel, spin, rad, mass):
+    """A LAMMPS data file for atom_style sphere (id type diameter density x y z)."""
+    L = h[0, 0]
+    with open(path, "w") as f:
+        f.write("granshear export: %d spheres, sheared periodic cell\n\n" % len(pos))
+        f.write("%d atoms\n1 atom types\n\n" % len(pos))
+        f.write("0 %.17g xlo xhi\n0 %.17g ylo yhi\n0 %.17g zlo zhi\n" % (L, h[1, 1], h[2, 2]))
+        f.write("0 0 %.17g xy xz yz\n\nAtoms # sphere\n\n" % h[1, 2])
+        for k, (x, r, m) in enumerate(zip(pos, rad, mass), 1):
+            dens = m / (4.0 / 3.0 * math.pi * r ** 3)
+            f.write("%d 1 %.17g %.17g %.17g %.17g %.17g\n" % (k, 2 * r, dens, x[0], x[1], x[2]))
+        f.write("\nVelocities\n\n")
+        for k, (v, w) in enumerate(zip(vel, spin), 1):
+            f.write("%d %.17g %.17g %.17g %.17g %.17g %.17g\n" % (k, v[0], v[1], v[2], w[0], w[1], w[2]))
+
+
+def pair_coeff(physics, kn, kt, cn, mu_s, mu_r=0.0, R=None):
+    if physics == "frictvisco":
+        return "hooke %.17g %.17g tangential linear_history %.17g 0.0 %.17g damping velocity" % (kn, cn, kt, mu_s)
+    if physics == "paper":
+        roll = (" rolling sds %.17g 0.0 %.17g" % (2.0 * kt * R * R, 2.0 * mu_r)) if mu_r > 0 else ""
+        return ("hooke %.17g %.17g tangential linear_history %.17g 1.0 %.17g%s damping velocity limit_damping"
+                % (kn, cn, kt, mu_s, roll))
+    raise ValueError("physics %r: allowed frictvisco, paper" % physics)
+
+
+def write_input(path, data, out, dt, gamma, steps, every, coeff, skin):
+    """The LAMMPS input: read the state, shear it, print the pair stress every `every` steps
+    (compression-positive pressure tensor of the pair virial) and the contact count."""
+    with open(path, "w") as f:
+        f.write("""units si
+atom_style sphere
+boundary p p p
+box tilt large
+comm_modify vel yes
+newton off
+read_data {data}
+pair_style granular
+pair_coeff * * {coeff}
+neighbor {skin:.17g} bin
+neigh_modify delay 0 every 1 check yes
+timestep {dt:.17g}
+fix integrate all nve/sphere
+fix shear all deform 1 yz erate {gamma:.17g} remap v
+compute p all pressure NULL pair
+compute c all contact/atom
+compute nc all reduce sum c_c
+thermo_style custom step c_p[3] c_p[6] c_p[5] c_p[4] c_nc
+thermo_modify format float %.17g
+thermo {every}
+log {out}
+run {steps}
+""".format(data=data, coeff=coeff, skin=skin, dt=dt, gamma=gamma, every=every, out=out, steps=steps))
+
+
+def read_thermo(log):
+    """[(step, pzz, pyz, pxz, pxy, contacts)] from a LAMMPS log written by write_input."""
+    rows, on = [], False
+    with open(log) as f:
+        for line in f:
+            parts = line.split()
+            if parts[:2] == ["Step", "c_p[3]"]:
+                on = True
+                continue
+            if on:
+                if not parts or parts[0] == "Loop":
+                    on = False
+                    continue
+                try:
+                    rows.append(tuple(float(x) for x in parts[:6]))
+                except ValueError:
+                    on = False
+    return rows
