@@ -28,3 +28,10 @@ def test_boundary_pair_viscel_stock(tmp_path):
     assert not species.LAWS["viscel"]["lebc_ok"]
     fb, fi = forces(tmp_path, "viscel")
     assert fb == pytest.approx(fi, rel=1e-6)
+
+
+def test_viscel_fixed_leaves_inner_contacts_bitwise(tmp_path):
+    r = run_probe(tmp_path, "viscel_inner")
+    assert r["n_inner"] > 100 and r["n_boundary"] > 5
+    assert r["inner_same"] and r["free_bodies_same"] and r["n_free_bodies"] > 50
+    assert r["boundary_changed"] == r["n_boundary"]          # and it does change the others

@@ -46,6 +46,7 @@ def test_paper_values():
 HEAD_ON = {
     "frictvisco": (P.restitution_coefficient(), P.collision_time()),   # no clipping of Fn
     "viscel": clipped_lsd(),                                             # Fn clipped at 0
+    "viscel_fixed": clipped_lsd(),                                       # the same law inside
     "cohfrict": (1.0, math.pi / W0),                                     # no dashpot
 }
 
@@ -108,6 +109,7 @@ W0_WALL = math.sqrt(KN / M)
 WALL = {
     "frictvisco": (P.restitution_coefficient(), P.collision_time(KN, M, ZETA)),
     "viscel": clipped_lsd(m_eff=M),
+    "viscel_fixed": clipped_lsd(m_eff=M),
     "cohfrict": (1.0, math.pi / W0_WALL),
 }
 

@@ -53,6 +53,7 @@ sampler = sampling.Sampler(O, p["contact_law"], law["stored_force_is_total"], P.
 ke_ref = 0.5 * p["N"] * m * ((p["gamma"] * L) ** 2 + p["pack_v_rms"] ** 2)
 guards = harness.Guards(p["max_overlap"], p["max_ke_factor"], ke_ref)
 run.series_fn = sampler.series
+extra = species.extra_engines(p["contact_law"], O, p["mu_s"])    # also re-arms them after a restore
 
 
 def build():
@@ -63,8 +64,7 @@ def build():
     packing.lattice(O, p["N"], run.result["derived"]["lattice_phi"], R, mat, rng, p["pack_v_rms"])
     O.engines = [ForceResetter(),
                  InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.1 * R),
-                 species.interaction_loop(p["contact_law"]),
-                 NewtonIntegrator(damping=0.0)]
+                 species.interaction_loop(p["contact_law"])] + extra + [NewtonIntegrator(damping=0.0)]
     O.dt = dt
 
 

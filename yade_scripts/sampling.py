@@ -19,6 +19,9 @@ import math
 
 import numpy as np
 
+import viscel_fix
+from viscel_fix import NO_CAP
+
 COLUMNS = ("strain", "time_s", "iter",
            "s_xx", "s_xy", "s_xz", "s_yx", "s_yy", "s_yz", "s_zx", "s_zy", "s_zz",
            "k_xx", "k_yy", "k_zz", "k_xy", "k_xz", "k_yz",
@@ -74,7 +77,10 @@ class Sampler:
             ph = i.phys
             over.append(i.geom.penetrationDepth)
             fn = ph.normalForce.norm()
-            if fn > 0 and ph.shearForce.norm() >= fn * ph.tangensOfFrictionAngle * (1 - 1e-9):
+            tan = ph.tangensOfFrictionAngle
+            if tan >= NO_CAP:                    # a boundary contact of viscel_fixed
+                tan = viscel_fix._ACTIVE["fix"].tan
+            if fn > 0 and ph.shearForce.norm() >= fn * tan * (1 - 1e-9):
                 slide += 1
         return np.asarray(over) / self.d, slide
 

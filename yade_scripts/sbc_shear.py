@@ -57,6 +57,7 @@ guards = harness.Guards(p["max_overlap"], p["max_ke_factor"], ke_ref)
 args = (p["contact_law"], p["rolling_law"], p["mu_s"], p["mu_r"], kn, kt, P.DAMPING_RATIO, m, P.DENSITY_KG_M3, R)
 box = None
 sampler = None
+extra = species.extra_engines(p["contact_law"], O, p["mu_s"])    # also re-arms them after a restore
 
 
 def build():
@@ -75,8 +76,7 @@ def build():
         ids.append(O.bodies.append(b))
     O.engines = [ForceResetter(),
                  InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Box_Aabb()], verletDist=0.1 * R),
-                 species.interaction_loop(p["contact_law"], walls=True),
-                 NewtonIntegrator(damping=0.0)]
+                 species.interaction_loop(p["contact_law"], walls=True)] + extra + [NewtonIntegrator(damping=0.0)]
     O.dt = dt
     sampler = sampling.WallSampler(O, p["contact_law"], law["stored_force_is_total"], P.DIAMETER_M, ids, box)
     run.series_fn = sampler.series

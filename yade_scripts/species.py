@@ -49,6 +49,12 @@ LAWS = {
         deviation="ViscElPhys: the paper's springs and dashpots, attractive normal force"
                   " clipped; wrong image velocity across a sheared periodic boundary in"
                   " YADE 2023.02a (refused under Lees-Edwards); no rolling offered"),
+    "viscel_fixed": dict(
+        rolling=("none",), lebc_ok=True, dashpots="normal+tangential",
+        stored_force_is_total=False,
+        deviation="ViscElPhys corrected in Python at the sheared boundary (viscel_fix.py): the"
+                  " paper's springs and dashpots, attractive normal force clipped, no rolling;"
+                  " a Python loop every step, for small-N reference runs"),
 }
 
 # Which laws pass the Lees-Edwards boundary-pair test (tests/test_boundary_pair.py checks
@@ -118,7 +124,7 @@ def material(law, rolling_law, mu_s, mu_r, kn, kt, zeta, m, rho, R):
                            isCohesive=False, momentRotationLaw=roll,
                            etaRoll=mu_r if roll else -1.0, alphaKr=ALPHA_KR if roll else 0.0,
                            etaTwist=-1.0, alphaKtw=0.0)
-    if law == "viscel":
+    if law in ("viscel", "viscel_fixed"):
         m_eff = m / 2.0
         cn = 2.0 * zeta * math.sqrt(kn * m_eff)
         cs = 2.0 * zeta * math.sqrt(kt * m_eff)
@@ -144,7 +150,7 @@ def wall_material(law, rolling_law, mu_s, mu_r, kn, kt, zeta, m, rho, R):
     """
     mat = material(law, rolling_law, WALL_FRICTION_SHARE * mu_s, WALL_FRICTION_SHARE * mu_r,
                    kn, kt, zeta, m, rho, R)
-    if law == "viscel":
+    if law in ("viscel", "viscel_fixed"):
         target_n = 2.0 * zeta * math.sqrt(kn * m)
         target_s = 2.0 * zeta * math.sqrt(kt * m)
         mat.cn = 1.0 / (1.0 / target_n - 1.0 / (2.0 * 2.0 * zeta * math.sqrt(kn * m / 2.0)))
@@ -182,11 +188,20 @@ def _interaction_loop(law):
                                [Ip2_CohFrictMat_CohFrictMat_CohFrictPhys()],
                                [Law2_ScGeom6D_CohFrictPhys_CohesionMoment(
                                    always_use_moment_law=True, useIncrementalForm=True)])
-    if law == "viscel":
+    if law in ("viscel", "viscel_fixed"):
         return InteractionLoop([Ig2_Sphere_Sphere_ScGeom()],
                                [Ip2_ViscElMat_ViscElMat_ViscElPhys()],
                                [Law2_ScGeom_ViscElPhys_Basic()])
     raise LawError("unknown contact law %r" % law)
+
+
+def extra_engines(law, O, mu_s):
+    """Engines a law needs between the InteractionLoop and NewtonIntegrator (none for the
+    stock laws; the boundary correction for viscel_fixed)."""
+    if law != "viscel_fixed":
+        return []
+    import viscel_fix
+    return [viscel_fix.install(O, mu_s)]
 
 
 def read_back(O, select=None):
@@ -219,6 +234,9 @@ def contact_force_on_2(O, i, law):
     f = ph.normalForce + ph.shearForce
     if LAWS[law]["stored_force_is_total"]:
         return f
+    if law == "viscel_fixed":
+        import viscel_fix
+        return viscel_fix.true_force_on_2(O, i, viscel_fix._ACTIVE["fix"].tan)
     b1, b2 = O.bodies[i.id1].state, O.bodies[i.id2].state
     g = i.geom
     n, cp = g.normal, g.contactPoint

@@ -36,7 +36,7 @@ b = O.bodies.append(utils.sphere((0.5e-3, 1e-3, gap / 2), R, material=mat, fixed
 c = O.bodies.append(utils.sphere((1.5e-3, 1e-3, L / 2 + gap / 2), R, material=mat, fixed=True, color=(1, 1, 1)))
 d = O.bodies.append(utils.sphere((1.5e-3, 1e-3, L / 2 - gap / 2), R, material=mat, fixed=True, color=(1, 1, 1)))
 O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()]),
-             species.interaction_loop(law), NewtonIntegrator(damping=0.0)]
+             species.interaction_loop(law)] + species.extra_engines(law, O, 0.5) + [NewtonIntegrator(damping=0.0)]
 O.dt = 1e-8
 O.cell.velGrad = Matrix3(0, 0, 0, 0, 0, gamma, 0, 0, 0)
 O.run(200, True)

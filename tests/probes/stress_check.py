@@ -35,29 +35,42 @@ dt = P.collision_time(P.KN_N_PER_M, m / 2.0) / 50.0
 mat = species.material(law, rolling, 0.5, mu_r, P.KN_N_PER_M, P.KT_N_PER_M, P.DAMPING_RATIO, m,
                        P.DENSITY_KG_M3, R)
 packing.lattice(O, N, 0.25, R, mat, np.random.default_rng(3), 0.5)
+from yade.wrapper import PyRunner
+
 O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.1 * R),
-             species.interaction_loop(law), NewtonIntegrator(damping=0.0)]
+             species.interaction_loop(law)] + species.extra_engines(law, O, 0.5) + [NewtonIntegrator(damping=0.0)]
 O.dt = dt
 packing.shrink(O, 0.25, phi, 400.0, dt)
 packing.start_shear(O, gamma)
 O.run(3000, True)
 
+# the last step is checked from inside: after the interaction loop (and any correction),
+# before Newton moves the bodies, so that forces, positions and velocities belong together
 sampler = sampling.Sampler(O, law, species.LAWS[law]["stored_force_is_total"], P.DIAMETER_M, N)
-s_scene = sampler.contact_stress()
-hand = np.zeros((3, 3))
-per_body = np.zeros((N, 3))
-nc = 0
-for i in O.interactions:
-    if not i.isReal:
-        continue
-    nc += 1
-    f = np.array(i.phys.normalForce + i.phys.shearForce)
-    l = np.array(O.bodies[i.id1].state.pos - O.bodies[i.id2].state.pos - O.cell.hSize * Vector3(*i.cellDist))
-    hand += np.outer(f, l)
-    per_body[i.id2] += f
-    per_body[i.id1] -= f
-hand = -hand / O.cell.volume
-applied = np.array([list(O.forces.f(k)) for k in range(N)])
+got = {}
+
+
+def check():
+    got["s_scene"] = sampler.contact_stress()
+    hand = np.zeros((3, 3))
+    per_body = np.zeros((N, 3))
+    nc = 0
+    for i in O.interactions:
+        if not i.isReal:
+            continue
+        nc += 1
+        f = np.array(tuple(species.contact_force_on_2(O, i, law)))
+        l = np.array(O.bodies[i.id1].state.pos - O.bodies[i.id2].state.pos - O.cell.hSize * Vector3(*i.cellDist))
+        hand += np.outer(f, l)
+        per_body[i.id2] += f
+        per_body[i.id1] -= f
+    got.update(hand=-hand / O.cell.volume, per_body=per_body, nc=nc,
+               applied=np.array([list(O.forces.f(k, sync=True)) for k in range(N)]))
+
+
+O.engines = O.engines[:-1] + [PyRunner(command="check()", iterPeriod=1)] + O.engines[-1:]
+O.run(1, True)
+s_scene, hand, per_body, nc, applied = got["s_scene"], got["hand"], got["per_body"], got["nc"], got["applied"]
 out = {"law": law, "rolling": rolling, "contacts": nc, "stress_scene": s_scene.tolist(),
        "stress_hand": hand.tolist(),
        "max_force_diff_N": float(np.abs(per_body - applied).max()),

@@ -39,7 +39,7 @@ def scene(dt):
     mat = O.materials.append(species.material(law, rolling, mu_s, mu_r, P.KN_N_PER_M, P.KT_N_PER_M,
                                               P.DAMPING_RATIO, m, P.DENSITY_KG_M3, R))
     O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()]),
-                 species.interaction_loop(law), NewtonIntegrator(damping=0.0)]
+                 species.interaction_loop(law)] + species.extra_engines(law, O, mu_s) + [NewtonIntegrator(damping=0.0)]
     O.dt = dt
     return mat
 
@@ -86,7 +86,7 @@ elif probe == "wall_bounce":
                                                   P.DAMPING_RATIO, m, P.DENSITY_KG_M3, R))
     from yade.wrapper import Bo1_Box_Aabb
     O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Box_Aabb()]),
-                 species.interaction_loop(law, walls=True), NewtonIntegrator(damping=0.0)]
+                 species.interaction_loop(law, walls=True)] + species.extra_engines(law, O, mu_s) + [NewtonIntegrator(damping=0.0)]
     O.dt = dt
     v0 = 0.05
     tile = O.bodies.append(utils.box((0, 0, -R / 2), (4 * R, 4 * R, R / 2), fixed=True, material=wm, color=(1, 1, 1)))

@@ -1,0 +1,67 @@
+"""viscel_fixed leaves the inner contacts bit for bit as the stock law has them.
+
+    OUT=<file.json> yade -n -j1 -x viscel_inner.py
+
+A small sheared cell with viscel_fixed; from one saved state, one step with the stock law
+alone and one step with the boundary correction: every contact not across the sheared
+boundary, and every body without such a contact, must come out identical."""
+import json
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(sys.argv[0]))
+sys.path[:0] = [os.path.join(HERE, "..", "..", "yade_scripts"), os.path.join(HERE, "..", "..")]
+
+import numpy as np
+import packing
+import parameters as P
+import species
+from yade import O
+from yade._minieigenHP import Vector3
+from yade.wrapper import ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, NewtonIntegrator, PyRunner
+
+N, phi, gamma = 150, 0.6, 100.0
+R, m = P.DIAMETER_M / 2.0, P.particle_mass()
+dt = P.collision_time() / 50.0
+mat = species.material("viscel_fixed", "none", 0.5, 0.0, P.KN_N_PER_M, P.KT_N_PER_M, P.DAMPING_RATIO, m,
+                       P.DENSITY_KG_M3, R)
+packing.lattice(O, N, 0.25, R, mat, np.random.default_rng(4), 0.5)
+O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.1 * R),
+             species.interaction_loop("viscel_fixed")] + species.extra_engines("viscel_fixed", O, 0.5) + \
+            [NewtonIntegrator(damping=0.0)]
+O.dt = dt
+packing.shrink(O, 0.25, phi, 400.0, dt)
+packing.start_shear(O, gamma)
+O.run(2000, True)
+O.saveTmp("state")
+
+
+def snapshot():
+    gv = O.cell.velGrad * O.cell.prevHSize
+    contacts = {}
+    for i in O.interactions:
+        if i.isReal:
+            boundary = (gv * Vector3(*i.cellDist)).squaredNorm() > 0
+            contacts["%d-%d" % (i.id1, i.id2)] = (boundary, list(i.phys.normalForce) + list(i.phys.shearForce))
+    return contacts, [list(O.forces.f(k, sync=True)) + list(O.forces.t(k, sync=True)) for k in range(N)]
+
+
+stock_engines = [e for e in O.engines if not isinstance(e, PyRunner)]
+O.engines = stock_engines
+O.run(1, True)
+stock = snapshot()
+O.loadTmp("state")
+O.run(1, True)
+fixed = snapshot()
+boundary_bodies = set()
+for key, (b, _) in fixed[0].items():
+    if b:
+        boundary_bodies.update(int(x) for x in key.split("-"))
+out = {"inner_same": all(stock[0][k][1] == v[1] for k, v in fixed[0].items() if not v[0] and k in stock[0]),
+       "n_inner": sum(1 for v in fixed[0].values() if not v[0]),
+       "n_boundary": sum(1 for v in fixed[0].values() if v[0]),
+       "boundary_changed": sum(1 for k, v in fixed[0].items() if v[0] and stock[0].get(k, (0, None))[1] != v[1]),
+       "free_bodies_same": all(stock[1][k] == fixed[1][k] for k in range(N) if k not in boundary_bodies),
+       "n_free_bodies": N - len(boundary_bodies)}
+with open(os.environ["OUT"], "w") as f:
+    json.dump(out, f)
