@@ -1,6 +1,8 @@
 """Two-sphere tests of every offered contact law against the formulas of eqs. 2-5."""
 import math
 
+import numpy as np
+
 import pytest
 from scipy.optimize import brentq
 
@@ -130,3 +132,20 @@ def test_wall_contact_damping_and_friction(tmp_path, law):
         assert yv["cn"] == pytest.approx(P.damping_coefficient(KN, M, ZETA), rel=1e-9)
     if rolling != "none":
         assert yv["maxRollPl"] == pytest.approx(0.6 * 0.1 * P.DIAMETER_M / 2, rel=1e-9)
+
+
+@pytest.mark.parametrize("x", [0.45, 0.95, 1.05])
+def test_viscous_rolling_stability_bound(tmp_path, x):
+    """ViscElPhys's viscous rolling (mRtype=1) on one contact: the relative spin obeys
+    dw/dt = -2 mR |Fn| w / I, which YADE's explicit step turns into w <- (1 - 2x) w with
+    x = mR |Fn| dt / I: stable iff x <= 1.  In a packing the torques of all contacts of a
+    particle add up, so the bound is mR <= I / (dt max_i sum_c |Fn_c|) (docs/CONTACT_LAWS.md)."""
+    r = run_probe(tmp_path, "two_sphere", PROBE="viscous_roll", MR_X=str(x))
+    assert r["yade_values"]["mR"] == pytest.approx(r["mR"], rel=1e-9)
+    w = r["rel_spin"]
+    ratios = [b / a for a, b in zip(w[:7], w[1:8])]          # while far above round-off
+    assert np.allclose(ratios, 1 - 2 * x, rtol=1e-6)
+    if x <= 1:
+        assert abs(w[-1]) < abs(w[0])
+    else:
+        assert abs(w[-1]) > 10 * abs(w[0])

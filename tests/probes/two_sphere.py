@@ -96,6 +96,35 @@ elif probe == "wall_bounce":
     out.update(restitution=O.bodies[s].state.vel[2] / v0, duration_s=steps_in_contact * dt, dt=dt,
                yade_values=phys)
 
+elif probe == "viscous_roll":
+    # ViscElPhys's viscous rolling torque T = -mR |Fn| (w1 - w2), not offered by species.py:
+    # two spheres held in place (rotation free), sphere 1 twisting about the contact normal
+    # (no sliding at the contact point), so only the rolling torque acts on the spins.
+    from yade.wrapper import ViscElMat
+    dt = tc / 50.0
+    O.reset()
+    x = float(os.environ["MR_X"])                 # x = mR |Fn| dt / I, stable iff x <= 1
+    overlap = 2e-6
+    fn = P.KN_N_PER_M * overlap
+    inertia = 0.4 * m * R * R
+    mR = x * inertia / (fn * dt)
+    mat = O.materials.append(ViscElMat(kn=2 * P.KN_N_PER_M, ks=2 * P.KT_N_PER_M, cn=0.0, cs=0.0, density=P.DENSITY_KG_M3,
+                                       frictionAngle=math.atan(0.5), mR=mR, mRtype=1))   # phys.mR = 2/(1/mR1 + 1/mR2)
+    O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()]), species.interaction_loop("viscel"),
+                 NewtonIntegrator(damping=0.0)]
+    O.dt = dt
+    a = O.bodies.append(utils.sphere((0, 0, 0), R, material=mat, color=(1, 1, 1)))
+    b = O.bodies.append(utils.sphere((2 * R - overlap, 0, 0), R, material=mat, color=(1, 1, 1)))
+    for k in (a, b):
+        O.bodies[k].state.blockedDOFs = "xyz"
+    O.bodies[a].state.angVel = Vector3(1.0, 0, 0)
+    O.step()
+    hist = []
+    for _ in range(40):
+        O.step()
+        hist.append(O.bodies[a].state.angVel[0] - O.bodies[b].state.angVel[0])
+    out.update(x=x, mR=mR, fn=fn, inertia=inertia, dt=dt, rel_spin=hist, yade_values=species.read_back(O))
+
 elif probe == "tangential":
     dt = tc / 200.0
     mat = scene(dt)
