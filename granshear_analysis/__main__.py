@@ -22,7 +22,9 @@ in that schema, stresses in kPa or Pa, see data/ft4/SCHEMA.md):
     locus) and the major principal stress sigma_1 (circle through the pre-shear point tangent
     to the locus); a pre-shear point above the locus is reported and the end-point circle used;
   * the effective yield locus through the origin tangent to the large circle: mu_e;
-  * flow function ffc = sigma_1/sigma_c and its class (Jenike/Schulze).
+  * flow function ffc = sigma_1/sigma_c and its class (Jenike/Schulze);
+  * with --locus warren-spring, also the curved Warren-Spring locus, its tangent circles found
+    numerically (a linear fit overestimates sigma_c for a concave locus).
 Both the incipient (maximum shear stress) and the steady-state (last 10 %) points are
 analysed; the replicate means and SDs are written in the layout of the paper's Tables 2 and 3
 (CSV and Markdown), with a yield-locus figure per material (Figs. 1 and 3 of the paper).
@@ -38,6 +40,8 @@ def main(argv=None):
     f.add_argument("data", help="folder with points.csv and published_tables.csv (data/ft4)")
     f.add_argument("--out", default=os.path.join("report", "ft4"), help="output folder (default report/ft4)")
     f.add_argument("--prorating", default="efce", choices=("efce", "none"))
+    f.add_argument("--locus", default="linear", choices=("linear", "warren-spring"),
+                   help="also fit the curved Warren-Spring locus (tangencies solved numerically)")
     r = sub.add_parser("report", help="the comparison report from a study's result files")
     r.add_argument("study", help="folder of result files (results/<profile>)")
     r.add_argument("--ft4", default=None, help="FT4 data folder to compare with (data/ft4)")
@@ -50,7 +54,7 @@ def main(argv=None):
     try:
         if a.cmd == "ft4":
             os.makedirs(a.out, exist_ok=True)
-            md, _ = report.ft4_section(a.data, a.out, a.prorating)
+            md, _ = report.ft4_section(a.data, a.out, a.prorating, a.locus)
             path = os.path.join(a.out, "index.md")
             with open(path, "w") as fh:
                 fh.write(md + "\n")

@@ -14,16 +14,25 @@ WHICH = {"incipient": "tau_incipient", "steady": "tau_steady"}
 TABLE_OF = {"incipient": 2, "steady": 3}
 
 
-def analyse_replicates(points, which="incipient", prorating="efce", fallback="end-point"):
-    """One row per (material, replicate): the analyse_locus results, kPa."""
+LOCI = ("linear", "warren-spring")
+
+
+def analyse_replicates(points, which="incipient", prorating="efce", fallback="end-point", locus="linear"):
+    """One row per (material, replicate): the analyse_locus results (or, with
+    locus='warren-spring', those of the curved locus), kPa."""
     if which not in WHICH:
         raise ValueError("which=%r: allowed %s" % (which, ", ".join(WHICH)))
+    if locus not in LOCI:
+        raise ValueError("locus=%r: allowed %s" % (locus, ", ".join(LOCI)))
     rows = []
     for (mat, rep), g in points.groupby(["material", "replicate"], sort=True):
         tau = yl.prorate(g[WHICH[which]].to_numpy(), g["tau_pre"].to_numpy(), prorating)
-        res = yl.analyse_locus(g["sigma"].to_numpy(), tau, float(g["sigma_pre"].mean()),
-                               float(g["tau_pre"].mean()), fallback)
-        res.update({"material": mat, "replicate": int(rep), "which": which, "prorating": prorating})
+        args = (g["sigma"].to_numpy(), tau, float(g["sigma_pre"].mean()), float(g["tau_pre"].mean()))
+        res = yl.analyse_locus(*args, fallback) if locus == "linear" else yl.analyse_warren_spring(*args)
+        if locus != "linear":
+            res["mu_i"] = yl.fit_linear(args[0], args[1]).mu_i      # the linearised slope, for reference
+        res.update({"material": mat, "replicate": int(rep), "which": which, "prorating": prorating,
+                    "locus": locus})
         rows.append(res)
     return pd.DataFrame(rows)
 

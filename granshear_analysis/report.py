@@ -26,8 +26,8 @@ def _md(df, floatfmt=4):
     return "\n".join(lines)
 
 
-def ft4_section(ft4_dir, out, prorating="efce"):
-    """FT4 tables and figures; returns (markdown, steady results) ."""
+def ft4_section(ft4_dir, out, prorating="efce", locus="linear"):
+    """FT4 tables and figures; returns (markdown, steady results of the linear locus)."""
     pts = ft4_io.read_points(os.path.join(ft4_dir, "points.csv"))
     res = {w: ft4.analyse_replicates(pts, w, prorating) for w in ("incipient", "steady")}
     md = ["## FT4 shear tests (Tables 2 and 3)", "",
@@ -50,6 +50,14 @@ def ft4_section(ft4_dir, out, prorating="efce"):
                    ", ".join("%s r%d" % (a, b) for a, b in zip(flagged.material, flagged.replicate)), ""]
         extra = stats[["material", "sigma_c_mean", "sigma1_mean", "ffc_mean"]].copy()
         md += ["sigma_c, sigma_1 (kPa) and ffc, replicate means:", "", _md(extra), ""]
+    if locus == "warren-spring":
+        md += ["### Warren-Spring curved locus (tau = C ((sigma + T)/T)^(1/n))", "",
+               "The same points; sigma_c and sigma_1 by numerical tangency to the fitted curve.", ""]
+        for which in ("incipient", "steady"):
+            ws = ft4.analyse_replicates(pts, which, prorating, locus="warren-spring")
+            ws.to_csv(os.path.join(out, "ft4_%s_warren_spring.csv" % which), index=False)
+            agg = ws.groupby("material")[["ws_C", "ws_T", "ws_n", "sigma_c", "sigma1", "mu_e", "ffc"]].mean().reset_index()
+            md += ["%s, replicate means:" % which, "", _md(agg), ""]
     for mat in sorted(pts.material.unique()):
         f = plots.ft4_locus(res["incipient"], res["steady"], pts, mat, os.path.join(out, "ft4_locus_%s.png" % mat))
         md += ["![%s](%s)" % (mat, os.path.basename(f)), ""]
@@ -116,7 +124,7 @@ def sim_section(study_dir, out, profile, ft4_steady):
     crit.to_csv(os.path.join(out, "table4_critical_phi.csv"), index=False)
     crit_auto.to_csv(os.path.join(out, "table4_critical_phi_auto.csv"), index=False)
     md += ["### Runs", "", _md(runs[["mu_s", "mu_r", "phi", "gamma", "N", "tau_dkn", "mu_app", "mu_app_se",
-                                      "overlap_d", "Z", "inertial_number", "wall_s"]]), ""]
+                                      "overlap_d", "Z", "inertial_number", "regime_from_I", "wall_s"]]), ""]
     md += ["### Table 5 equivalent: internal friction mu_i (slope of tau against sigma over phi)", "",
            _md(loci[["mu_s", "mu_r", "gamma", "mu_i", "mu_i_ci95", "r2", "n", "regime"]]), ""]
     md += ["### Table 4 equivalent: critical filling fraction (paper's split points)", "",

@@ -49,9 +49,11 @@ def run_row(r, path):
            "inertial_number": (p["gamma"] * d_m / math.sqrt(sig["mean"] / d["density_kg_m3"])
                                if sig["mean"] > 0 else math.inf),
            "structure_end": r["structure"].get("end", math.nan),
+           "regime_from_I": None,
            "wall_s": r["cost"].get("wall_s", math.nan),
            "particle_steps_per_s": r["cost"].get("shear_particle_steps_per_s", math.nan),
            "yade_version": r["provenance"]["yade_version"], "git_revision": r["provenance"]["git_revision"]}
+    row["regime_from_I"] = inertial_regime(row["inertial_number"])
     if box:
         row.update(tau_region_Pa=st["tau_Pa"]["mean"], tau_base_Pa=st["tau_base_Pa"]["mean"],
                    tau_base_se_Pa=st["tau_base_Pa"]["se"], sigma_base_Pa=st["sigma_base_Pa"]["mean"])
@@ -117,6 +119,14 @@ def yield_loci(runs, min_points=3):
                         tau0_Pa=f["a"], r2=f["r2"], n=f["n"], phi_min=g["phi"].min(), phi_max=g["phi"].max(),
                         regime=flow_regime(f["b"])))
     return pd.DataFrame(out)
+
+
+def inertial_regime(I):
+    """The regime of one run from its inertial number I = gamma d / sqrt(sigma/rho) (GDR
+    MiDi 2004): quasi-static below 1e-3, dense inertial up to 0.1, collisional above."""
+    if I < 1e-3:
+        return "quasi-static"
+    return "dense inertial" if I < 0.1 else "collisional"
 
 
 def flow_regime(mu_i):

@@ -262,9 +262,25 @@ def ws_uys(C, T, n, sigma_max):
     return 2.0 * (x + f(x) * fp(x))
 
 
-def ws_mps(C, T, n, sigma_p, tau_p):
+def analyse_warren_spring(sigma, tau, sigma_p, tau_p):
+    """The curved-locus variant of analyse_locus: a Warren-Spring fit through the shear
+    points, sigma_c and sigma_1 by numerical tangency, mu_e from the MPS circle, ffc."""
+    C, T, n = fit_warren_spring(sigma, tau)
+    sc = ws_uys(C, T, n, float(np.max(sigma)) + abs(sigma_p))
+    s1, a, R, method = ws_mps(C, T, n, sigma_p, tau_p)
+    mu_e, phi_e = effective_locus(a, R)
+    ffc, cls = flowability(s1, sc)
+    return {"ws_C": C, "ws_T": T, "ws_n": n, "tau_c": C, "sigma_c": sc, "sigma1": s1, "sigma2": a - R,
+            "mps_centre": a, "mps_radius": R, "mu_e": mu_e, "phi_e_deg": phi_e, "ffc": ffc, "flow_class": cls,
+            "mps_method": method, "mps_flag": "" if method == "tangent" else "pre-shear point above the curve",
+            "sigma_p": sigma_p, "tau_p": tau_p}
+
+
+def ws_mps(C, T, n, sigma_p, tau_p, fallback="end-point"):
     """sigma_1 of a Warren-Spring locus: the circle through P tangent to the curve at
-    x <= sigma_p, a = x + f f', (f f')^2 + f^2 = (sigma_p - a)^2 + tau_p^2; sigma_1 = a + R."""
+    x <= sigma_p, a = x + f f', (f f')^2 + f^2 = (sigma_p - a)^2 + tau_p^2; sigma_1 = a + R.
+    Returns (sigma_1, a, R, method); P above the curve gives the end-point circle (tangent
+    at sigma_p, method 'end-point') or, with fallback='raise', a ValueError."""
     f, fp = _ws_f(C, T, n)
 
     def g(x):
@@ -275,9 +291,14 @@ def ws_mps(C, T, n, sigma_p, tau_p):
     gs = np.array([g(x) for x in xs])
     idx = np.where(np.sign(gs[:-1]) * np.sign(gs[1:]) <= 0)[0]
     if idx.size == 0:
-        raise ValueError("pre-shear point above the Warren-Spring locus: no tangent circle")
-    k = idx[-1]                                     # the root nearest P (smaller centre)
-    x = brentq(g, xs[k], xs[k + 1], xtol=1e-14)
+        if fallback == "raise":
+            raise ValueError("pre-shear point above the Warren-Spring locus: no tangent circle")
+        x = sigma_p                                 # end-point circle: tangent at sigma_p
+        method = "end-point"
+    else:
+        k = idx[-1]                                 # the root nearest P (smaller centre)
+        x = brentq(g, xs[k], xs[k + 1], xtol=1e-14)
+        method = "tangent"
     a = x + f(x) * fp(x)
     R = math.sqrt((f(x) * fp(x)) ** 2 + f(x) ** 2)
-    return a + R, a, R
+    return a + R, a, R, method

@@ -89,3 +89,17 @@ def test_timeseries_extraction_gives_the_points():
     b = b[(b.material == "C350") & (b.replicate == 1)].reset_index(drop=True)
     for c in ("sigma", "tau_incipient", "tau_steady", "sigma_pre", "tau_pre"):
         assert np.allclose(a[c], b[c], rtol=0, atol=1e-9), c
+
+
+def test_warren_spring_option_on_the_shipped_data():
+    """The curved locus through the same (slightly concave) points: sigma_c is lower than
+    the linear locus's, as expected for a concave locus (notes, sec. 1.6 and 5)."""
+    pts = ft4_io.read_points(POINTS)
+    lin = ft4.analyse_replicates(pts, "incipient")
+    ws = ft4.analyse_replicates(pts, "incipient", locus="warren-spring")
+    assert (ws["locus"] == "warren-spring").all() and set(ws["mps_method"]) <= {"tangent", "end-point"}
+    c100 = (ws.material == "C100")
+    assert (ws.loc[c100, "sigma_c"].to_numpy() < lin.loc[c100, "sigma_c"].to_numpy()).all()
+    assert np.allclose(ws["mu_e"], lin["mu_e"], atol=0.02)
+    with pytest.raises(ValueError, match="locus"):
+        ft4.analyse_replicates(pts, "incipient", locus="cubic")

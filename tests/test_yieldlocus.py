@@ -115,7 +115,8 @@ def test_warren_spring_linear_case_agrees():
     C, T = 0.4, 0.4 / 0.6
     mu = C / T
     assert yl.ws_uys(C, T, 1.0, 9.0) == pytest.approx(yl.uys_circle(C, mu), rel=1e-8)
-    s1, a, R = yl.ws_mps(C, T, 1.0, 9.0, 5.6)
+    s1, a, R, method = yl.ws_mps(C, T, 1.0, 9.0, 5.6)
+    assert method == "tangent"
     circ = yl.mps_circle(C, mu, 9.0, 5.6)
     assert s1 == pytest.approx(circ.sigma1, rel=1e-8)
     sigma = np.array([3.0, 4, 5, 6, 7])
