@@ -114,3 +114,9 @@ def test_report_with_no_runs(tmp_path):
     out = tmp_path / "rep"
     path = report.build(str(tmp_path), None, str(out), profile="quick")
     assert "No complete runs yet" in open(path).read()
+
+
+def test_regime_per_run_from_inertial_number(study):
+    runs, _ = sim.load_study(str(study))
+    assert [sim.inertial_regime(i) for i in (1e-4, 1e-2, 0.5)] == ["quasi-static", "dense inertial", "collisional"]
+    assert (runs.regime_from_I == [sim.inertial_regime(i) for i in runs.inertial_number]).all()
