@@ -4,7 +4,6 @@ Each simulation figure function returns the PNG path it wrote, or None with noth
 when the runs it needs do not exist (the report then says what is missing).
 """
 import math
-import os
 import textwrap
 
 import matplotlib

@@ -21,7 +21,6 @@ any scheduler can run the same lines.
 import argparse
 import itertools
 import json
-import math
 import os
 import sys
 

@@ -3,7 +3,6 @@ import json
 import math
 import os
 
-import numpy as np
 import pytest
 
 from granshear_analysis import report, simulation as sim

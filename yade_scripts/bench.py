@@ -10,7 +10,6 @@ progress), B is harness.advance with none.  Prints particle-steps/s of each, the
 (goal >= 0.95) from the medians of wall time and of CPU time, the share of CPU time spent
 inside the sampling callback itself (the figure machine noise does not blur), and writes $GRANSHEAR_RESULTS/bench.json for the cost estimates.
 """
-import json
 import os
 import sys
 import time

@@ -14,7 +14,6 @@ sampling, in both engines.
    its shear stress starts low and needs about 0.01 of strain to rebuild (measured); the
    means are therefore taken after it, over the second half of the run (0.2 of strain).
 """
-import json
 import os
 import shutil
 import subprocess

@@ -31,7 +31,6 @@ How, for each material and each of Table 2 (incipient) and Table 3 (steady state
    and each measured (unprorated) shear stress is tau_pro * tau_pre,i / mean(tau_pre), the
    inverse of eq. 1.  The measured normal stresses are the targets plus SIGMA_OFFSETS_kPa.
 """
-import math
 import os
 import sys
 

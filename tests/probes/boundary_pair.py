@@ -10,7 +10,6 @@ equal magnitude.  Stock ViscElPhys in YADE 2023.02a does not: the boundary pair 
 19 times the force (the sign of the image velocity is wrong).
 """
 import json
-import math
 import os
 import sys
 
