@@ -94,6 +94,16 @@ def ft4_loci_all(res, points, which, path):
     return _save(fig, path, "data/ft4/points.csv: DERIVED from the published fits, not measured; 3 replicates each.")
 
 
+def _phi_log_axes(ax, ylabel, title, legend_size=8):
+    """The axes of a quantity against filling fraction on a log scale."""
+    ax.set_yscale("log")
+    ax.set_xlabel("filling fraction phi")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=legend_size)
+
+
 def _panels(runs, key, values):
     return [(v, runs[np.isclose(runs[key], v)]) for v in values]
 
@@ -153,12 +163,7 @@ def fig6_rate_effect(runs, path, label, mu_s=0.7, mu_r=0.1):
     for gamma, s in g.groupby("gamma"):
         ax.errorbar(s.phi, s.tau_dkn, yerr=s.tau_dkn_se, marker=MARK.get(gamma, "x"), capsize=2,
                     label="gamma = %g 1/s (%g 1/ms)" % (gamma, gamma / 1000))
-    ax.set_yscale("log")
-    ax.set_xlabel("filling fraction phi")
-    ax.set_ylabel("tau d / kn (-)")
-    ax.set_title("shear-rate effect, mu_s = %g, mu_r = %g" % (mu_s, mu_r))
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
+    _phi_log_axes(ax, "tau d / kn (-)", "shear-rate effect, mu_s = %g, mu_r = %g" % (mu_s, mu_r))
     return _save(fig, path, label)
 
 
@@ -197,12 +202,7 @@ def fig8_overlap(runs, path, label, mu_s=0.3):
     for (mu_r, gamma), s in g.groupby(["mu_r", "gamma"]):
         ax.errorbar(s.phi, s.overlap_d, yerr=s.overlap_d_se, marker=MARK.get(gamma, "x"),
                     mfc="none" if gamma < 50 else None, capsize=2, label="mu_r=%g, %g 1/s" % (mu_r, gamma))
-    ax.set_yscale("log")
-    ax.set_xlabel("filling fraction phi")
-    ax.set_ylabel("mean overlap / d (-)")
-    ax.set_title("particle overlap, mu_s = %g" % mu_s)
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
+    _phi_log_axes(ax, "mean overlap / d (-)", "particle overlap, mu_s = %g" % mu_s)
     return _save(fig, path, label)
 
 
@@ -283,10 +283,5 @@ def fig9_boundaries(sbc, lebc, path, label, mu_s=0.5, mu_r=0.1):
     for gamma, s in (le.groupby("gamma") if len(le) else []):
         ax.errorbar(s.phi, s.tau_dkn, yerr=s.tau_dkn_se, marker=MARK.get(gamma, "x"), color="k", ls="--",
                     capsize=2, label="LEBC N=%d, %g 1/s" % (s.N.iloc[0], gamma))
-    ax.set_yscale("log")
-    ax.set_xlabel("filling fraction phi")
-    ax.set_ylabel("tau d / kn (-)")
-    ax.set_title("boundaries and system size, mu_s = %g, mu_r = %g" % (mu_s, mu_r))
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7)
+    _phi_log_axes(ax, "tau d / kn (-)", "boundaries and system size, mu_s = %g, mu_r = %g" % (mu_s, mu_r), 7)
     return _save(fig, path, label + ("" if len(le) else "  No Lees-Edwards runs at this friction in this profile."))

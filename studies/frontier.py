@@ -113,10 +113,18 @@ def analyse(folder):
         ref = have[ref_name]
         ref_vals = window_variant_values(ref, FINEST["window_start"], FINEST["window_end"])
 
+        def comparable(run):
+            """One setting at a time: a run is compared with the reference only if it
+            differs from it in at most one of N and dt (a cut-short study may lack 'fin')."""
+            rp, qp = ref["params"], run["params"]
+            return (rp["N"] != qp["N"]) + (rp["dt_frac"] != qp["dt_frac"]) <= 1
+
         def row(setting, kind, vals, wall, psteps, run):
             (mu, mu_se), (t, t_se) = vals
             dm, rel, nse = fr.errors(mu, mu_se, ref_vals[0][0], ref_vals[0][1])
             dt_, relt, nset = fr.errors(t, t_se, ref_vals[1][0], ref_vals[1][1])
+            if not comparable(run):
+                dm = rel = nse = relt = nset = math.nan
             return {"case": case, **CASES[case], "setting": setting, "kind": kind, "reference": ref_name,
                     "N": run["params"]["N"], "dt_frac": run["params"]["dt_frac"],
                     "mu_app": mu, "mu_app_se": mu_se, "diff_mu_app": dm, "rel_diff_mu_app": rel,
