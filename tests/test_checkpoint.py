@@ -6,12 +6,17 @@ import signal
 import subprocess
 import time
 
+import pytest
 
 from conftest import SCRIPTS, run_yade
 
 SCENE = os.path.join(SCRIPTS, "lebc_shear.py")
 ARGS = ["N=150", "phi=0.6", "mu_s=0.5", "mu_r=0.1", "strain_end=0.4", "window_start=0.2",
         "window_end=0.4", "sample_strain=0.01", "checkpoint_strain=0.1", "seed=5"]
+SCENES = {"lebc": (SCENE, ARGS),
+          "sbc": (os.path.join(SCRIPTS, "sbc_shear.py"), ARGS[:4] + ["strain_end=0.3", "window_start=0.1",
+                                                                  "window_end=0.3", "sample_strain=0.01",
+                                                                  "checkpoint_strain=0.1", "seed=5", "pack_rate=1000"])}
 
 
 def only_result(folder):
@@ -20,7 +25,9 @@ def only_result(folder):
         return json.load(fh)
 
 
-def test_kill_and_resume_is_bitwise_identical(tmp_path):
+@pytest.mark.parametrize("scene", sorted(SCENES))
+def test_kill_and_resume_is_bitwise_identical(tmp_path, scene):
+    SCENE, ARGS = SCENES[scene]
     ref_dir, cut_dir = tmp_path / "ref", tmp_path / "cut"
     run_yade(SCENE, ARGS, env={"GRANSHEAR_RESULTS": str(ref_dir)})
     ref = only_result(ref_dir)
