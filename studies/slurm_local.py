@@ -77,10 +77,12 @@ class LocalCluster:
         self.procs.append(subprocess.Popen(
             ["munged", "-F", "--force", "--key-file=" + key, "--socket=" + os.path.join(self.dir, "munge.socket"),
              "--pid-file=" + os.path.join(self.dir, "munged.pid"), "--log-file=" + os.path.join(self.dir, "munged.log"),
-             "--seed-file=" + os.path.join(self.dir, "munge.seed")], stdout=log, stderr=log, env=self.env))
+             "--seed-file=" + os.path.join(self.dir, "munge.seed")], stdout=log, stderr=log, env=self.env, stdin=subprocess.DEVNULL))
         self._wait_for(lambda: os.path.exists(os.path.join(self.dir, "munge.socket")), "munged")
-        self.procs.append(subprocess.Popen(["slurmctld", "-D", "-i"], stdout=log, stderr=log, env=self.env))
-        self.procs.append(subprocess.Popen(["slurmd", "-D"], stdout=log, stderr=log, env=self.env))
+        self.procs.append(subprocess.Popen(["slurmctld", "-D", "-i"], stdout=log, stderr=log, env=self.env,
+                                           stdin=subprocess.DEVNULL))
+        self.procs.append(subprocess.Popen(["slurmd", "-D"], stdout=log, stderr=log, env=self.env,
+                                           stdin=subprocess.DEVNULL))
         self._wait_for(self._idle, "the node to come up idle", 60)
         return self
 

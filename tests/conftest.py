@@ -17,7 +17,7 @@ def run_yade(script, args=(), env=None, timeout=300, check=True):
     e = dict(os.environ, OMP_NUM_THREADS="1")
     e.pop("DISPLAY", None)
     e.update(env or {})
-    p = subprocess.run(["yade", "-n", "-j1", "-x", script] + list(args), env=e,
+    p = subprocess.run(["yade", "-n", "-j1", "-x", script] + list(args), env=e, stdin=subprocess.DEVNULL,
                        capture_output=True, text=True, timeout=timeout)
     if check and p.returncode != 0:
         raise AssertionError("yade %s exited %d\n%s\n%s" % (script, p.returncode,

@@ -11,7 +11,7 @@ COLS = "description N phi strain_end window_start window_end sample_strain check
 
 def drive(table, results, *extra):
     return subprocess.run(["/usr/bin/python3", DRIVER, str(table), str(results), "--jobs", "2"] + list(extra),
-                          capture_output=True, text=True, timeout=300)
+                          capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
 
 
 def test_one_failing_line(tmp_path):

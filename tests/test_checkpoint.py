@@ -35,7 +35,7 @@ def test_kill_and_resume_is_bitwise_identical(tmp_path, scene):
 
     env = dict(os.environ, GRANSHEAR_RESULTS=str(cut_dir), OMP_NUM_THREADS="1")
     env.pop("DISPLAY", None)
-    proc = subprocess.Popen(["yade", "-n", "-j1", "-x", SCENE] + ARGS, env=env,
+    proc = subprocess.Popen(["yade", "-n", "-j1", "-x", SCENE] + ARGS, env=env, stdin=subprocess.DEVNULL,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 120
     ckpt = None

@@ -19,7 +19,7 @@ def xc(tmp_path_factory):
     env = dict(os.environ, OMP_NUM_THREADS="1")
     env.pop("DISPLAY", None)
     p = subprocess.run(["yade", "-n", "-j1", "-x", SCRIPT, str(out), "pre_strain=1.0", "steps=100000", "every=500"],
-                       env=env, capture_output=True, text=True, timeout=600)
+                       env=env, capture_output=True, text=True, timeout=600, stdin=subprocess.DEVNULL)
     assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
     with open(out / "crosscheck.json") as f:
         r = json.load(f)
