@@ -13,6 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from . import yieldlocus as yl  # noqa: E402
+from .simulation import REGIME_BOUNDARY_MU_I  # noqa: E402
 
 COLORS = {0.1: "#1b9e77", 0.3: "#d95f02", 0.5: "#7570b3", 0.7: "#e7298a", 0.9: "#66a61e"}
 MARK = {10.0: "o", 100.0: "s", 1000.0: "^"}
@@ -183,8 +184,9 @@ def fig7_mu_i(loci, published, path, label):
             if len(p):
                 ax.plot(p.mu_s, p.mu_i, marker="o", mfc="none", ls=":", color="C%d" % k,
                         label="paper Table 5, mu_r=%g" % mu_r)
-        ax.axhline(0.325, color="0.4", lw=0.8, ls="--")
-        ax.text(0.02, 0.327, "regime boundary 0.325", fontsize=7, color="0.4", transform=ax.get_yaxis_transform())
+        ax.axhline(REGIME_BOUNDARY_MU_I, color="0.4", lw=0.8, ls="--")
+        ax.text(0.02, REGIME_BOUNDARY_MU_I + 0.002, "regime boundary %g" % REGIME_BOUNDARY_MU_I, fontsize=7,
+                color="0.4", transform=ax.get_yaxis_transform())
         ax.set_title("gamma = %g 1/s" % gamma)
         ax.set_xlabel("sliding friction mu_s")
         ax.grid(alpha=0.3)
@@ -263,7 +265,7 @@ def comparison(runs, loci, ft4_res, path, label, mu_s=0.3):
     bx.barh(range(len(vals)), vals, xerr=errs, color=cols, capsize=2)
     bx.set_yticks(range(len(vals)))
     bx.set_yticklabels(names, fontsize=7)
-    bx.axvline(0.325, color="0.4", ls="--", lw=0.8)
+    bx.axvline(REGIME_BOUNDARY_MU_I, color="0.4", ls="--", lw=0.8)
     bx.set_xlabel("internal friction mu_i (FT4: steady state, mean +- SD; DEM: slope +- 95 % CI)")
     bx.set_title("mu_i: DEM (mu_s/mu_r/gamma) against FT4")
     bx.grid(alpha=0.3, axis="x")

@@ -19,7 +19,7 @@ import os
 
 import numpy as np
 import pandas as pd
-from scipy import stats as sps
+from .stats import ols
 
 REGIME_BOUNDARY_MU_I = 0.325      # paper section 3.2
 SERIES = ["scene", "mu_s", "mu_r", "gamma"]
@@ -89,24 +89,6 @@ def load_study(folder):
     return df, skipped
 
 
-def linear_fit(x, y):
-    """OLS y = a + b x: dict with a, b, their SEs and covariance, R^2, n, and the 95 %
-    half-width of b (Student t with n - 2 degrees of freedom)."""
-    x, y = np.asarray(x, float), np.asarray(y, float)
-    n = x.size
-    X = np.column_stack([np.ones(n), x])
-    coef, *_ = np.linalg.lstsq(X, y, rcond=None)
-    resid = y - X @ coef
-    dof = n - 2
-    s2 = float(resid @ resid) / dof if dof > 0 else math.nan
-    cov = s2 * np.linalg.inv(X.T @ X) if dof > 0 else np.full((2, 2), math.nan)
-    ss = float(((y - y.mean()) ** 2).sum())
-    r2 = 1 - float(resid @ resid) / ss if ss > 0 else 1.0
-    t = sps.t.ppf(0.975, dof) if dof > 0 else math.nan
-    return {"a": float(coef[0]), "b": float(coef[1]), "se_a": math.sqrt(cov[0, 0]), "se_b": math.sqrt(cov[1, 1]),
-            "cov_ab": float(cov[0, 1]), "r2": r2, "n": n, "ci95_b": t * math.sqrt(cov[1, 1])}
-
-
 def yield_loci(runs, min_points=3):
     """Per (scene, mu_s, mu_r, gamma) with at least `min_points` filling fractions: the
     simulated yield locus tau = tau_0 + mu_i sigma (Table 5 layout), with its CI and R^2."""
@@ -114,7 +96,7 @@ def yield_loci(runs, min_points=3):
     for key, g in runs.groupby(SERIES, sort=True):
         if len(g) < min_points:
             continue
-        f = linear_fit(g["sigma_Pa"], g["tau_Pa"])
+        f = ols(g["sigma_Pa"], g["tau_Pa"])
         out.append(dict(zip(SERIES, key), mu_i=f["b"], mu_i_se=f["se_b"], mu_i_ci95=f["ci95_b"],
                         tau0_Pa=f["a"], r2=f["r2"], n=f["n"], phi_min=g["phi"].min(), phi_max=g["phi"].max(),
                         regime=flow_regime(f["b"])))
@@ -199,7 +181,7 @@ def critical_phi(runs, split="paper"):
             rec["note"] = "needs 2 points on each side of the split, has %d and %d" % (lo.sum(), hi.sum())
             out.append(rec)
             continue
-        f1, f2 = linear_fit(phi[lo], mu[lo]), linear_fit(phi[hi], mu[hi])
+        f1, f2 = ols(phi[lo], mu[lo]), ols(phi[hi], mu[hi])
         x, se = intersect(f1, f2)
         rec.update(phi_c=x, phi_c_se=se, low_a=f1["a"], low_b=f1["b"], high_a=f2["a"], high_b=f2["b"],
                    n_low=int(lo.sum()), n_high=int(hi.sum()))

@@ -70,3 +70,23 @@ def ratio_se(a, b):
     R = float(np.mean(a)) / mb
     se, n_eff = block_se((a - R * b) / mb)
     return {"mean": R, "se": se, "n": int(a.size), "n_eff": n_eff}
+
+
+def ols(x, y):
+    """Ordinary least squares y = a + b x: {'a', 'b', 'se_a', 'se_b', 'cov_ab', 'r2', 'n',
+    'ci95_b'} (the 95 % half-width of b from Student t with n - 2 degrees of freedom).
+    With 2 points the line is exact and its errors are NaN."""
+    from scipy import stats as sps
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    n = x.size
+    X = np.column_stack([np.ones(n), x])
+    coef, *_ = np.linalg.lstsq(X, y, rcond=None)
+    resid = y - X @ coef
+    dof = n - 2
+    s2 = float(resid @ resid) / dof if dof > 0 else math.nan
+    cov = s2 * np.linalg.inv(X.T @ X) if dof > 0 else np.full((2, 2), math.nan)
+    ss = float(((y - y.mean()) ** 2).sum())
+    r2 = 1 - float(resid @ resid) / ss if ss > 0 else 1.0
+    t = sps.t.ppf(0.975, dof) if dof > 0 else math.nan
+    return {"a": float(coef[0]), "b": float(coef[1]), "se_a": math.sqrt(cov[0, 0]), "se_b": math.sqrt(cov[1, 1]),
+            "cov_ab": float(cov[0, 1]), "r2": r2, "n": n, "ci95_b": t * math.sqrt(cov[1, 1])}

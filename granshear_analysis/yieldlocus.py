@@ -24,6 +24,8 @@ from dataclasses import dataclass, asdict
 import numpy as np
 from scipy.optimize import brentq, curve_fit
 
+from .stats import ols
+
 PRORATE_METHODS = ("none", "efce")
 
 
@@ -77,16 +79,8 @@ def fit_linear(sigma, tau):
         raise ValueError("a yield locus needs at least 3 shear points, got %d" % n)
     if np.ptp(sigma) == 0:
         raise ValueError("the shear points all have the same normal stress")
-    X = np.column_stack([np.ones(n), sigma])
-    coef, *_ = np.linalg.lstsq(X, tau, rcond=None)
-    resid = tau - X @ coef
-    dof = n - 2
-    s2 = float(resid @ resid) / dof
-    cov = s2 * np.linalg.inv(X.T @ X)
-    ss_tot = float(((tau - tau.mean()) ** 2).sum())
-    r2 = 1.0 - float(resid @ resid) / ss_tot if ss_tot > 0 else 1.0
-    return LinearFit(float(coef[0]), float(coef[1]), math.sqrt(cov[0, 0]), math.sqrt(cov[1, 1]),
-                     float(cov[0, 1]), r2, n)
+    f = ols(sigma, tau)
+    return LinearFit(f["a"], f["b"], f["se_a"], f["se_b"], f["cov_ab"], f["r2"], n)
 
 
 def uys_circle(tau_c, mu_i):

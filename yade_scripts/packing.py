@@ -85,10 +85,15 @@ def start_shear(O, gamma):
     O.cell.flipFlippable = True
 
 
+def sphere_volume(O, ids=None):
+    """Total volume of the spheres `ids` (all bodies if None)."""
+    bodies = O.bodies if ids is None else (O.bodies[i] for i in ids)
+    return sum(4.0 / 3.0 * math.pi * b.shape.radius ** 3 for b in bodies)
+
+
 def solid_fraction(O):
     """Sphere volume over cell volume."""
-    vol = sum(4.0 / 3.0 * math.pi * b.shape.radius ** 3 for b in O.bodies)
-    return vol / O.cell.volume
+    return sphere_volume(O) / O.cell.volume
 
 
 def structure_indicator(O, select=None):

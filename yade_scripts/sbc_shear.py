@@ -100,7 +100,7 @@ def pack():
         O.bodies[b].state.vel = Vector3.Zero
         O.bodies[b].state.angVel = Vector3.Zero
     d = run.result["derived"]
-    vol = sum(4.0 / 3.0 * np.pi * O.bodies[b].shape.radius ** 3 for b in sampler.particles)
+    vol = packing.sphere_volume(O, sampler.particles)
     d.update(pack_steps=K, shear_iter0=O.iter, phi_after_pack=vol / box.free_volume(),
              lid_height_error_m=box.z_lid - box.z_base - H, lid_y0_m=O.bodies[box.lid[0]].state.pos[1],
              lattice_phi_actual=vol / (box.free_volume() + (box.z_lid0 - box.z_lid) * L * L))
@@ -130,7 +130,7 @@ with run:
     run.end_phase("shear", shear_steps - start)
 
     d = run.result["derived"]
-    vol = sum(4.0 / 3.0 * np.pi * O.bodies[b].shape.radius ** 3 for b in sampler.particles)
+    vol = packing.sphere_volume(O, sampler.particles)
     d.update(lid_travel_m=O.bodies[box.lid[0]].state.pos[1] - d["lid_y0_m"],
              lid_travel_expected_m=v_lid * dt * shear_steps,
              strain_from_steps=p["gamma"] * dt * (O.iter - d["shear_iter0"]), phi_end=vol / box.free_volume())
