@@ -24,7 +24,7 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 BACKEND ?= yade-batch
 SLURM_MARGIN ?= 1.5
 
-.PHONY: setup setup-slurm setup-lammps crosscheck test-slurm study runs report test bench cost ft4 params stability error-vs-runtime clean
+.PHONY: setup setup-slurm setup-lammps crosscheck law-comparison test-slurm study runs report test bench cost ft4 params stability error-vs-runtime clean
 
 # install the Debian packages of $(1) that are missing; nothing when all are there
 define install_missing
@@ -103,6 +103,19 @@ error-vs-runtime: $(RESULTS)/frontier/study.table | setup
 
 $(RESULTS)/frontier/study.table: studies/frontier.py yade_scripts/parameters.py | setup
 	$(PYTHON) studies/frontier.py table $@
+
+## law-comparison: every runnable YADE law against LAMMPS with the paper-like model (issue 3;
+##                 resumable), then its tables; the summary tables also go to studies/reference
+law-comparison: $(RESULTS)/lawcompare/yade.table | setup setup-lammps
+	-$(PYTHON) studies/run_batch.py $(RESULTS)/lawcompare/lammps.table $(RESULTS)/lawcompare --jobs $(JOBS) \
+	    --scene yade_scripts/lammps_shear.py --scene-kind lammps
+	-$(PYTHON) studies/run_batch.py $< $(RESULTS)/lawcompare --jobs $(JOBS)
+	-$(PYTHON) studies/run_batch.py $(RESULTS)/lawcompare/sbc.table $(RESULTS)/lawcompare --jobs $(JOBS) \
+	    --scene yade_scripts/sbc_shear.py --scene-kind sbc
+	$(PYTHON) studies/lawcompare.py analyse $(RESULTS)/lawcompare --reference-out studies/reference
+
+$(RESULTS)/lawcompare/yade.table: studies/lawcompare.py yade_scripts/parameters.py | setup
+	$(PYTHON) studies/lawcompare.py tables $(RESULTS)/lawcompare
 
 ## cost: the estimated cost of every profile on this machine
 cost: | setup

@@ -60,7 +60,8 @@ PROFILES = {
 # medians; viscel not benchmarked, taken as frictvisco's).  Throughput falls slowly with N
 # (SPEC.md: 1.8e6 at N = 250 to 1.4e6 at 2000 for frictvisco), so estimates for N = 2000-8000
 # are optimistic by 10-40 %.
-DEFAULT_THROUGHPUT = {"cohfrict": 1.03e6, "frictvisco": 1.33e6, "viscel": 1.3e6}
+DEFAULT_THROUGHPUT = {"cohfrict": 1.03e6, "frictvisco": 1.33e6, "viscel": 1.3e6,
+                      "viscel_fixed": 2.0e5, "lammps": 3.0e6}
 
 
 def description(row):
@@ -132,7 +133,9 @@ def cost(rows, jobs, bench_path=None, scene="lebc"):
     `jobs` parallel single-thread jobs (steps x N / throughput per run; the longest runs are
     not packed optimally, so the wall time is total/jobs bounded below by the longest run)."""
     tp, source = throughput(bench_path)
-    secs = [steps(p, scene) * p["N"] / tp[p["contact_law"]] for p in rows]
+    law = (lambda p: "lammps") if scene == "lammps" else (lambda p: p["contact_law"])
+    kind = "lebc" if scene == "lammps" else scene
+    secs = [steps(p, kind) * p["N"] / tp[law(p)] for p in rows]
     total = sum(secs)
     wall = max(total / max(jobs, 1), max(secs) if secs else 0.0)
     return {"runs": len(rows), "core_hours": total / 3600.0, "wall_hours": wall / 3600.0,

@@ -65,7 +65,8 @@ def main(argv=None):
     ap.add_argument("results")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--scene", default=os.path.join(ROOT, "yade_scripts", "lebc_shear.py"))
-    ap.add_argument("--scene-kind", default="lebc", choices=("lebc", "sbc"))
+    ap.add_argument("--scene-kind", default="lebc", choices=("lebc", "sbc", "lammps"),
+                    help="lammps: the Lees-Edwards parameters, sheared in LAMMPS (lammps_shear.py)")
     ap.add_argument("--bench", default=os.path.join(ROOT, "results", "bench.json"),
                     help="benchmark file with this machine's throughput (make bench)")
     ap.add_argument("--summary-only", action="store_true", help="only report the outcome of each line")
@@ -73,7 +74,7 @@ def main(argv=None):
     a = ap.parse_args(argv)
 
     try:
-        rows = P.check_table(a.table, a.scene_kind)
+        rows = P.check_table(a.table, "lebc" if a.scene_kind == "lammps" else a.scene_kind)
     except P.ParameterError as exc:
         print("granshear: the table is refused, nothing was run:\n%s" % exc)
         return 2

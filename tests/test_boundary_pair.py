@@ -35,3 +35,12 @@ def test_viscel_fixed_leaves_inner_contacts_bitwise(tmp_path):
     assert r["n_inner"] > 100 and r["n_boundary"] > 5
     assert r["inner_same"] and r["free_bodies_same"] and r["n_free_bodies"] > 50
     assert r["boundary_changed"] == r["n_boundary"]          # and it does change the others
+
+
+def test_viscel_fixed_candidate_cache_is_bitwise(tmp_path):
+    """The list of boundary candidates, rebuilt only when the collider runs, gives the same
+    trajectory as looking at every interaction every step (2000 steps: several collider runs,
+    contacts made and lost across the boundary)."""
+    r = run_probe(tmp_path, "viscel_cache", STEPS="2000")
+    assert r["corrected_full"] > 10
+    assert r["identical"], "max difference %g" % r["max_diff"]

@@ -83,3 +83,14 @@ def test_scene_refuses_unknown_table_column(tmp_path):
     p = run_yade(os.path.join(SCRIPTS, "lebc_shear.py"), env={"YADE_BATCH": "%s:2" % t,
                  "GRANSHEAR_RESULTS": str(tmp_path)}, check=False)
     assert p.returncode == 2 and "unknown parameter(s) colour" in p.stdout
+
+
+def test_accept_lebc_defect_is_explicit_and_narrow():
+    """Stock viscel runs under Lees-Edwards only when asked, to measure the defect; the flag is
+    refused where it would change nothing."""
+    p = P.validate({"contact_law": "viscel", "mu_r": 0, "accept_lebc_defect": 1})
+    assert p["contact_law"] == "viscel"
+    with pytest.raises(P.ParameterError, match="accept_lebc_defect=1: only for a law that fails"):
+        P.validate({"contact_law": "frictvisco", "mu_r": 0, "accept_lebc_defect": 1})
+    with pytest.raises(P.ParameterError, match="accept_lebc_defect=1: only for"):
+        P.validate({"contact_law": "viscel", "mu_r": 0, "accept_lebc_defect": 1}, scene="sbc")

@@ -73,3 +73,59 @@ def test_same_physics_same_stress(xc):
         assert abs(y[q]["mean"] - l[q]["mean"]) < 3 * comb, (q, y[q], l[q])
         assert y[q]["mean"] > 0
     assert abs(y["contacts"]["mean"] - l["contacts"]["mean"]) < 0.05 * y["contacts"]["mean"]
+
+
+def rolling_probe(tmp_path, coeff, steps, every, omega=100.0, gap=4.2e-4):
+    """Two fixed spheres (no integrator) of the paper's granules, the first spinning at omega
+    about x: the torque on it about x, every `every` steps (LAMMPS reads its input here)."""
+    import lammps_export as lx
+    text = """units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+region box block -1e-3 1e-3 -1e-3 1e-3 -1e-3 1e-3
+create_box 1 box
+comm_modify vel yes
+create_atoms 1 single 0 0 0
+create_atoms 1 single 0 0 {gap}
+set atom * diameter 4.25e-4
+set atom * density 1450
+pair_style granular
+pair_coeff * * {coeff}
+timestep 5e-8
+compute tq all property/atom tqx fz
+variable t1x equal c_tq[1][1]
+variable f1z equal c_tq[1][2]
+thermo_style custom step v_t1x v_f1z
+thermo_modify format float %.17g
+thermo {every}
+velocity all set 0 0 0
+set atom 1 omega {omega} 0 0
+run {steps}
+""".format(gap=gap, coeff=coeff, every=every, steps=steps, omega=omega)
+    (tmp_path / "in.roll").write_text(text)
+    subprocess.run(["lmp", "-in", "in.roll", "-screen", "none", "-log", "log.roll"], cwd=tmp_path, check=True,
+                   stdin=subprocess.DEVNULL, timeout=120)
+    return lx.read_thermo_table(str(tmp_path / "log.roll"))[1]
+
+
+def test_lammps_rolling_matches_the_cohfrict_law(tmp_path):
+    """pair_coeff('paper') in LAMMPS on two spheres: the rolling torque grows as
+    kr = 2 R^2 kt per radian of relative rolling (YADE's cohfrict kr) and stops at the eq. 5
+    magnitude mu_r R abs(Fn).  Sliding friction is off (mu_s = 0), so only rolling acts."""
+    import sys
+    sys.path.insert(0, os.path.join(ROOT, "yade_scripts"))
+    import lammps_export as lx
+    kn = kt = 5e4
+    R, mu_r, omega, dt, gap = 0.2125e-3, 0.1, 100.0, 5e-8, 4.2e-4
+    fn = kn * (2 * R - gap)
+    coeff = lx.pair_coeff("paper", kn, kt, 0.0229, 0.0, mu_r, R)
+    early = rolling_probe(tmp_path, coeff, 4, 1, omega, gap)
+    # the torque on sphere 1 opposes its spin: -kr * omega * dt per step (after the first)
+    slopes = [-(b[1] - a[1]) for a, b in zip(early[1:], early[2:])]
+    kr = 2 * R * R * kt
+    for s in slopes:
+        assert s == pytest.approx(kr * omega * dt, rel=0.01)
+    late = rolling_probe(tmp_path, coeff, 4000, 1000, omega, gap)
+    assert late[-1][2] == pytest.approx(-fn, rel=1e-9)                 # fz on 1: pushed away from 2
+    assert -late[-1][1] == pytest.approx(mu_r * R * fn, rel=1e-9)      # the eq. 5 cap

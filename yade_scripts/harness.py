@@ -262,7 +262,9 @@ class Checkpoint:
             return None
         with open(self.json_path) as f:
             state = json.load(f)
-        old, new = self._identity(state["params"]), self._identity(params)
+        # a parameter added since the checkpoint was made had its default's behaviour then
+        old = self._identity(dict(parameters.DEFAULTS, **state["params"]))
+        new = self._identity(params)
         diff = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
         if diff:
             raise parameters.ParameterError(

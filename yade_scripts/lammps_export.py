@@ -10,8 +10,9 @@ move with v = gamma Lz), so the velocity field stays the same physical one.
 The LAMMPS input uses pair_style granular with the physics of a granshear contact law:
 * frictvisco: hooke kn, eta_n = cn (damping velocity; not clipped, like FrictViscoPhys),
   tangential linear_history kt with x_gamma_t = 0 (no tangential dashpot), mu_s;
-* paper-like (the paper's model): the same with x_gamma_t = 1 (tangential dashpot cs = cn)
-  and rolling sds with LAMMPS's rolling radius R/2, i.e. coefficient 2 mu_r.
+* paper-like (the paper's model): the same with x_gamma_t = 1 (tangential dashpot cs = cn),
+  the total normal force clipped at 0 (limit_damping) and rolling sds with LAMMPS's
+  rolling radius R/2, i.e. coefficient 2 mu_r (see pair_coeff).
 and shears with fix deform yz erate gamma remap v, comm_modify vel yes.
 """
 import math
@@ -57,19 +58,34 @@ def write_data(path, h, pos, vel, spin, rad, mass):
             f.write("%d %.17g %.17g %.17g %.17g %.17g %.17g\n" % (k, v[0], v[1], v[2], w[0], w[1], w[2]))
 
 
-def pair_coeff(physics, kn, kt, cn, mu_s, mu_r=0.0, R=None):
+def pair_coeff(physics, kn, kt, cn, mu_s, mu_r=0.0, R=None, alpha_kr=2.0):
+    """The pair_coeff line of `physics` for identical spheres of radius R.
+
+    LAMMPS's rolling sds: a rolling displacement xi = int Reff (w_i - w_j) x n dt, force
+    Fr = -k_roll xi capped at mu_roll Fn, torque Reff n x Fr, with Reff = R/2.  YADE's
+    elastic-plastic rolling has kr = alpha_kr R^2 kt per radian and the cap mu_r R Fn, so
+    k_roll = kr / Reff^2 = 4 alpha_kr kt and mu_roll = 2 mu_r (measured on two spheres:
+    tests_lammps/test_lammps.py::test_lammps_rolling_matches_the_cohfrict_law)."""
     if physics == "frictvisco":
         return "hooke %.17g %.17g tangential linear_history %.17g 0.0 %.17g damping velocity" % (kn, cn, kt, mu_s)
     if physics == "paper":
-        roll = (" rolling sds %.17g 0.0 %.17g" % (2.0 * kt * R * R, 2.0 * mu_r)) if mu_r > 0 else ""
+        r_eff = R / 2.0
+        roll = (" rolling sds %.17g 0.0 %.17g" % (alpha_kr * R * R * kt / r_eff ** 2, 2.0 * mu_r)) if mu_r > 0 else ""
         return ("hooke %.17g %.17g tangential linear_history %.17g 1.0 %.17g%s damping velocity limit_damping"
                 % (kn, cn, kt, mu_s, roll))
     raise ValueError("physics %r: allowed frictvisco, paper" % physics)
 
 
-def write_input(path, data, out, dt, gamma, steps, every, coeff, skin):
-    """The LAMMPS input: read the state, shear it, print the pair stress every `every` steps
-    (compression-positive pressure tensor of the pair virial) and the contact count."""
+THERMO_CROSSCHECK = "step c_p[3] c_p[6] c_p[5] c_p[4] c_nc"
+# the shear scene's samples: the pair pressure tensor (compression positive, xx yy zz xy xz
+# yz), twice the contact count, the mean and the smallest centre distance of the contacts
+THERMO_SHEAR = "step c_p[1] c_p[2] c_p[3] c_p[4] c_p[5] c_p[6] c_nc c_dmean c_dmin"
+
+
+def write_input(path, data, out, dt, gamma, steps, every, coeff, skin, thermo=THERMO_CROSSCHECK):
+    """The LAMMPS input: read the state, shear it, print `thermo` every `every` steps (the
+    compression-positive pressure tensor of the pair virial, the contact count, the contact
+    distances)."""
     with open(path, "w") as f:
         f.write("""units si
 atom_style sphere
@@ -88,29 +104,49 @@ fix shear all deform 1 yz erate {gamma:.17g} remap v
 compute p all pressure NULL pair
 compute c all contact/atom
 compute nc all reduce sum c_c
-thermo_style custom step c_p[3] c_p[6] c_p[5] c_p[4] c_nc
-thermo_modify format float %.17g
+compute pl all pair/local dist cutoff radius
+compute dmean all reduce ave c_pl
+compute dmin all reduce min c_pl
+thermo_style custom {thermo}
+thermo_modify format float %.17g norm no
 thermo {every}
 log {out}
 run {steps}
-""".format(data=data, coeff=coeff, skin=skin, dt=dt, gamma=gamma, every=every, out=out, steps=steps))
+""".format(data=data, coeff=coeff, skin=skin, dt=dt, gamma=gamma, every=every, out=out, steps=steps,
+           thermo=thermo))
+
+
+def read_thermo_table(log):
+    """(column names, [rows of floats]) of the thermo output in a LAMMPS log (every run
+    block; a repeated first row of a block is kept once)."""
+    names, rows, on = None, [], False
+    with open(log) as f:
+        for line in f:
+            parts = line.split()
+            if parts[:1] == ["Step"]:
+                names, on = parts, True
+                continue
+            if on:
+                if parts[:1] == ["Loop"]:
+                    on = False
+                    continue
+                try:
+                    row = tuple(float(x) for x in parts)
+                except ValueError:                 # a warning inside the run: skip it
+                    continue
+                if len(row) != len(names):
+                    continue
+                if not rows or row[0] != rows[-1][0]:
+                    rows.append(row)
+    return names, rows
 
 
 def read_thermo(log):
     """[(step, pzz, pyz, pxz, pxy, contacts)] from a LAMMPS log written by write_input."""
-    rows, on = [], False
+    return read_thermo_table(log)[1]
+
+
+def lammps_version(log):
+    """The version line LAMMPS writes first in its log, e.g. 'LAMMPS (7 Jan 2022)'."""
     with open(log) as f:
-        for line in f:
-            parts = line.split()
-            if parts[:2] == ["Step", "c_p[3]"]:
-                on = True
-                continue
-            if on:
-                if not parts or parts[0] == "Loop":
-                    on = False
-                    continue
-                try:
-                    rows.append(tuple(float(x) for x in parts[:6]))
-                except ValueError:
-                    on = False
-    return rows
+        return f.readline().strip()

@@ -27,17 +27,16 @@ sys.path[:0] = [os.path.dirname(os.path.abspath(sys.argv[0])),
 import harness
 import packing
 import parameters as P
+import periodic
 import sampling
 import species
 
 p, description, explicit = harness.read_params("lebc")     # refused here if invalid
 
-import numpy as np
 from yade import O
-from yade.wrapper import ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, NewtonIntegrator
 
 cv = P.contact_values(p)
-R, m, kn, kt, dt = cv["R_m"], cv["mass_kg"], cv["kn_target_N_m"], cv["kt_target_N_m"], cv["dt_s"]
+m, dt = cv["mass_kg"], cv["dt_s"]
 L = P.cell_side(p["N"], p["phi"])
 shear_steps = int(round(p["strain_end"] / (p["gamma"] * dt)))
 sample_every = max(1, int(round(p["sample_strain"] / (p["gamma"] * dt))))
@@ -48,7 +47,8 @@ checkpoint = harness.Checkpoint(run)
 run.result["derived"] = dict(cv, L_m=L, H_m=L, lattice_phi=min(P.LATTICE_PHI, p["phi"]),
                              shear_steps=shear_steps, sample_every_steps=sample_every)
 run.result["contact"] = {"law": p["contact_law"], "rolling_law": p["rolling_law"],
-                         "deviation_from_paper": law["deviation"], "dashpots": law["dashpots"]}
+                         "deviation_from_paper": law["deviation"], "dashpots": law["dashpots"],
+                         "fails_boundary_pair_test": not law["lebc_ok"]}
 sampler = sampling.Sampler(O, p["contact_law"], law["stored_force_is_total"], P.DIAMETER_M, p["N"])
 ke_ref = 0.5 * p["N"] * m * ((p["gamma"] * L) ** 2 + p["pack_v_rms"] ** 2)
 guards = harness.Guards(p["max_overlap"], p["max_ke_factor"], ke_ref)
@@ -58,14 +58,7 @@ extra = species.extra_engines(p["contact_law"], O, p["mu_s"])    # also re-arms 
 
 def build():
     """N spheres on the lattice at 0.25 with random velocities; the engines of the law."""
-    rng = np.random.default_rng(p["seed"])
-    mat = species.material(p["contact_law"], p["rolling_law"], p["mu_s"], p["mu_r"],
-                           kn, kt, P.DAMPING_RATIO, m, P.DENSITY_KG_M3, R)
-    packing.lattice(O, p["N"], run.result["derived"]["lattice_phi"], R, mat, rng, p["pack_v_rms"])
-    O.engines = [ForceResetter(),
-                 InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.1 * R),
-                 species.interaction_loop(p["contact_law"])] + extra + [NewtonIntegrator(damping=0.0)]
-    O.dt = dt
+    periodic.build(O, p, cv, run.result["derived"]["lattice_phi"], extra)
 
 
 def pack():
@@ -74,11 +67,7 @@ def pack():
         run.where = "packing, step %d" % done
         guards.check(sampler.measure(0.0))
 
-    K = packing.shrink(O, run.result["derived"]["lattice_phi"], p["phi"], p["pack_rate"], dt, on_chunk=check)
-    packing.start_shear(O, p["gamma"])      # takes effect at the next step (the K-th shrink update)
-    O.run(1, True)
-    d = run.result["derived"]
-    d.update(pack_steps=K, shear_iter0=O.iter, phi_after_pack=packing.solid_fraction(O))
+    run.result["derived"].update(periodic.pack(O, p, cv, run.result["derived"]["lattice_phi"], check))
     run.result["structure"]["after_pack"] = packing.structure_indicator(O)
     run.result["contact"]["yade_values"] = species.read_back(O)
 

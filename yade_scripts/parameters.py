@@ -125,6 +125,9 @@ SPEC = {
                     "contact law: auto | " + " | ".join(species.LAWS)),
     "rolling_law": (str, "auto", "", None, None, False, False,
                     "rolling law: auto | " + " | ".join(species.ROLLING_LAWS)),
+    "accept_lebc_defect": (int, 0, "-", 0, 1, False, False,
+                           "1: run a law that fails the Lees-Edwards boundary-pair test anyway (stock"
+                           " viscel), to measure the defect; its results are marked as defective"),
     "pack_rate": (float, 200.0, "1/s", 0.0, 1.0e5, True, False,
                   "nominal isotropic shrink rate of the packing phase"),
     "pack_v_rms": (float, 0.5, "m/s", 0.0, 100.0, True, False,
@@ -226,7 +229,8 @@ def validate(given, scene="lebc"):
         raise ParameterError("sample_strain=%g: at least 10 samples must fall in the window of"
                              " %g, so sample_strain must be in (0, %g]"
                              % (p["sample_strain"], span, span / 10.0))
-    law, rolling = species.resolve(p["contact_law"], p["rolling_law"], p["mu_r"], scene)
+    law, rolling = species.resolve(p["contact_law"], p["rolling_law"], p["mu_r"], scene,
+                                   accept_lebc_defect=bool(p["accept_lebc_defect"]))
     p["contact_law"], p["rolling_law"] = law, rolling
     return p
 

@@ -66,11 +66,13 @@ class LawError(ValueError):
     pass
 
 
-def resolve(contact_law, rolling_law, mu_r, scene="lebc"):
+def resolve(contact_law, rolling_law, mu_r, scene="lebc", accept_lebc_defect=False):
     """Resolve 'auto' and check the combination; return (contact_law, rolling_law).
 
     auto: frictvisco when mu_r == 0, cohfrict with elastic_plastic rolling when mu_r > 0
     (the stock laws that pass the boundary-pair test; see the module docstring).
+    A law that fails the boundary-pair test is refused under Lees-Edwards unless
+    accept_lebc_defect (a measurement of the defect itself, issue 3).
     """
     from parameters import ParameterError
     if contact_law not in ("auto",) + tuple(LAWS):
@@ -82,11 +84,16 @@ def resolve(contact_law, rolling_law, mu_r, scene="lebc"):
     if contact_law == "auto":
         contact_law = "frictvisco" if mu_r == 0 else "cohfrict"
     meta = LAWS[contact_law]
-    if scene == "lebc" and not meta["lebc_ok"]:
+    if scene == "lebc" and not meta["lebc_ok"] and not accept_lebc_defect:
         raise ParameterError("contact_law=%r: fails the Lees-Edwards boundary-pair test in YADE"
                              " 2023.02a (wrong image velocity across the sheared boundary, see"
-                             " SPEC.md); allowed under Lees-Edwards: %s"
+                             " SPEC.md); allowed under Lees-Edwards: %s (accept_lebc_defect=1"
+                             " runs it anyway, to measure the defect)"
                              % (contact_law, ", ".join(LEBC_OK)))
+    if accept_lebc_defect and (scene != "lebc" or meta["lebc_ok"]):
+        raise ParameterError("accept_lebc_defect=1: only for a law that fails the boundary-pair test"
+                             " (%s) in the Lees-Edwards cell; here it would change nothing"
+                             % ", ".join(n for n, m in LAWS.items() if not m["lebc_ok"]))
     with_rolling = [r for r in meta["rolling"] if r != "none"]
     if rolling_law == "auto":
         rolling_law = "none" if mu_r == 0 or not with_rolling else with_rolling[0]

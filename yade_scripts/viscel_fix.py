@@ -19,17 +19,44 @@ is then rebuilt from the last true value, turned onto the new tangent plane with
 magnitude kept (as LAMMPS does), instead of YADE's exact rotation.  Inner
 contacts (shiftVel = 0) are never touched: they stay bit for bit the stock law's.
 
-Cost: a Python loop over the interactions every step; use it at small N (a reference for
-the comparison of laws, issue 3), not for production runs.
+Cost: a Python loop every step over the interactions across the z boundary (their list is
+rebuilt only when the collider runs); use it at small N (a reference for the comparison of
+laws, issue 3), not for production runs.
 """
 NO_CAP = 1e100
 
 
 class BoundaryFix:
-    def __init__(self, O, mu):
+    def __init__(self, O, mu, full_scan=False):
         self.O, self.tan = O, mu
         self.history = {}                   # (id1, id2) -> the true elastic shear force
         self.corrected = 0                  # boundary contacts corrected in the last step
+        self.full_scan = full_scan          # True: look at every interaction every step
+        self._key, self._tilt, self._candidates = None, 0.0, []
+
+    def candidates(self):
+        """The interactions that may need a correction: those whose image is displaced
+        along the sheared direction (cellDist with a z component), real or not yet, and
+        those still marked (Python's `for i in O.interactions` sees only the real ones, so the
+        list is built from O.interactions.all(False)).  Interactions are created and erased, and the cell flipped,
+        only when the collider runs, so the list (in the container's order, which keeps the
+        force sums in the order of a full scan) is rebuilt only then, or when the velocity
+        gradient changes (the end of the shrink phase)."""
+        from yade._minieigenHP import Vector3
+        from yade.wrapper import InsertionSortCollider
+        O = self.O
+        if self.full_scan:
+            return O.interactions
+        collider = next(e for e in O.engines if isinstance(e, InsertionSortCollider))
+        h = O.cell.hSize
+        key = (collider.numAction, collider.numReinit, len(O.interactions), tuple(O.cell.velGrad))
+        if key != self._key or abs(h[1, 2] - self._tilt) > 0.25 * h[2, 2]:      # a flip
+            gv = O.cell.velGrad * O.cell.prevHSize
+            self._candidates = [i for i in O.interactions.all(False)      # real or not yet
+                                if (gv * Vector3(*i.cellDist)).squaredNorm() > 0
+                                or (i.isReal and i.phys.tangensOfFrictionAngle == NO_CAP)]
+        self._key, self._tilt = key, h[1, 2]
+        return self._candidates
 
     def step(self):
         from yade._minieigenHP import Vector3
@@ -40,7 +67,7 @@ class BoundaryFix:
         gv = O.cell.velGrad * O.cell.prevHSize
         h = O.cell.hSize
         seen = {}
-        for i in O.interactions:
+        for i in self.candidates():
             if not i.isReal:
                 continue
             cd = Vector3(*i.cellDist)

@@ -1,0 +1,196 @@
+"""Contact-law fidelity (issue 3): each runnable YADE law against LAMMPS with the paper-like model.
+
+    /usr/bin/python3 studies/lawcompare.py tables results/lawcompare     # yade, lammps, sbc tables
+    /usr/bin/python3 studies/lawcompare.py analyse results/lawcompare [--reference-out studies/reference]
+
+`make law-comparison` runs both tables through yade-batch (resumable: complete lines are
+skipped) and then the analysis.
+
+Cases: mu_s in {0.3, 0.5, 0.9} x mu_r in {0, 0.1} x phi in {0.58, 0.60, 0.62} at gamma =
+100 1/s, N = 500, dt = tc/25, sheared to gamma*t = 3, averaged over 1..3 (SETTINGS; every
+law at the same settings, so the comparison is of laws, not of resolutions).
+Laws per case (LAWS_OF):
+* lammps      the reference: LAMMPS pair_style granular, the paper-like model
+              (yade_scripts/lammps_shear.py), started from the same YADE packing;
+* cohfrict    every case (with its elastic-plastic rolling where mu_r > 0);
+* frictvisco  mu_r = 0 only (it has no rolling resistance);
+* viscel_fixed, viscel (stock, accept_lebc_defect=1)  mu_s = 0.5, mu_r = 0: ViscElPhys has
+              no rolling law the project offers (its viscous mR within the stability bound is
+              some 40 times weaker than eq. 5, docs/CONTACT_LAWS.md), and the corrected law is
+              a Python loop, so a few cases show the defect and that the correction removes it.
+
+The baffled box (sbc_shear.py, H/L = 1, N = 500, the same settings), where the velocity
+gradient is zero and stock ViscElPhys is valid: viscel (the paper's springs and dashpots) is
+the reference there, against frictvisco and cohfrict, at mu_r = 0 (ViscElPhys has no rolling
+law): mu_s in {0.3, 0.5, 0.9} at phi = 0.60 and phi in {0.58, 0.62} at mu_s = 0.5 (SBC_CASES).
+This measures the effect of the dashpots without the boundary question.
+"""
+import argparse
+import datetime
+import json
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path[:0] = [ROOT, os.path.join(ROOT, "yade_scripts")]
+
+import pandas as pd  # noqa: E402
+
+import parameters as P  # noqa: E402
+from granshear_analysis import lawcompare as lc  # noqa: E402
+from granshear_analysis.frontier import table_markdown  # noqa: E402
+
+MU_S, MU_R, PHI = (0.3, 0.5, 0.9), (0.0, 0.1), (0.58, 0.60, 0.62)
+SETTINGS = dict(N=500, gamma=100.0, dt_frac=1.0 / 25.0, strain_end=3.0, window_start=1.0, window_end=3.0,
+                sample_strain=0.01, seed=1)
+REFERENCE = "lammps"
+SBC_CASES = [(0.3, 0.60), (0.5, 0.60), (0.9, 0.60), (0.5, 0.58), (0.5, 0.62)]
+SBC_LAWS = ("viscel", "frictvisco", "cohfrict")
+SBC_REFERENCE = "viscel"
+
+
+def laws_of(mu_s, mu_r, phi):
+    """[(law name in the table, parameter overrides)] run for one case."""
+    out = [("lammps", {}), ("cohfrict", dict(contact_law="cohfrict"))]
+    if mu_r == 0:
+        out.append(("frictvisco", dict(contact_law="frictvisco")))
+        if mu_s == 0.5:
+            out += [("viscel_fixed", dict(contact_law="viscel_fixed")),
+                    ("viscel", dict(contact_law="viscel", accept_lebc_defect=1))]
+    return out
+
+
+def lines():
+    """[(table, description, params)]: table 'yade' (lebc_shear.py), 'lammps' (lammps_shear.py)
+    or 'sbc' (sbc_shear.py)."""
+    out = []
+    for mu_s, phi in SBC_CASES:
+        for law in SBC_LAWS:
+            p = dict(SETTINGS, mu_s=mu_s, mu_r=0.0, phi=phi, contact_law=law, aspect=1.0)
+            P.validate(p, "sbc")
+            out.append(("sbc", "sbc_%s_mus%g_mur0_phi%.2f" % (law, mu_s, phi), p))
+    for mu_r in MU_R:
+        for mu_s in MU_S:
+            for phi in PHI:
+                for law, over in laws_of(mu_s, mu_r, phi):
+                    p = dict(SETTINGS, mu_s=mu_s, mu_r=mu_r, phi=phi, **over)
+                    P.validate(p)
+                    desc = "%s_mus%g_mur%g_phi%.2f" % (law, mu_s, mu_r, phi)
+                    out.append(("lammps" if law == "lammps" else "yade", desc, p))
+    return out
+
+
+def write_tables(folder):
+    os.makedirs(folder, exist_ok=True)
+    rows = lines()
+    for table in ("yade", "lammps", "sbc"):
+        cols = sorted(set().union(*(p.keys() for t, _, p in rows if t == table)))
+        path = os.path.join(folder, table + ".table")
+        with open(path + ".tmp", "w") as f:
+            f.write("# granshear contact-law comparison (studies/lawcompare.py), %s scene\n" % table)
+            f.write(" ".join(["description"] + cols) + "\n")
+            for t, desc, p in rows:
+                if t == table:
+                    full = dict(P.DEFAULTS, **p)
+                    f.write(" ".join([desc] + [repr(full[c]) for c in cols]) + "\n")
+        os.replace(path + ".tmp", path)
+        print("wrote %s" % path)
+
+
+def collect(folder):
+    """The tidy table of the complete runs: case, law, quantities, cost, provenance."""
+    rows = []
+    for f in sorted(os.listdir(folder)) if os.path.isdir(folder) else []:
+        if not f.endswith(".json") or ".ckpt" in f:
+            continue
+        with open(os.path.join(folder, f)) as fh:
+            try:
+                r = json.load(fh)
+            except ValueError:
+                continue
+        if r.get("status") != "complete":
+            continue
+        p = r["params"]
+        law = "lammps" if r["scene"] == "lammps_shear" else p["contact_law"]
+        rows.append(dict(box=r["scene"] == "sbc_shear", mu_s=p["mu_s"], mu_r=p["mu_r"], phi=p["phi"], law=law, run=f[:-5],
+                         wall_s=r["cost"]["wall_s"], yade=r["provenance"]["yade_version"],
+                         git=r["provenance"]["git_revision"], lammps=r["derived"].get("lammps_version", ""),
+                         **lc.quantities(r)))
+    return pd.DataFrame(rows)
+
+
+def analyse(folder, reference_out=None):
+    allruns = collect(folder)
+    if allruns.empty or not (allruns.law == REFERENCE).any():
+        print("granshear: no complete reference (LAMMPS) runs in %s yet" % folder)
+        return 1
+    runs, box = allruns[~allruns.box], allruns[allruns.box]
+    dev = lc.deviations(runs, REFERENCE)
+    summ = lc.summary(dev, by=("law", "mu_r"))
+    default0 = lc.pick_default(summ[summ.mu_r == 0], ("frictvisco", "cohfrict"))
+    default1 = lc.pick_default(summ[summ.mu_r > 0], ("cohfrict",))
+    stamp = datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M UTC")
+    versions = sorted(set(runs.yade)), sorted(set(v for v in runs.lammps if v)), sorted(set(runs.git))
+    md = ["# Contact-law fidelity: YADE laws against LAMMPS with the paper-like model", "",
+          "Measured by `make law-comparison` (studies/lawcompare.py), %s, on this machine (2 vCPU), from %d"
+          " complete runs in %s.  YADE %s; %s; git %s." % (stamp, len(runs), folder, ", ".join(versions[0]),
+                                                            ", ".join(versions[1]), ", ".join(versions[2])),
+          "Settings of every run: %s.  Reference: LAMMPS pair_style granular (hooke + normal dashpot,"
+          " linear_history with the tangential dashpot, total normal force clipped at 0, rolling sds with"
+          " the eq. 5 cap) from the same YADE packing.  diff = law - LAMMPS; z = diff / sqrt(se^2 +"
+          " se_ref^2); standard errors are block-averaged." % ", ".join("%s=%g" % kv for kv in SETTINGS.items()),
+          "", "## Per law (over its cases)", "",
+          table_markdown(summ, ["law", "mu_r", "cases"] + [c for q in lc.QUANTITIES for c in
+                                                           (q + "_mean_rel", q + "_max_abs_z", q + "_chi2_per_case")]),
+          "", "Default chosen from this table (smallest chi2 per case of tau/sigma): mu_r = 0: **%s**;"
+          " mu_r > 0: **%s**." % (default0, default1), "", "## Every case", "",
+          table_markdown(dev.sort_values(["mu_r", "mu_s", "phi", "law"]),
+                         ["mu_s", "mu_r", "phi", "law", "mu_app", "mu_app_ref", "mu_app_diff", "mu_app_se_comb",
+                          "mu_app_z", "sigma_dkn_rel", "sigma_dkn_z", "overlap_mean_d_rel", "Z_diff", "Z_z"]),
+          "", "## The runs", "",
+          table_markdown(runs.sort_values(["mu_r", "mu_s", "phi", "law"]),
+                         ["mu_s", "mu_r", "phi", "law", "mu_app", "mu_app_se", "sigma_dkn", "sigma_dkn_se",
+                          "overlap_mean_d", "Z", "wall_s"]), ""]
+    if (box.law == SBC_REFERENCE).any():
+        bdev = lc.deviations(box, SBC_REFERENCE)
+        bsumm = lc.summary(bdev) if not bdev.empty else bdev
+        md += ["## The baffled box: frictvisco and cohfrict against stock ViscElPhys (valid there)", "",
+               "Velocity gradient zero, so ViscElPhys (the paper's springs and both dashpots) is right here;"
+               " mu_r = 0; H/L = 1, N = 500, the same settings; the central-region contact stress.", "",
+               table_markdown(bsumm, ["law", "cases"] + [c for q in lc.QUANTITIES for c in
+                                                         (q + "_mean_rel", q + "_max_abs_z", q + "_chi2_per_case")])
+               if not bsumm.empty else "(no comparable runs yet)", "",
+               table_markdown(bdev.sort_values(["mu_s", "phi", "law"]),
+                              ["mu_s", "phi", "law", "mu_app", "mu_app_ref", "mu_app_diff", "mu_app_se_comb",
+                               "mu_app_z", "sigma_dkn_rel", "sigma_dkn_z", "Z_diff", "Z_z"]) if not bdev.empty else "",
+               ""]
+    out = os.path.join(folder, "report")
+    for d in [out] + ([reference_out] if reference_out else []):
+        os.makedirs(d, exist_ok=True)
+        allruns.to_csv(os.path.join(d, "lawcompare_runs.csv"), index=False)
+        dev.to_csv(os.path.join(d, "lawcompare_deviations.csv"), index=False)
+        summ.to_csv(os.path.join(d, "lawcompare_summary.csv"), index=False)
+        with open(os.path.join(d, "lawcompare.md"), "w") as f:
+            f.write("\n".join(md))
+    print("\n".join(md[:12]))
+    return 0
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    t = sub.add_parser("tables")
+    t.add_argument("folder")
+    a_ = sub.add_parser("analyse")
+    a_.add_argument("folder")
+    a_.add_argument("--reference-out", default=None)
+    a = ap.parse_args(argv)
+    if a.cmd == "tables":
+        write_tables(a.folder)
+        return 0
+    return analyse(a.folder, a.reference_out)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,61 @@
+"""viscel_fixed with its cached list of boundary candidates gives bit for bit what the full
+scan of every interaction gives, and how much faster it is.
+
+    OUT=<file.json> STEPS=3000 yade -n -j1 -x viscel_cache.py
+
+A small cell is packed and sheared with viscel_fixed, saved, and from the loaded state it is
+run STEPS steps twice: looking at every interaction every step (full_scan) and with the
+candidate list rebuilt only when the collider runs.  Positions, velocities and spins of all
+bodies must be identical; the wall times of the two are reported."""
+import json
+import os
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(sys.argv[0]))
+sys.path[:0] = [os.path.join(HERE, "..", "..", "yade_scripts"), os.path.join(HERE, "..", "..")]
+
+import numpy as np
+import packing
+import parameters as P
+import species
+import viscel_fix
+from yade import O
+from yade.wrapper import ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, NewtonIntegrator
+
+N, phi, gamma = int(os.environ.get("N", "150")), 0.6, 100.0
+steps = int(os.environ.get("STEPS", "3000"))
+R, m = P.DIAMETER_M / 2.0, P.particle_mass()
+dt = P.collision_time() / 50.0
+mat = species.material("viscel_fixed", "none", 0.5, 0.0, P.KN_N_PER_M, P.KT_N_PER_M, P.DAMPING_RATIO, m,
+                       P.DENSITY_KG_M3, R)
+packing.lattice(O, N, 0.25, R, mat, np.random.default_rng(5), 0.5)
+O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.1 * R),
+             species.interaction_loop("viscel_fixed")] + species.extra_engines("viscel_fixed", O, 0.5) + \
+            [NewtonIntegrator(damping=0.0)]
+O.dt = dt
+packing.shrink(O, 0.25, phi, 400.0, dt)
+packing.start_shear(O, gamma)
+O.run(500, True)
+O.saveTmp("state")
+
+
+def run(full_scan):
+    O.loadTmp("state")
+    viscel_fix.install(O, 0.5)                      # fresh engine state, as after a restore
+    viscel_fix._ACTIVE["fix"].full_scan = full_scan
+    t0 = time.time()
+    O.run(steps, True)
+    wall = time.time() - t0
+    state = [list(b.state.pos) + list(b.state.vel) + list(b.state.angVel) for b in O.bodies]
+    return state, wall, viscel_fix._ACTIVE["fix"].corrected
+
+
+full, t_full, n_full = run(True)
+cached, t_cached, n_cached = run(False)
+out = {"identical": full == cached, "max_diff": float(np.max(np.abs(np.array(full) - np.array(cached)))),
+       "wall_full_s": t_full, "wall_cached_s": t_cached, "corrected_full": n_full, "corrected_cached": n_cached,
+       "N": N, "steps": steps}
+with open(os.environ["OUT"], "w") as f:
+    json.dump(out, f)
+print("VISCEL_CACHE", json.dumps(out))

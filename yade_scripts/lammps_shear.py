@@ -1,0 +1,150 @@
+"""The reference engine: the Lees-Edwards shear of section 2.3.2 with the paper's model, in LAMMPS.
+
+    yade -n -j1 -x yade_scripts/lammps_shear.py [name=value ...]     # the lebc parameters
+    yade-batch ... <table> yade_scripts/lammps_shear.py
+
+Phases:
+1. build, pack  in YADE, exactly as the Lees-Edwards scene (periodic.py) with the run's
+                contact_law, so both engines start from the same packed state;
+2. export       the packed cell to a LAMMPS data file (lammps_export.wrapped_state);
+3. shear        in LAMMPS (Debian's lmp): pair_style granular with the paper-like model
+                (hooke + normal dashpot cn, linear_history kt with the tangential dashpot
+                cs = cn, the normal force clipped at 0, rolling sds with the eq. 5 cap
+                mu_r R abs(Fn) when mu_r > 0: lammps_export.pair_coeff('paper')), the same dt,
+                fix deform yz erate gamma remap v, up to gamma*t = strain_end;
+4. sample       every sample_strain: the pair stress tensor (the contact stress of eq. 6),
+                the contact count, the mean and largest overlap; steady-state means over
+                the window with the same code as the YADE scenes (sampling.steady_state).
+
+The result file has the Lees-Edwards scene's format (docs/RESULT_FORMAT.md), scene
+'lammps_shear', with engine 'lammps'.  Columns LAMMPS does not give here (the kinetic
+stress, the sliding fraction) are NaN.  LAMMPS runs in one piece (about three times
+YADE's speed); if it dies, the samples it logged are kept and the run is marked failed.
+"""
+import os
+import shutil
+import subprocess
+import sys
+
+sys.path[:0] = [os.path.dirname(os.path.abspath(sys.argv[0])),
+                os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0])))]
+
+import harness
+import lammps_export as lx
+import packing
+import parameters as P
+import periodic
+import sampling
+import species
+
+p, description, explicit = harness.read_params("lebc")     # refused here if invalid
+lmp = shutil.which("lmp")
+if not lmp:
+    harness.refuse(P.ParameterError("lammps_shear needs LAMMPS (lmp): `make setup-lammps` installs"
+                                    " Debian's lammps"))
+
+import math
+
+from yade import O
+
+cv = P.contact_values(p)
+m, dt, R = cv["mass_kg"], cv["dt_s"], cv["R_m"]
+L = P.cell_side(p["N"], p["phi"])
+shear_steps = int(round(p["strain_end"] / (p["gamma"] * dt)))
+sample_every = max(1, int(round(p["sample_strain"] / (p["gamma"] * dt))))
+cn = P.damping_coefficient(cv["kn_target_N_m"], m / 2.0)
+coeff = lx.pair_coeff("paper", cv["kn_target_N_m"], cv["kt_target_N_m"], cn, p["mu_s"], p["mu_r"], R,
+                      species.ALPHA_KR)
+
+run = harness.Run("lammps_shear", p, description, explicit)
+run.result["derived"] = dict(cv, L_m=L, H_m=L, lattice_phi=min(P.LATTICE_PHI, p["phi"]),
+                             shear_steps=shear_steps, sample_every_steps=sample_every)
+run.result["contact"] = {"engine": "lammps", "law": "lammps_paper", "packing_law": p["contact_law"],
+                         "pair_coeff": coeff, "cn_N_s_m": cn,
+                         "deviation_from_paper": "LAMMPS pair_style granular: the paper's springs and dashpots"
+                         " (tangential dashpot = normal, total normal force clipped at 0); rolling sds is an"
+                         " elastic-plastic rolling spring k_roll = %g kt on the relative rolling displacement,"
+                         " capped at the eq. 5 magnitude mu_r R abs(Fn), not eq. 5's constant torque along the"
+                         " spin; no twisting resistance" % (4 * species.ALPHA_KR),
+                         "dashpots": "normal+tangential", "fails_boundary_pair_test": False}
+sampler = sampling.Sampler(O, p["contact_law"], species.LAWS[p["contact_law"]]["stored_force_is_total"],
+                           P.DIAMETER_M, p["N"])
+guards = harness.Guards(p["max_overlap"], p["max_ke_factor"],
+                        0.5 * p["N"] * m * ((p["gamma"] * L) ** 2 + p["pack_v_rms"] ** 2))
+rows = []
+run.series_fn = lambda: {c: [r[c] for r in rows] for c in sampling.COLUMNS} if rows else None
+work = os.path.splitext(run.path)[0] + ".lammps"
+
+
+def to_rows(names, table):
+    """Result rows (sampling.COLUMNS) from the LAMMPS thermo table."""
+    col = {n: k for k, n in enumerate(names)}
+    nan = float("nan")
+    out = []
+    for t in table:
+        g = lambda n: t[col[n]]                                        # noqa: E731
+        done = int(g("Step"))
+        nc = g("c_nc") / 2.0
+        s = {"s_xx": g("c_p[1]"), "s_yy": g("c_p[2]"), "s_zz": g("c_p[3]"),
+             "s_xy": g("c_p[4]"), "s_xz": g("c_p[5]"), "s_yz": g("c_p[6]")}
+        s.update(s_yx=s["s_xy"], s_zx=s["s_xz"], s_zy=s["s_yz"])
+        row = dict(strain=p["gamma"] * dt * done, time_s=dt * done, iter=done, Z=2.0 * nc / p["N"],
+                   n_contacts=nc, overlap_mean_d=(P.DIAMETER_M - g("c_dmean")) / P.DIAMETER_M if nc else 0.0,
+                   overlap_max_d=(P.DIAMETER_M - g("c_dmin")) / P.DIAMETER_M if nc else 0.0,
+                   sliding_frac=nan, ke_fluct_J=nan, k_xx=nan, k_yy=nan, k_zz=nan, k_xy=nan, k_xz=nan, k_yz=nan,
+                   **s)
+        out.append(row)
+    return out
+
+
+with run:
+    run.phase("build")
+    periodic.build(O, p, cv, run.result["derived"]["lattice_phi"], species.extra_engines(p["contact_law"], O, p["mu_s"]))
+    run.end_phase("build", 0)
+    run.phase("pack")
+
+    def check(done):
+        run.where = "packing, step %d" % done
+        guards.check(sampler.measure(0.0))
+
+    run.result["derived"].update(periodic.pack(O, p, cv, run.result["derived"]["lattice_phi"], check))
+    run.result["structure"]["after_pack"] = packing.structure_indicator(O)
+    run.end_phase("pack", run.result["derived"]["pack_steps"])
+
+    run.phase("export")
+    os.makedirs(work, exist_ok=True)
+    h, pos, vel, spin, rad, mass = lx.wrapped_state(O, p["gamma"])
+    lx.write_data(os.path.join(work, "state.data"), h, pos, vel, spin, rad, mass)
+    lx.write_input(os.path.join(work, "in.shear"), "state.data", "lammps.log", dt, p["gamma"], shear_steps,
+                   sample_every, coeff, skin=0.1 * R, thermo=lx.THERMO_SHEAR)
+    run.end_phase("export", 0)
+
+    run.phase("shear")
+    run.where = "LAMMPS shear (%s)" % work
+    with open(os.path.join(work, "lammps.screen"), "w") as screen:
+        proc = subprocess.run([lmp, "-in", "in.shear", "-screen", "none"], cwd=work, stdout=screen,
+                              stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                              env=dict(os.environ, OMP_NUM_THREADS="1"))
+    run.end_phase("shear", shear_steps)
+    names, table = lx.read_thermo_table(os.path.join(work, "lammps.log")) if \
+        os.path.exists(os.path.join(work, "lammps.log")) else (None, [])
+    rows[:] = to_rows(names, table) if table else []
+    if proc.returncode != 0:
+        with open(os.path.join(work, "lammps.screen")) as f:
+            tail = f.read()[-1500:]
+        raise RuntimeError("LAMMPS exited with status %d after %d samples: %s" % (proc.returncode, len(rows), tail))
+    bad = [r["strain"] for r in rows if not all(math.isfinite(r[c]) for c in ("s_zz", "s_yz", "overlap_max_d"))]
+    if bad:
+        raise harness.GuardTripped("NaN in the LAMMPS samples from gamma*t = %g" % bad[0])
+    over = [r["strain"] for r in rows if r["overlap_max_d"] > p["max_overlap"]]
+    if over:
+        raise harness.GuardTripped("maximum overlap exceeds max_overlap=%g d at gamma*t = %g" % (p["max_overlap"], over[0]))
+    expected = -(-shear_steps // sample_every) + 1          # every sample_every steps, and the last
+    if len(rows) != expected:
+        raise RuntimeError("LAMMPS logged %d samples, expected %d" % (len(rows), expected))
+    d = run.result["derived"]
+    d.update(strain_from_steps=p["gamma"] * dt * shear_steps, lammps_version=lx.lammps_version(os.path.join(work, "log.lammps")))
+    run.result["steady"] = sampling.steady_state(run.series_fn(), p["window_start"], p["window_end"])
+    run.result["cost"].update({"steps": d["pack_steps"] + 1 + shear_steps,
+                               "particle_steps": p["N"] * (d["pack_steps"] + 1 + shear_steps),
+                               "shear_particle_steps_per_s": p["N"] * shear_steps / run.result["cost"]["phases_s"]["shear"]})
