@@ -55,6 +55,7 @@ $(STUDY)/study.table: studies/profiles.py yade_scripts/parameters.py | setup
 
 ## runs: run the lines of the study table that have no complete result yet
 runs: $(STUDY)/study.table | setup
+	@$(PYTHON) studies/profiles.py expected-error $(STUDY_NAME)
 ifeq ($(BACKEND),slurm)
 	$(PYTHON) studies/slurm.py submit $< $(STUDY) --scene-kind $(SCENE) --margin $(SLURM_MARGIN) --wait
 else

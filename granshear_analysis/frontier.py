@@ -75,3 +75,38 @@ def table_markdown(df, cols):
 
 def as_frame(rows):
     return pd.DataFrame(rows)
+
+
+def expected_error_text(profile, recommended):
+    """One sentence on the measured expected error of a study profile, from the frontier's
+    per-case recommendations (a table like studies/reference/frontier_recommended.csv:
+    case, reference, reference_se, quick_error, quick_error_se, quick_rel_error,
+    paper_equivalent, paper_equivalent_error).  Says so when nothing was measured."""
+    need = {"case", "reference_se", "quick_error", "quick_error_se", "quick_rel_error", "paper_equivalent",
+            "paper_equivalent_error"}
+    if recommended is None or len(recommended) == 0 or not need <= set(recommended.columns):
+        return "Expected error of profile %s: not measured yet (make error-vs-runtime)." % profile
+    cases = ", ".join(recommended["case"])
+    if profile == "paper":
+        return ("Profile paper is the paper's own setting; the statistical standard error of tau/sigma per run"
+                " is %s (measured, %s)." % (_list(recommended["reference_se"]), ", ".join(
+                    "%s with setting %s" % (c, r) for c, r in zip(recommended["case"], recommended["reference"]))))
+    if profile == "quick":
+        q = recommended[recommended["quick_error"].notna()]
+        if q.empty:
+            return "Expected error of profile quick: not measured yet (make error-vs-runtime)."
+        return ("Expected error of profile quick (measured against the paper's setting, case %s): tau/sigma"
+                " off by %s, i.e. %s relative." % (
+                    ", ".join(q["case"]),
+                    ", ".join("%+.3f +- %.3f" % (e, s) for e, s in zip(q["quick_error"], q["quick_error_se"])),
+                    ", ".join("%+.0f %%" % (100 * r) for r in q["quick_rel_error"])))
+    if profile == "paper_equivalent":
+        return ("Profile paper_equivalent: the cheapest setting within 2 standard errors of the paper's setting"
+                " (measured, cases %s: %s, tau/sigma off by %s)." % (
+                    cases, ", ".join(recommended["paper_equivalent"]),
+                    ", ".join("%+.3f" % e for e in recommended["paper_equivalent_error"])))
+    return "Expected error of profile %s: not measured (only quick, paper and paper_equivalent are)." % profile
+
+
+def _list(values):
+    return ", ".join("%.3f" % v for v in values)

@@ -26,11 +26,12 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-sys.path[:0] = [ROOT, os.path.join(ROOT, "yade_scripts")]
+sys.path[:0] = [ROOT, HERE, os.path.join(ROOT, "yade_scripts")]
 
 import numpy as np  # noqa: E402
 
 import parameters as P  # noqa: E402
+import profiles  # noqa: E402
 from granshear_analysis import frontier as fr  # noqa: E402
 from granshear_analysis.stats import mean_se, ratio_se  # noqa: E402
 
@@ -45,8 +46,12 @@ FINEST = dict(N=2000, dt_frac=1.0 / 50.0, strain_end=12.0, window_start=6.0, win
 # per case: the reference first (the longest run, in one job slot), then the variants from
 # the cheapest up (in the other slot), so a study cut short has a reference and its cheap
 # neighbours rather than many variants and nothing to compare them with
-RUN_VARIANTS = [("fin", {}), ("N250", dict(N=250)), ("N500", dict(N=500)), ("dt10", dict(dt_frac=0.1)),
-                ("dt15", dict(dt_frac=1.0 / 15.0)), ("N1000", dict(N=1000)), ("dt25", dict(dt_frac=0.04))]
+# the quick profile's own setting (several settings changed at once: N, dt, window), run
+# directly so that its expected error is measured rather than added up from the others
+PROFILE_VARIANTS = {"quick": {k: v for k, v in profiles.PROFILES["quick"]["fixed"].items()}}
+RUN_VARIANTS = [("fin", {}), ("quick", PROFILE_VARIANTS["quick"]), ("N250", dict(N=250)), ("N500", dict(N=500)),
+                ("dt10", dict(dt_frac=0.1)), ("dt15", dict(dt_frac=1.0 / 15.0)), ("N1000", dict(N=1000)),
+                ("dt25", dict(dt_frac=0.04))]
 WINDOWS = [(3.0, 6.0), (4.0, 8.0), (6.0, 9.0), (9.0, 12.0)]
 SAMPLINGS = [2, 5, 10]
 REFERENCE_ORDER = ["fin", "N1000", "dt25", "N500"]     # the finest first
@@ -113,9 +118,12 @@ def analyse(folder):
         ref = have[ref_name]
         ref_vals = window_variant_values(ref, FINEST["window_start"], FINEST["window_end"])
 
-        def comparable(run):
+        def comparable(run, kind):
             """One setting at a time: a run is compared with the reference only if it
-            differs from it in at most one of N and dt (a cut-short study may lack 'fin')."""
+            differs from it in at most one of N and dt (a cut-short study may lack 'fin');
+            a profile's own setting is compared as a whole, with the finest reference only."""
+            if kind == "profile":
+                return ref_name == "fin"
             rp, qp = ref["params"], run["params"]
             return (rp["N"] != qp["N"]) + (rp["dt_frac"] != qp["dt_frac"]) <= 1
 
@@ -123,7 +131,7 @@ def analyse(folder):
             (mu, mu_se), (t, t_se) = vals
             dm, rel, nse = fr.errors(mu, mu_se, ref_vals[0][0], ref_vals[0][1])
             dt_, relt, nset = fr.errors(t, t_se, ref_vals[1][0], ref_vals[1][1])
-            if not comparable(run):
+            if not comparable(run, kind):
                 dm = rel = nse = relt = nset = math.nan
             return {"case": case, **CASES[case], "setting": setting, "kind": kind, "reference": ref_name,
                     "N": run["params"]["N"], "dt_frac": run["params"]["dt_frac"],
@@ -133,8 +141,9 @@ def analyse(folder):
                     "wall_s": wall, "particle_steps": psteps, "ref_se_mu_app": ref_vals[0][1]}
 
         for name, r in have.items():
-            vals = window_variant_values(r, FINEST["window_start"], FINEST["window_end"])
-            rows.append(row(name, "run", vals, r["cost"]["wall_s"], r["cost"]["particle_steps"], r))
+            vals = window_variant_values(r, r["params"]["window_start"], r["params"]["window_end"])
+            rows.append(row(name, "profile" if name in PROFILE_VARIANTS else "run", vals, r["cost"]["wall_s"],
+                            r["cost"]["particle_steps"], r))
         wall, ps = ref["cost"]["wall_s"], ref["cost"]["particle_steps"]
         for ws, we in WINDOWS:
             frac = we / ref["params"]["strain_end"]
@@ -159,20 +168,25 @@ def window_variant_values(r, ws, we):
 
 
 def recommend(df):
-    """Per case: the paper-equivalent setting (the cheapest run whose tau/sigma is within
-    2 combined SEs of the reference, i.e. indistinguishable at 95 %) and a quick setting
-    (the cheapest within 10 % relative error)."""
+    """Per case: the paper-equivalent setting, the cheapest setting (a run, a shorter window
+    of the reference or a sparser sampling) whose tau/sigma differs from the reference by at
+    most twice the reference's own standard error, i.e. within the statistical uncertainty
+    of the paper's setting at 95 %; and the measured error of the quick profile's setting."""
     out = []
-    runs = df[df.kind == "run"].copy()
-    for case, g in runs.groupby("case"):
-        g = g.assign(bound_2se=2 * g["combined_se_mu_app"], rel=g["rel_diff_mu_app"].abs())
-        pe = fr.select_cheapest(g, "bound_2se", None)
-        q = fr.select_cheapest(g, None, 0.10, error_col="rel")
-        out.append({"case": case, "reference": g["reference"].iloc[0],
+    for case, g in df.groupby("case"):
+        ref_se = g["ref_se_mu_app"].iloc[0]
+        cand = g[(g.kind != "profile") & g["diff_mu_app"].notna()].assign(bound=2 * ref_se)
+        pe = fr.select_cheapest(cand, "bound", None)
+        q = g[g.kind == "profile"]
+        q = q.iloc[0] if len(q) and math.isfinite(q["diff_mu_app"].iloc[0]) else None
+        ref_row = g[g.setting == g["reference"].iloc[0]]
+        out.append({"case": case, "reference": g["reference"].iloc[0], "reference_se": ref_se,
+                    "reference_wall_s": ref_row["wall_s"].iloc[0] if len(ref_row) else math.nan,
                     "paper_equivalent": pe["setting"] if pe is not None else "none measured",
                     "paper_equivalent_error": pe["diff_mu_app"] if pe is not None else math.nan,
                     "paper_equivalent_wall_s": pe["wall_s"] if pe is not None else math.nan,
-                    "quick": q["setting"] if q is not None else "none measured",
+                    "quick_error": q["diff_mu_app"] if q is not None else math.nan,
+                    "quick_error_se": q["combined_se_mu_app"] if q is not None else math.nan,
                     "quick_rel_error": q["rel_diff_mu_app"] if q is not None else math.nan,
                     "quick_wall_s": q["wall_s"] if q is not None else math.nan})
     return fr.as_frame(out)
@@ -183,7 +197,7 @@ def plot(df, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 5))
-    marks = {"run": "o", "window": "s", "sampling": "^"}
+    marks = {"run": "o", "window": "s", "sampling": "^", "profile": "*"}
     for k, (case, g) in enumerate(df.groupby("case")):
         for kind, s in g.groupby("kind"):
             ax.scatter(s.wall_s, s.abs_diff.clip(lower=1e-5), marker=marks[kind], color="C%d" % k, alpha=0.8,

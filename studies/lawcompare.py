@@ -127,6 +127,9 @@ def analyse(folder, reference_out=None):
         return 1
     runs, box = allruns[~allruns.box], allruns[allruns.box]
     dev = lc.deviations(runs, REFERENCE)
+    if dev.empty:
+        print("granshear: no YADE runs with a LAMMPS reference of the same case in %s yet" % folder)
+        return 1
     summ = lc.summary(dev, by=("law", "mu_r"))
     default0 = lc.pick_default(summ[summ.mu_r == 0], ("frictvisco", "cohfrict"))
     default1 = lc.pick_default(summ[summ.mu_r > 0], ("cohfrict",))

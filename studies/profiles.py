@@ -157,6 +157,19 @@ def _dur(hours):
     return "%.0f min" % max(1.0, hours * 60.0)
 
 
+RECOMMENDED = os.path.join(HERE, "reference", "frontier_recommended.csv")
+
+
+def expected_error(profile, path=RECOMMENDED):
+    """The measured expected error of a profile (studies/reference, from make error-vs-runtime)."""
+    import pandas as pd
+    sys.path.insert(0, os.path.join(HERE, ".."))
+    from granshear_analysis.frontier import expected_error_text
+    if scene_of(profile) != "lebc":
+        return "Expected error of profile %s: the frontier measures the Lees-Edwards cell only." % profile
+    return expected_error_text(profile, pd.read_csv(path) if os.path.exists(path) else None)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -165,12 +178,16 @@ def main(argv=None):
     t = sub.add_parser("table", help="write the yade-batch table of a profile")
     t.add_argument("profile", choices=sorted(PROFILES))
     t.add_argument("path")
+    e = sub.add_parser("expected-error", help="print the measured expected error of a profile")
+    e.add_argument("profile", choices=sorted(PROFILES))
     c = sub.add_parser("cost", help="print the estimated cost of every profile")
     c.add_argument("--jobs", type=int, default=2)
     c.add_argument("--bench", default=os.path.join("results", "bench.json"))
     a = ap.parse_args(argv)
     if a.cmd == "scene":
         print(scene_of(a.profile))
+    elif a.cmd == "expected-error":
+        print("granshear: " + expected_error(a.profile))
     elif a.cmd == "table":
         rows = write_table(a.profile, a.path)
         print("wrote %s (%d lines)" % (a.path, len(rows)))

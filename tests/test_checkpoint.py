@@ -76,3 +76,22 @@ def test_checkpoint_with_other_parameters_refused(tmp_path):
     p = run_yade(SCENE, env={"GRANSHEAR_RESULTS": str(tmp_path), "YADE_BATCH": "%s:2" % t}, check=False)
     assert p.returncode == 2
     assert "was made with other parameters (mu_s: 0.5 there, 0.3 now)" in p.stdout
+
+
+def test_checkpoint_from_before_a_new_parameter_resumes(tmp_path):
+    """A checkpoint written before a parameter existed resumes when that parameter has its
+    default (the behaviour it had then), and is refused when it is set otherwise."""
+    import harness
+    import parameters as P
+
+    class FakeRun:
+        path = str(tmp_path / "run.json")
+
+    ck = harness.Checkpoint(FakeRun())
+    p = P.validate({"mu_r": 0.0, "contact_law": "frictvisco"})
+    old = {k: v for k, v in p.items() if k != "accept_lebc_defect"}
+    (tmp_path / "run.ckpt-1.yade.bin.gz").write_bytes(b"scene")
+    (tmp_path / "run.ckpt.json").write_text(json.dumps({"params": old, "done": 10, "scene_file": "run.ckpt-1.yade.bin.gz"}))
+    assert ck.load(p)["done"] == 10
+    with pytest.raises(P.ParameterError, match="mu_s"):
+        ck.load(dict(p, mu_s=0.3))

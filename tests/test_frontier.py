@@ -34,3 +34,14 @@ def test_errors_and_variants():
     m = fr.window_variant(series, 0.5, 1.0, lambda s: s["x"].mean())
     assert m == np.mean([5, 6, 7, 8, 9, 10])
     assert fr.subsample(series, 5)["x"] == [0, 5, 10]
+
+
+def test_expected_error_text():
+    rec = pd.DataFrame({"case": ["c1"], "reference": ["fin"], "reference_se": [0.008], "quick_error": [-0.03],
+                        "quick_error_se": [0.012], "quick_rel_error": [-0.066], "paper_equivalent": ["N1000"],
+                        "paper_equivalent_error": [0.004]})
+    assert "-0.030 +- 0.012" in fr.expected_error_text("quick", rec) and "-7 %" in fr.expected_error_text("quick", rec)
+    assert "0.008" in fr.expected_error_text("paper", rec)
+    assert "N1000" in fr.expected_error_text("paper_equivalent", rec)
+    assert "not measured yet" in fr.expected_error_text("quick", rec.iloc[0:0])
+    assert "not measured yet" in fr.expected_error_text("quick", rec.assign(quick_error=math.nan))

@@ -90,3 +90,18 @@ def test_study_lines_are_valid_and_complete():
     assert sum(1 for _, d, _ in rows if d.startswith("frictvisco_")) == 9
     stock = [p for _, d, p in rows if d.startswith("viscel_mus")]
     assert stock and all(p["accept_lebc_defect"] == 1 and p["mu_r"] == 0 for p in stock)
+
+
+def test_results_carry_the_measured_deviation_of_their_law(tmp_path):
+    """species.measured_deviation reads the committed summary: the row of the law at the
+    measured mu_r nearest to the run's; None for a law that was not measured."""
+    import species
+    path = tmp_path / "summary.csv"
+    path.write_text("law,mu_r,cases,mu_app_mean_rel,sigma_dkn_mean_rel,overlap_mean_d_mean_rel,Z_mean_rel,"
+                    "mu_app_chi2_per_case\ncohfrict,0.0,9,0.01,0.02,0.03,0.04,1.5\n"
+                    "cohfrict,0.1,9,0.05,0.06,0.07,0.08,3.5\n")
+    d = species.measured_deviation("cohfrict", 0.2, str(path))
+    assert d["measured_at_mu_r"] == 0.1 and d["mu_app_mean_rel"] == 0.05 and d["cases"] == 9
+    assert species.measured_deviation("cohfrict", 0.0, str(path))["Z_mean_rel"] == 0.04
+    assert species.measured_deviation("frictvisco", 0.0, str(path)) is None
+    assert species.measured_deviation("cohfrict", 0.0, str(tmp_path / "missing.csv")) is None

@@ -48,7 +48,8 @@ run.result["derived"] = dict(cv, L_m=L, H_m=L, lattice_phi=min(P.LATTICE_PHI, p[
                              shear_steps=shear_steps, sample_every_steps=sample_every)
 run.result["contact"] = {"law": p["contact_law"], "rolling_law": p["rolling_law"],
                          "deviation_from_paper": law["deviation"], "dashpots": law["dashpots"],
-                         "fails_boundary_pair_test": not law["lebc_ok"]}
+                         "fails_boundary_pair_test": not law["lebc_ok"],
+                         "measured_deviation": species.measured_deviation(p["contact_law"], p["mu_r"])}
 sampler = sampling.Sampler(O, p["contact_law"], law["stored_force_is_total"], P.DIAMETER_M, p["N"])
 ke_ref = 0.5 * p["N"] * m * ((p["gamma"] * L) ** 2 + p["pack_v_rms"] ** 2)
 guards = harness.Guards(p["max_overlap"], p["max_ke_factor"], ke_ref)

@@ -51,7 +51,8 @@ run.result["derived"] = dict(cv, L_m=L, H_m=H, lid_speed_m_s=v_lid, lattice_phi=
                              shear_steps=shear_steps)
 run.result["contact"] = {"law": p["contact_law"], "rolling_law": p["rolling_law"],
                          "deviation_from_paper": law["deviation"], "dashpots": law["dashpots"],
-                         "wall_friction_share": species.WALL_FRICTION_SHARE}
+                         "wall_friction_share": species.WALL_FRICTION_SHARE,
+                         "measured_deviation": species.measured_deviation(p["contact_law"], p["mu_r"])}
 ke_ref = 0.5 * p["N"] * m * (v_lid ** 2 + p["pack_v_rms"] ** 2)
 guards = harness.Guards(p["max_overlap"], p["max_ke_factor"], ke_ref)
 args = (p["contact_law"], p["rolling_law"], p["mu_s"], p["mu_r"], kn, kt, P.DAMPING_RATIO, m, P.DENSITY_KG_M3, R)

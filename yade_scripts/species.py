@@ -23,6 +23,7 @@ The law metadata below is pure Python (parameters.py reads it without YADE); the
 that build YADE objects import YADE when called.
 """
 import math
+import os
 
 ROLLING_LAWS = ("none", "elastic_plastic")
 
@@ -209,6 +210,32 @@ def extra_engines(law, O, mu_s):
         return []
     import viscel_fix
     return [viscel_fix.install(O, mu_s)]
+
+
+MEASURED_TABLE = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                              "studies", "reference", "lawcompare_summary.csv")
+
+
+def measured_deviation(law, mu_r, path=MEASURED_TABLE):
+    """The measured deviation of `law` from the LAMMPS paper-like reference (make
+    law-comparison; the committed summary studies/reference/lawcompare_summary.csv), for the
+    measured mu_r nearest to this run's: mean relative deviation of tau/sigma, sigma d/kn, the
+    mean overlap and Z over the cases, and chi2 per case of tau/sigma.  None if not measured."""
+    import csv
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        rows = [r for r in csv.DictReader(f) if r["law"] == law]
+    if not rows:
+        return None
+    r = min(rows, key=lambda r: abs(float(r["mu_r"]) - mu_r))
+    out = {"source": os.path.relpath(path, os.path.dirname(os.path.dirname(os.path.dirname(path)))),
+           "measured_in": "the Lees-Edwards cell against LAMMPS with the paper-like model",
+           "measured_at_mu_r": float(r["mu_r"]), "cases": int(r["cases"])}
+    for q in ("mu_app", "sigma_dkn", "overlap_mean_d", "Z"):
+        out[q + "_mean_rel"] = float(r[q + "_mean_rel"])
+    out["mu_app_chi2_per_case"] = float(r["mu_app_chi2_per_case"])
+    return out
 
 
 def read_back(O, select=None):
