@@ -129,3 +129,29 @@ def test_lammps_rolling_matches_the_cohfrict_law(tmp_path):
     late = rolling_probe(tmp_path, coeff, 4000, 1000, omega, gap)
     assert late[-1][2] == pytest.approx(-fn, rel=1e-9)                 # fz on 1: pushed away from 2
     assert -late[-1][1] == pytest.approx(mu_r * R * fn, rel=1e-9)      # the eq. 5 cap
+
+
+def test_lammps_shear_scene(tmp_path):
+    """The reference scene end to end on a small cell: complete, every sample there, and its
+    first sample (the exported state, before LAMMPS moves) has YADE's contacts and overlaps."""
+    env = dict(os.environ, OMP_NUM_THREADS="1", GRANSHEAR_RESULTS=str(tmp_path))
+    env.pop("DISPLAY", None)
+    p = subprocess.run(["yade", "-n", "-j1", "-x", os.path.join(ROOT, "yade_scripts", "lammps_shear.py"), "N=200",
+                        "mu_r=0.1", "phi=0.62", "strain_end=0.2", "window_start=0.1", "window_end=0.2",
+                        "sample_strain=0.01"], env=env, capture_output=True, text=True, timeout=600,
+                       stdin=subprocess.DEVNULL)
+    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
+    (res,) = [f for f in os.listdir(tmp_path) if f.endswith(".json")]
+    with open(tmp_path / res) as f:
+        r = json.load(f)
+    assert r["status"] == "complete" and r["scene"] == "lammps_shear"
+    assert "rolling sds" in r["contact"]["pair_coeff"] and r["derived"]["lammps_version"].startswith("LAMMPS")
+    s, y = r["series"], r["derived"]["yade_at_export"]
+    assert len(s["strain"]) == 21 and s["strain"][-1] == pytest.approx(0.2, abs=1e-5)     # whole steps
+    assert s["n_contacts"][0] == y["n_contacts"] > 100
+    # YADE's penetrationDepth is from the geometry at the start of its last step (positions one
+    # step earlier than the exported ones): about 5e-5 relative here, so 1e-3
+    assert s["overlap_mean_d"][0] == pytest.approx(y["overlap_mean_d"], rel=1e-3)
+    assert s["overlap_max_d"][0] == pytest.approx(y["overlap_max_d"], rel=1e-3)
+    st = r["steady"]
+    assert st["sigma_Pa"]["mean"] > 0 and st["tau_Pa"]["mean"] > 0 and 0.05 < st["mu_app"]["mean"] < 1.5

@@ -112,6 +112,9 @@ with run:
     run.end_phase("pack", run.result["derived"]["pack_steps"])
 
     run.phase("export")
+    at_export = sampler.measure(0.0)
+    run.result["derived"]["yade_at_export"] = {k: at_export[k] for k in ("Z", "n_contacts", "overlap_mean_d",
+                                                                         "overlap_max_d", "s_zz")}
     os.makedirs(work, exist_ok=True)
     h, pos, vel, spin, rad, mass = lx.wrapped_state(O, p["gamma"])
     lx.write_data(os.path.join(work, "state.data"), h, pos, vel, spin, rad, mass)
