@@ -46,7 +46,7 @@ setup-slurm:
 setup-lammps:
 	$(call install_missing,$(LAMMPS_PACKAGES))
 
-## study: the study of PROFILE (quick | paper) end to end: table, runs, report;
+## study: the study of PROFILE (quick | paper | paper_equivalent) end to end: table, runs, report;
 ##        SCENE=sbc runs the baffled box's study of that profile instead
 study: runs report
 

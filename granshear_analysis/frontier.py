@@ -101,8 +101,9 @@ def expected_error_text(profile, recommended):
                     ", ".join("%+.3f +- %.3f" % (e, s) for e, s in zip(q["quick_error"], q["quick_error_se"])),
                     ", ".join("%+.0f %%" % (100 * r) for r in q["quick_rel_error"])))
     if profile == "paper_equivalent":
-        return ("Profile paper_equivalent: the cheapest setting within 2 standard errors of the paper's setting"
-                " (measured, cases %s: %s, tau/sigma off by %s)." % (
+        return ("Profile paper_equivalent: the cheapest setting whose error (its bias and its own standard error"
+                " together) stays within twice the paper setting's standard error (measured, cases %s: %s,"
+                " tau/sigma off by %s)." % (
                     cases, ", ".join(recommended["paper_equivalent"]),
                     ", ".join("%+.3f" % e for e in recommended["paper_equivalent_error"])))
     return "Expected error of profile %s: not measured (only quick, paper and paper_equivalent are)." % profile

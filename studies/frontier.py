@@ -57,6 +57,25 @@ SAMPLINGS = [2, 5, 10]
 REFERENCE_ORDER = ["fin", "N1000", "dt25", "N500"]     # the finest first
 
 
+def setting_overrides(name):
+    """The parameters a setting of the table changes from FINEST: a run variant ('dt10',
+    'N250', ...), a window of the reference ('fin_win6-9': a run to 9 averaged over 6..9) or
+    a sampling ('fin_sample0.05')."""
+    variants = dict(RUN_VARIANTS)
+    if name in variants:
+        return dict(variants[name])
+    base, _, what = name.partition("_")
+    over = dict(variants.get(base, {}))
+    if what.startswith("win"):
+        ws, we = (float(x) for x in what[3:].split("-"))
+        over.update(window_start=ws, window_end=we, strain_end=we)
+    elif what.startswith("sample"):
+        over.update(sample_strain=float(what[6:]))
+    else:
+        raise ValueError("setting %r: not a frontier setting" % name)
+    return over
+
+
 def table_lines():
     """(description, params) of every run, cheapest cases and lines first."""
     out = []
@@ -169,14 +188,17 @@ def window_variant_values(r, ws, we):
 
 def recommend(df):
     """Per case: the paper-equivalent setting, the cheapest setting (a run, a shorter window
-    of the reference or a sparser sampling) whose tau/sigma differs from the reference by at
-    most twice the reference's own standard error, i.e. within the statistical uncertainty
-    of the paper's setting at 95 %; and the measured error of the quick profile's setting."""
+    of the reference or a sparser sampling) whose error in tau/sigma stays within the
+    statistical uncertainty of the paper's setting at 95 %: its measured difference from the
+    reference and its own standard error together, sqrt(diff^2 + se^2), at most twice the
+    reference's standard error (so a noisy setting cannot pass by a lucky mean); and the
+    measured error of the quick profile's setting."""
     out = []
     for case, g in df.groupby("case"):
         ref_se = g["ref_se_mu_app"].iloc[0]
-        cand = g[(g.kind != "profile") & g["diff_mu_app"].notna()].assign(bound=2 * ref_se)
-        pe = fr.select_cheapest(cand, "bound", None)
+        cand = g[(g.kind != "profile") & g["diff_mu_app"].notna()]
+        cand = cand.assign(bound=2 * ref_se, rms_error=np.hypot(cand["diff_mu_app"], cand["mu_app_se"]))
+        pe = fr.select_cheapest(cand[cand.setting != g["reference"].iloc[0]], "bound", None, error_col="rms_error")
         q = g[g.kind == "profile"]
         q = q.iloc[0] if len(q) and math.isfinite(q["diff_mu_app"].iloc[0]) else None
         ref_row = g[g.setting == g["reference"].iloc[0]]

@@ -134,10 +134,11 @@ def analyse(folder, reference_out=None):
     default0 = lc.pick_default(summ[summ.mu_r == 0], ("frictvisco", "cohfrict"))
     default1 = lc.pick_default(summ[summ.mu_r > 0], ("cohfrict",))
     stamp = datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M UTC")
-    versions = sorted(set(runs.yade)), sorted(set(v for v in runs.lammps if v)), sorted(set(runs.git))
+    versions = (sorted(set(allruns.yade)), sorted(set(v for v in allruns.lammps if v)),
+                sorted(set(g[:10] + ("+dirty" if g.endswith("+dirty") else "") for g in allruns.git)))
     md = ["# Contact-law fidelity: YADE laws against LAMMPS with the paper-like model", "",
           "Measured by `make law-comparison` (studies/lawcompare.py), %s, on this machine (2 vCPU), from %d"
-          " complete runs in %s.  YADE %s; %s; git %s." % (stamp, len(runs), folder, ", ".join(versions[0]),
+          " complete runs in %s.  YADE %s; %s; git revisions %s (the runs' own records: results/lawcompare/*.json)." % (stamp, len(allruns), folder, ", ".join(versions[0]),
                                                             ", ".join(versions[1]), ", ".join(versions[2])),
           "Settings of every run: %s.  Reference: LAMMPS pair_style granular (hooke + normal dashpot,"
           " linear_history with the tangential dashpot, total normal force clipped at 0, rolling sds with"
@@ -176,8 +177,42 @@ def analyse(folder, reference_out=None):
         summ.to_csv(os.path.join(d, "lawcompare_summary.csv"), index=False)
         with open(os.path.join(d, "lawcompare.md"), "w") as f:
             f.write("\n".join(md))
+    plot(runs, dev, os.path.join(out, "lawcompare.png"))
     print("\n".join(md[:12]))
     return 0
+
+
+def plot(runs, dev, path):
+    """tau/sigma of every case and law with its standard error (top) and each law's
+    deviation from LAMMPS in combined SEs (bottom)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    cases = runs[["mu_r", "mu_s", "phi"]].drop_duplicates().sort_values(["mu_r", "mu_s", "phi"]).reset_index(drop=True)
+    pos = {tuple(r): k for k, r in cases.iterrows()}
+    laws = [REFERENCE] + sorted(set(runs.law) - {REFERENCE})
+    fig, (ax, az) = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True, gridspec_kw={"height_ratios": [3, 2]})
+    for j, law in enumerate(laws):
+        g = runs[runs.law == law]
+        x = [pos[(r.mu_r, r.mu_s, r.phi)] + 0.12 * (j - len(laws) / 2) for r in g.itertuples()]
+        ax.errorbar(x, g.mu_app, yerr=g.mu_app_se, fmt="o" if law == REFERENCE else ".", ms=6 if law == REFERENCE else 5,
+                    capsize=2, label=law, color="k" if law == REFERENCE else "C%d" % j)
+        d = dev[dev.law == law]
+        if len(d):
+            xd = [pos[(r.mu_r, r.mu_s, r.phi)] + 0.12 * (j - len(laws) / 2) for r in d.itertuples()]
+            az.plot(xd, d.mu_app_z, "o", color="C%d" % j, label=law)
+    for a in (ax, az):
+        a.grid(alpha=0.3)
+    az.axhspan(-2, 2, color="0.9", zorder=0)
+    az.set_ylabel("(law - LAMMPS) / SE")
+    ax.set_ylabel("tau / sigma")
+    ax.set_title("contact laws against LAMMPS with the paper-like model (N = %d, %g 1/s)" % (SETTINGS["N"], SETTINGS["gamma"]))
+    ax.legend(fontsize=8, ncol=3)
+    az.set_xticks(range(len(cases)))
+    az.set_xticklabels(["mu_r %g\nmu_s %g\nphi %.2f" % tuple(r) for r in cases.itertuples(index=False)], fontsize=6)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
 
 
 def main(argv=None):

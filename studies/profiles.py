@@ -12,6 +12,10 @@ Profiles
          N = 250, dt = tc/25, gamma*t to 3, averages over 1.5..3 (16 runs).  Its numbers
          are not the paper's: smaller cell, coarser step, shorter window (the error-against-
          run-time study, issue 7, measures what that costs in accuracy).
+* paper_equivalent  The paper's grid at the cheapest setting whose measured error stays
+         within the statistical uncertainty of the paper's setting (the error-against-run-time
+         study, issue 7): dt = tc/10, otherwise the paper's.  Provisional: measured on one
+         reference case so far.
 * sbc_paper, sbc_quick  The baffled box (yade_scripts/sbc_shear.py): H/L = 1, 2, 4 with
          N = 2000, 4000, 8000, mu_s = 0.5, mu_r = 0.1, both shear rates, phi 0.56..0.62
          (42 runs); the quick variant H/L = 1, 2 with N = 250, 500 at 100 1/s (8 runs).
@@ -40,6 +44,13 @@ PROFILES = {
                             gamma=(100.0,)),
                   fixed=dict(N=250, dt_frac=1.0 / 25.0, strain_end=3.0, window_start=1.5,
                              window_end=3.0, sample_strain=0.01)),
+    # the cheapest setting measured to stay within the paper setting's uncertainty
+    # (make error-vs-runtime, studies/reference/frontier_recommended.csv; tests/test_frontier.py
+    # checks that this profile is that measurement's): PROVISIONAL, case c1 only so far
+    "paper_equivalent": dict(grid=dict(mu_s=(0.1, 0.3, 0.5, 0.7, 0.9), mu_r=(0.0, 0.1, 0.2), phi=PHI_PAPER,
+                                       gamma=(10.0, 100.0)),
+                             fixed=dict(N=2000, dt_frac=1.0 / 10.0, strain_end=12.0, window_start=6.0,
+                                        window_end=12.0, sample_strain=0.01)),
     # the baffled box (sbc_shear.py): H/L = 1, 2, 4 with N = 2000, 4000, 8000 (section 2.3.2)
     "sbc_paper": dict(scene="sbc",
                       grid=dict(size=((1.0, 2000), (2.0, 4000), (4.0, 8000)), mu_s=(0.5,), mu_r=(0.1,),

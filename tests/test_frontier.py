@@ -1,10 +1,17 @@
 """The frontier and profile-selection code, on synthetic numbers with a known answer."""
 import math
+import os
+import sys
 
 import numpy as np
 import pandas as pd
+import pytest
 
+import parameters as P
 from granshear_analysis import frontier as fr
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "studies"))
 
 
 def test_pareto_known_front():
@@ -45,3 +52,29 @@ def test_expected_error_text():
     assert "N1000" in fr.expected_error_text("paper_equivalent", rec)
     assert "not measured yet" in fr.expected_error_text("quick", rec.iloc[0:0])
     assert "not measured yet" in fr.expected_error_text("quick", rec.assign(quick_error=math.nan))
+
+
+def test_setting_overrides():
+    import frontier
+    assert frontier.setting_overrides("dt10") == {"dt_frac": 0.1}
+    assert frontier.setting_overrides("fin_win6-9") == {"window_start": 6.0, "window_end": 9.0, "strain_end": 9.0}
+    assert frontier.setting_overrides("N500_sample0.05") == {"N": 500, "sample_strain": 0.05}
+    with pytest.raises(ValueError, match="not a frontier setting"):
+        frontier.setting_overrides("fin_bogus")
+
+
+def test_paper_equivalent_profile_is_the_measured_one():
+    """The paper_equivalent profile's settings are those of the committed measurement: the
+    paper's setting with the overrides of the most expensive per-case recommendation (so it
+    is within the bound in every measured case)."""
+    import frontier
+    import profiles
+    rec = pd.read_csv(os.path.join(ROOT, "studies", "reference", "frontier_recommended.csv"))
+    measured = [s for s in rec["paper_equivalent"] if s != "none measured"]
+    assert measured, "no case has a paper-equivalent setting measured"
+    steps = {s: profiles.steps(dict(P.validate(dict(frontier.FINEST, **frontier.setting_overrides(s))))) *
+             dict(frontier.FINEST, **frontier.setting_overrides(s))["N"] for s in measured}
+    costliest = max(measured, key=steps.get)
+    want = dict(frontier.FINEST, **frontier.setting_overrides(costliest))
+    assert profiles.PROFILES["paper_equivalent"]["fixed"] == want
+    assert profiles.PROFILES["paper_equivalent"]["grid"] == profiles.PROFILES["paper"]["grid"]
