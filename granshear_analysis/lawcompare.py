@@ -57,8 +57,9 @@ def deviations(runs, reference):
 
 def summary(dev, by=("law",)):
     """Per law (and whatever else `by` names, e.g. mu_r): the number of cases and, per
-    quantity, the mean relative deviation with its spread over cases, the largest |z| and
-    chi2 / n (about 1 when the deviations are noise)."""
+    quantity, the mean and the median relative deviation (the median is robust where a
+    reference is near zero, e.g. the stress of an unjammed cell), the spread over cases, the
+    largest |z| and chi2 / n (about 1 when the deviations are noise)."""
     rows = []
     for key, g in dev.groupby(list(by) if len(by) > 1 else by[0]):
         key = key if isinstance(key, tuple) else (key,)
@@ -68,6 +69,7 @@ def summary(dev, by=("law",)):
             rel = g[q + "_rel"].to_numpy(dtype=float)
             z = g[q + "_z"].to_numpy(dtype=float)
             row[q + "_mean_rel"] = float(np.mean(rel))
+            row[q + "_median_rel"] = float(np.median(rel))     # robust where a reference is near 0
             row[q + "_rel_spread"] = float(np.std(rel, ddof=1)) if len(rel) > 1 else math.nan
             row[q + "_max_abs_z"] = float(np.max(np.abs(z)))
             row[q + "_chi2_per_case"] = float(np.mean(z ** 2))

@@ -145,8 +145,13 @@ def analyse(folder, reference_out=None):
           " the eq. 5 cap) from the same YADE packing.  diff = law - LAMMPS; z = diff / sqrt(se^2 +"
           " se_ref^2); standard errors are block-averaged." % ", ".join("%s=%g" % kv for kv in SETTINGS.items()),
           "", "## Per law (over its cases)", "",
+          "Per quantity: `_median_rel` the median over the cases of (law - LAMMPS) / LAMMPS (the median,"
+          " because below jamming the reference stress is near zero and relative deviations blow up),"
+          " `_max_abs_z` the largest deviation in combined SEs, `_chi2_per_case` the mean of z^2 (about 1"
+          " when the deviations are noise only).  Quantities: mu_app = tau/sigma, sigma_dkn = sigma d/kn,"
+          " overlap_mean_d = the mean overlap over d, Z = the coordination number.", "",
           table_markdown(summ, ["law", "mu_r", "cases"] + [c for q in lc.QUANTITIES for c in
-                                                           (q + "_mean_rel", q + "_max_abs_z", q + "_chi2_per_case")]),
+                                                           (q + "_median_rel", q + "_max_abs_z", q + "_chi2_per_case")]),
           "", "Default chosen from this table (smallest chi2 per case of tau/sigma): mu_r = 0: **%s**;"
           " mu_r > 0: **%s**." % (default0, default1), "", "## Every case", "",
           table_markdown(dev.sort_values(["mu_r", "mu_s", "phi", "law"]),
@@ -163,7 +168,7 @@ def analyse(folder, reference_out=None):
                "Velocity gradient zero, so ViscElPhys (the paper's springs and both dashpots) is right here;"
                " mu_r = 0; H/L = 1, N = 500, the same settings; the central-region contact stress.", "",
                table_markdown(bsumm, ["law", "cases"] + [c for q in lc.QUANTITIES for c in
-                                                         (q + "_mean_rel", q + "_max_abs_z", q + "_chi2_per_case")])
+                                                         (q + "_median_rel", q + "_max_abs_z", q + "_chi2_per_case")])
                if not bsumm.empty else "(no comparable runs yet)", "",
                table_markdown(bdev.sort_values(["mu_s", "phi", "law"]),
                               ["mu_s", "phi", "law", "mu_app", "mu_app_ref", "mu_app_diff", "mu_app_se_comb",

@@ -233,7 +233,9 @@ def measured_deviation(law, mu_r, path=MEASURED_TABLE):
            "measured_in": "the Lees-Edwards cell against LAMMPS with the paper-like model",
            "measured_at_mu_r": float(r["mu_r"]), "cases": int(r["cases"])}
     for q in ("mu_app", "sigma_dkn", "overlap_mean_d", "Z"):
-        out[q + "_mean_rel"] = float(r[q + "_mean_rel"])
+        for stat in ("_mean_rel", "_median_rel"):
+            if q + stat in r:
+                out[q + stat] = float(r[q + stat])
     out["mu_app_chi2_per_case"] = float(r["mu_app_chi2_per_case"])
     return out
 
