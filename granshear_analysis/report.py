@@ -102,6 +102,27 @@ def sbc_section(sbc_dir, lebc_runs, out, profile):
     return "\n".join(md), True
 
 
+LAW_SUMMARY = os.path.join(ROOT, "studies", "reference", "lawcompare_summary.csv")
+
+
+def law_deviation_lines(runs, path=LAW_SUMMARY):
+    """One line per (law, mu_r) of the study: its measured deviation from the LAMMPS
+    paper-like reference (make law-comparison), or that it was not measured."""
+    summ = pd.read_csv(path) if os.path.exists(path) else None
+    out = []
+    for (law, mu_r), _ in runs.groupby(["contact_law", "mu_r"]):
+        s = None if summ is None else summ[summ.law == law]
+        if s is None or s.empty:
+            out.append("- `%s` at mu_r = %g: deviation from the reference not measured." % (law, mu_r))
+            continue
+        r = s.iloc[(s.mu_r - mu_r).abs().argsort().iloc[0]]
+        out.append("- `%s` at mu_r = %g: measured against LAMMPS with the paper-like model (%d cases at mu_r = %g):"
+                   " tau/sigma %+.1f %% (median; chi2/case %.2f), sigma d/kn %+.1f %%, Z %+.1f %%."
+                   % (law, mu_r, r["cases"], r["mu_r"], 100 * r["mu_app_median_rel"], r["mu_app_chi2_per_case"],
+                      100 * r["sigma_dkn_median_rel"], 100 * r["Z_median_rel"]))
+    return out
+
+
 def sim_section(study_dir, out, profile, ft4_steady):
     runs, skipped = sim.load_study(study_dir)
     md = ["## Simulations: %s" % os.path.relpath(study_dir, ROOT), ""]
@@ -118,7 +139,8 @@ def sim_section(study_dir, out, profile, ft4_steady):
     md += ["**%s**" % label, "", frontier.expected_error_text(profile, rec) +
            " (studies/reference/frontier.md)", "",
            "Contact law deviations from the paper's model are stated in every result file "
-           "(`contact.deviation_from_paper`); see docs/CONTACT_LAWS.md.", ""]
+           "(`contact.deviation_from_paper`, `contact.measured_deviation`); see docs/CONTACT_LAWS.md.", ""]
+    md += law_deviation_lines(runs) + [""]
     runs.to_csv(os.path.join(out, "runs.csv"), index=False)
     loci = sim.yield_loci(runs)
     crit = sim.critical_phi(runs, "paper")
