@@ -10,29 +10,15 @@ import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(sys.argv[0]))
-sys.path[:0] = [os.path.join(HERE, "..", "..", "yade_scripts"), os.path.join(HERE, "..", "..")]
+sys.path[:0] = [HERE, os.path.join(HERE, "..", "..", "yade_scripts"), os.path.join(HERE, "..", "..")]
 
-import numpy as np
-import packing
-import parameters as P
-import species
+import small_cell
 from yade import O
 from yade._minieigenHP import Vector3
-from yade.wrapper import ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, NewtonIntegrator, PyRunner
+from yade.wrapper import PyRunner
 
-N, phi, gamma = 150, 0.6, 100.0
-R, m = P.DIAMETER_M / 2.0, P.particle_mass()
-dt = P.collision_time() / 50.0
-mat = species.material("viscel_fixed", "none", 0.5, 0.0, P.KN_N_PER_M, P.KT_N_PER_M, P.DAMPING_RATIO, m,
-                       P.DENSITY_KG_M3, R)
-packing.lattice(O, N, 0.25, R, mat, np.random.default_rng(4), 0.5)
-O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.1 * R),
-             species.interaction_loop("viscel_fixed")] + species.extra_engines("viscel_fixed", O, 0.5) + \
-            [NewtonIntegrator(damping=0.0)]
-O.dt = dt
-packing.shrink(O, 0.25, phi, 400.0, dt)
-packing.start_shear(O, gamma)
-O.run(2000, True)
+N = 150
+small_cell.sheared_viscel_fixed_cell(O, N, seed=4, shear_steps=2000)
 O.saveTmp("state")
 
 
