@@ -269,7 +269,15 @@ def main(argv=None):
             " runs in %s.  Reference per case: the finest setting that exists (column reference)." %
             (stamp, int((df.kind == "run").sum()), a.results))
     md = ["# Error against run time", "", prov, "", fr.table_markdown(df, cols), "", "## Recommended settings", "",
-          fr.table_markdown(rec, list(rec.columns)), ""]
+          fr.table_markdown(rec, list(rec.columns)), "",
+          "Criterion: paper-equivalent = the cheapest setting with sqrt(diff^2 + se^2) <= 2 se_ref in tau/sigma;"
+          " the quick profile's own setting is run and compared as a whole.", "",
+          "## What the profiles cost on this machine (make cost; throughput of make bench at N = 500, so"
+          " optimistic for N = 2000: c1's reference ran at %.2g particle-steps/s)" % (
+              df[(df.setting == "fin") & (df.kind == "run")].eval("particle_steps / wall_s").max()), ""]
+    md += ["- %s: %s; %s" % (prof, profiles.format_cost(profiles.cost(
+        [P.validate(r) for r in profiles.lines(prof)], 2)), fr.expected_error_text(prof, rec))
+        for prof in ("paper", "paper_equivalent", "quick")] + [""]
     for folder in [out] + ([a.reference_out] if a.reference_out else []):
         os.makedirs(folder, exist_ok=True)
         df[cols].to_csv(os.path.join(folder, "frontier.csv"), index=False)
