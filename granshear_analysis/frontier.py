@@ -10,9 +10,15 @@ combined statistical uncertainty sqrt(se^2 + se_ref^2).
 * select_cheapest(table, ...)  the cheapest setting whose error stays within a bound
 """
 import math
+import os
 
 import numpy as np
 import pandas as pd
+
+# the committed per-case recommendations (make error-vs-runtime), read by the report and by
+# `make study` for the expected error of a profile
+RECOMMENDED_CSV = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                               "studies", "reference", "frontier_recommended.csv")
 
 
 def pareto_front(cost, error):
@@ -75,6 +81,11 @@ def table_markdown(df, cols):
 
 def as_frame(rows):
     return pd.DataFrame(rows)
+
+
+def load_recommended(path=RECOMMENDED_CSV):
+    """The recommendations table, or None if it was never written."""
+    return pd.read_csv(path) if os.path.exists(path) else None
 
 
 def expected_error_text(profile, recommended):

@@ -11,7 +11,6 @@ import pandas as pd
 from . import frontier, ft4, ft4_io, plots, simulation as sim
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-RECOMMENDED = os.path.join(ROOT, "studies", "reference", "frontier_recommended.csv")
 PAPER = os.path.join(ROOT, "data", "paper")
 
 
@@ -135,8 +134,7 @@ def sim_section(study_dir, out, profile, ft4_steady):
     label = "Profile %s: %s; laws %s. %s" % (
         profile, profile_label(runs), "/".join(sorted(set(runs.contact_law + "+" + runs.rolling_law))),
         "NOT the paper's setting (reduced profile)." if profile != "paper" else "")
-    rec = pd.read_csv(RECOMMENDED) if os.path.exists(RECOMMENDED) else None
-    md += ["**%s**" % label, "", frontier.expected_error_text(profile, rec) +
+    md += ["**%s**" % label, "", frontier.expected_error_text(profile, frontier.load_recommended()) +
            " (studies/reference/frontier.md)", "",
            "Contact law deviations from the paper's model are stated in every result file "
            "(`contact.deviation_from_paper`, `contact.measured_deviation`); see docs/CONTACT_LAWS.md.", ""]

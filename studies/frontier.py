@@ -48,7 +48,7 @@ FINEST = dict(N=2000, dt_frac=1.0 / 50.0, strain_end=12.0, window_start=6.0, win
 # neighbours rather than many variants and nothing to compare them with
 # the quick profile's own setting (several settings changed at once: N, dt, window), run
 # directly so that its expected error is measured rather than added up from the others
-PROFILE_VARIANTS = {"quick": {k: v for k, v in profiles.PROFILES["quick"]["fixed"].items()}}
+PROFILE_VARIANTS = {"quick": dict(profiles.PROFILES["quick"]["fixed"])}
 RUN_VARIANTS = [("fin", {}), ("quick", PROFILE_VARIANTS["quick"]), ("N250", dict(N=250)), ("N500", dict(N=500)),
                 ("dt10", dict(dt_frac=0.1)), ("dt15", dict(dt_frac=1.0 / 15.0)), ("N1000", dict(N=1000)),
                 ("dt25", dict(dt_frac=0.04))]

@@ -50,7 +50,7 @@ SBC_LAWS = ("viscel", "frictvisco", "cohfrict")
 SBC_REFERENCE = "viscel"
 
 
-def laws_of(mu_s, mu_r, phi):
+def laws_of(mu_s, mu_r):
     """[(law name in the table, parameter overrides)] run for one case."""
     out = [("lammps", {}), ("cohfrict", dict(contact_law="cohfrict"))]
     if mu_r == 0:
@@ -73,7 +73,7 @@ def lines():
     for mu_r in MU_R:
         for mu_s in MU_S:
             for phi in PHI:
-                for law, over in laws_of(mu_s, mu_r, phi):
+                for law, over in laws_of(mu_s, mu_r):
                     p = dict(SETTINGS, mu_s=mu_s, mu_r=mu_r, phi=phi, **over)
                     P.validate(p)
                     desc = "%s_mus%g_mur%g_phi%.2f" % (law, mu_s, mu_r, phi)
@@ -91,7 +91,7 @@ def write_tables(folder):
             f.write("# granshear contact-law comparison (studies/lawcompare.py), %s scene\n" % table)
             f.write(" ".join(["description"] + cols) + "\n")
             for t, desc, p in rows:
-                if t == table:
+                if t == table:      # a column some lines leave out takes its default there
                     full = dict(P.DEFAULTS, **p)
                     f.write(" ".join([desc] + [repr(full[c]) for c in cols]) + "\n")
         os.replace(path + ".tmp", path)

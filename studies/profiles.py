@@ -120,10 +120,10 @@ def steps(p, scene="lebc"):
     dt = P.contact_values(p)["dt_s"]
     if scene == "sbc":
         pack = (p["phi"] / P.LATTICE_PHI - 1.0) / (p["pack_rate"] * dt)
-        return int(pack) + int(round(p["strain_end"] / (p["gamma"] * dt)))
+        return int(pack) + P.shear_schedule(p, dt)[0]
     K, _ = packing.shrink_steps(min(P.LATTICE_PHI, p["phi"]), p["phi"], p["pack_rate"], dt) \
         if p["phi"] > P.LATTICE_PHI else (0, 0)
-    return K + 1 + int(round(p["strain_end"] / (p["gamma"] * dt)))
+    return K + 1 + P.shear_schedule(p, dt)[0]
 
 
 def throughput(bench_path=None):
@@ -168,17 +168,13 @@ def _dur(hours):
     return "%.0f min" % max(1.0, hours * 60.0)
 
 
-RECOMMENDED = os.path.join(HERE, "reference", "frontier_recommended.csv")
-
-
-def expected_error(profile, path=RECOMMENDED):
+def expected_error(profile):
     """The measured expected error of a profile (studies/reference, from make error-vs-runtime)."""
-    import pandas as pd
     sys.path.insert(0, os.path.join(HERE, ".."))
-    from granshear_analysis.frontier import expected_error_text
+    from granshear_analysis.frontier import expected_error_text, load_recommended
     if scene_of(profile) != "lebc":
         return "Expected error of profile %s: the frontier measures the Lees-Edwards cell only." % profile
-    return expected_error_text(profile, pd.read_csv(path) if os.path.exists(path) else None)
+    return expected_error_text(profile, load_recommended())
 
 
 def main(argv=None):

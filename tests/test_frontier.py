@@ -69,7 +69,8 @@ def test_paper_equivalent_profile_is_the_measured_one():
     is within the bound in every measured case)."""
     import frontier
     import profiles
-    rec = pd.read_csv(os.path.join(ROOT, "studies", "reference", "frontier_recommended.csv"))
+    rec = fr.load_recommended()
+    assert rec is not None, "studies/reference/frontier_recommended.csv is missing"
     measured = [s for s in rec["paper_equivalent"] if s != "none measured"]
     assert measured, "no case has a paper-equivalent setting measured"
     steps = {s: profiles.steps(dict(P.validate(dict(frontier.FINEST, **frontier.setting_overrides(s))))) *

@@ -382,7 +382,7 @@ def shear_loop(O, run, checkpoint, sampler, guards, p, dt, shear_steps, start):
     """The shear phase shared by the scenes: from `start` steps to shear_steps, sampling
     every sample_strain, checking the guards at every sample, checkpointing every
     checkpoint_strain (with the reload discipline of Checkpoint)."""
-    sample_every = max(1, int(round(p["sample_strain"] / (p["gamma"] * dt))))
+    sample_every = parameters.shear_schedule(p, dt)[1]
     ckpt_every = int(round(p["checkpoint_strain"] / p["sample_strain"])) if p["checkpoint_strain"] > 0 else 0
 
     def on_sample(done):

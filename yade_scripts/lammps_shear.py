@@ -31,7 +31,6 @@ sys.path[:0] = [os.path.dirname(os.path.abspath(sys.argv[0])),
 
 import harness
 import lammps_export as lx
-import packing
 import parameters as P
 import periodic
 import sampling
@@ -50,8 +49,7 @@ from yade import O
 cv = P.contact_values(p)
 m, dt, R = cv["mass_kg"], cv["dt_s"], cv["R_m"]
 L = P.cell_side(p["N"], p["phi"])
-shear_steps = int(round(p["strain_end"] / (p["gamma"] * dt)))
-sample_every = max(1, int(round(p["sample_strain"] / (p["gamma"] * dt))))
+shear_steps, sample_every = P.shear_schedule(p, dt)
 cn = P.damping_coefficient(cv["kn_target_N_m"], m / 2.0)
 coeff = lx.pair_coeff("paper", cv["kn_target_N_m"], cv["kt_target_N_m"], cn, p["mu_s"], p["mu_r"], R,
                       species.ALPHA_KR)
@@ -102,13 +100,7 @@ with run:
     periodic.build(O, p, cv, run.result["derived"]["lattice_phi"], species.extra_engines(p["contact_law"], O, p["mu_s"]))
     run.end_phase("build", 0)
     run.phase("pack")
-
-    def check(done):
-        run.where = "packing, step %d" % done
-        guards.check(sampler.measure(0.0))
-
-    run.result["derived"].update(periodic.pack(O, p, cv, run.result["derived"]["lattice_phi"], check))
-    run.result["structure"]["after_pack"] = packing.structure_indicator(O)
+    periodic.pack(O, p, cv, run, guards, sampler)
     run.end_phase("pack", run.result["derived"]["pack_steps"])
 
     run.phase("export")

@@ -38,8 +38,7 @@ from yade import O
 cv = P.contact_values(p)
 m, dt = cv["mass_kg"], cv["dt_s"]
 L = P.cell_side(p["N"], p["phi"])
-shear_steps = int(round(p["strain_end"] / (p["gamma"] * dt)))
-sample_every = max(1, int(round(p["sample_strain"] / (p["gamma"] * dt))))
+shear_steps, sample_every = P.shear_schedule(p, dt)
 law = species.LAWS[p["contact_law"]]
 
 run = harness.Run("lebc_shear", p, description, explicit)
@@ -64,12 +63,7 @@ def build():
 
 def pack():
     """Shrink to phi exactly, then switch the shear on (homoDeform adds the mean flow)."""
-    def check(done):
-        run.where = "packing, step %d" % done
-        guards.check(sampler.measure(0.0))
-
-    run.result["derived"].update(periodic.pack(O, p, cv, run.result["derived"]["lattice_phi"], check))
-    run.result["structure"]["after_pack"] = packing.structure_indicator(O)
+    periodic.pack(O, p, cv, run, guards, sampler)
     run.result["contact"]["yade_values"] = species.read_back(O)
 
 

@@ -67,6 +67,14 @@ def cell_side(N, phi, d=DIAMETER_M):
     return (N * math.pi * d ** 3 / 6.0 / phi) ** (1.0 / 3.0)
 
 
+def shear_schedule(p, dt):
+    """(shear_steps, sample_every): the steps of the shear phase, round(strain_end / (gamma dt)),
+    and the steps between samples, round(sample_strain / (gamma dt)) but at least 1.  Every
+    scene and engine (YADE, LAMMPS) and the cost estimates count the steps this one way."""
+    return (int(round(p["strain_end"] / (p["gamma"] * dt))),
+            max(1, int(round(p["sample_strain"] / (p["gamma"] * dt)))))
+
+
 BAFFLE_HEIGHT_D = 2.0            # baffles of height h = 2 d on base and lid (sec. 2.3.2)
 BAFFLE_THICKNESS_D = 1.0         # their thickness along the flow, one diameter (not given in the paper)
 

@@ -25,10 +25,17 @@ def build(O, p, cv, lattice_phi, extra_engines=()):
     O.dt = cv["dt_s"]
 
 
-def pack(O, p, cv, lattice_phi, on_chunk=None):
-    """Shrink to phi exactly, then switch the shear on (homoDeform adds the mean flow).
-    Returns the derived values of the phase."""
-    K = packing.shrink(O, lattice_phi, p["phi"], p["pack_rate"], cv["dt_s"], on_chunk=on_chunk)
+def pack(O, p, cv, run, guards, sampler):
+    """Shrink to phi exactly (the guards checked between chunks), then switch the shear on
+    (homoDeform adds the mean flow); the phase's derived values and the structure after
+    packing go into run.result."""
+    def check(done):
+        run.where = "packing, step %d" % done
+        guards.check(sampler.measure(0.0))
+
+    d = run.result["derived"]
+    K = packing.shrink(O, d["lattice_phi"], p["phi"], p["pack_rate"], cv["dt_s"], on_chunk=check)
     packing.start_shear(O, p["gamma"])      # takes effect at the next step (the K-th shrink update)
     O.run(1, True)
-    return dict(pack_steps=K, shear_iter0=O.iter, phi_after_pack=packing.solid_fraction(O))
+    d.update(pack_steps=K, shear_iter0=O.iter, phi_after_pack=packing.solid_fraction(O))
+    run.result["structure"]["after_pack"] = packing.structure_indicator(O)

@@ -20,7 +20,6 @@ import math
 import numpy as np
 
 import viscel_fix
-from viscel_fix import NO_CAP
 
 COLUMNS = ("strain", "time_s", "iter",
            "s_xx", "s_xy", "s_xz", "s_yx", "s_yy", "s_yz", "s_zx", "s_zy", "s_zz",
@@ -77,9 +76,7 @@ class Sampler:
             ph = i.phys
             over.append(i.geom.penetrationDepth)
             fn = ph.normalForce.norm()
-            tan = ph.tangensOfFrictionAngle
-            if tan >= NO_CAP:                    # a boundary contact of viscel_fixed
-                tan = viscel_fix._ACTIVE["fix"].tan
+            tan = viscel_fix.friction(ph)        # the true one, also on viscel_fixed's boundary contacts
             if fn > 0 and ph.shearForce.norm() >= fn * tan * (1 - 1e-9):
                 slide += 1
         return np.asarray(over) / self.d, slide

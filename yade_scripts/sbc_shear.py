@@ -42,7 +42,7 @@ cv = P.contact_values(p)
 R, m, kn, kt, dt = cv["R_m"], cv["mass_kg"], cv["kn_target_N_m"], cv["kt_target_N_m"], cv["dt_s"]
 L, H = P.sbc_geometry(p["N"], p["phi"], p["aspect"])
 v_lid = p["gamma"] * H
-shear_steps = int(round(p["strain_end"] / (p["gamma"] * dt)))
+shear_steps, _ = P.shear_schedule(p, dt)
 law = species.LAWS[p["contact_law"]]
 
 run = harness.Run("sbc_shear", p, description, explicit)

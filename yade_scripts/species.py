@@ -272,7 +272,7 @@ def contact_force_on_2(O, i, law):
         return f
     if law == "viscel_fixed":
         import viscel_fix
-        return viscel_fix.true_force_on_2(O, i, viscel_fix._ACTIVE["fix"].tan)
+        return viscel_fix.true_force_on_2(O, i)
     b1, b2 = O.bodies[i.id1].state, O.bodies[i.id2].state
     g = i.geom
     n, cp = g.normal, g.contactPoint

@@ -126,7 +126,14 @@ class BoundaryFix:
         self.corrected = len(seen)
 
 
-def true_force_on_2(O, i, mu):
+def friction(ph):
+    """The true friction coefficient of a contact: the active correction's mu where the stock
+    law's cap is disabled (a boundary contact, marked NO_CAP), the stored one elsewhere."""
+    tan = ph.tangensOfFrictionAngle
+    return _ACTIVE["fix"].tan if tan == NO_CAP else tan
+
+
+def true_force_on_2(O, i):
     """The corrected law's total contact force on body 2 (for the stress): the stored
     (true) normal and elastic shear forces plus the tangential dashpot with the true
     relative velocity when the contact does not slide."""
@@ -138,8 +145,7 @@ def true_force_on_2(O, i, mu):
     c1, c2 = g.contactPoint - b1.pos, g.contactPoint - b2.pos - O.cell.hSize * cd
     rel = (b1.vel + b1.angVel.cross(c1)) - (b2.vel + b2.angVel.cross(c2)) - shift_vel
     vs = rel - g.normal.dot(rel) * g.normal
-    tan = mu if ph.tangensOfFrictionAngle == NO_CAP else ph.tangensOfFrictionAngle
-    sliding = ph.shearForce.norm() >= ph.normalForce.norm() * tan * (1 - 1e-12)
+    sliding = ph.shearForce.norm() >= ph.normalForce.norm() * friction(ph) * (1 - 1e-12)
     f = ph.normalForce + ph.shearForce
     return f if sliding else f + ph.cs * vs
 
