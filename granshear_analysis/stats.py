@@ -72,6 +72,20 @@ def ratio_se(a, b):
     return {"mean": R, "se": se, "n": int(a.size), "n_eff": n_eff}
 
 
+def slope_two_series(y_a, x_a, y_b, x_b):
+    """Slope m = (<y_a> - <y_b>) / (<x_a> - <x_b>) of the line through two runs' means (a
+    two-point yield locus: y = tau, x = sigma, m = mu_i), with its SE by the delta method,
+    correlations within each run included: dm = (d<y_a - m x_a> - d<y_b - m x_b>) / dx, so
+    SE(m) = hypot(SE<y_a - m x_a>, SE<y_b - m x_b>) / |<x_a> - <x_b>|, each SE by blocking.
+    The two runs are independent."""
+    y_a, x_a, y_b, x_b = (np.asarray(v, dtype=float) for v in (y_a, x_a, y_b, x_b))
+    dx = float(np.mean(x_a) - np.mean(x_b))
+    m = float(np.mean(y_a) - np.mean(y_b)) / dx
+    se_a, _ = block_se(y_a - m * x_a)
+    se_b, _ = block_se(y_b - m * x_b)
+    return {"mean": m, "se": math.hypot(se_a, se_b) / abs(dx)}
+
+
 def ols(x, y):
     """Ordinary least squares y = a + b x: {'a', 'b', 'se_a', 'se_b', 'cov_ab', 'r2', 'n',
     'ci95_b'} (the 95 % half-width of b from Student t with n - 2 degrees of freedom).

@@ -33,7 +33,7 @@ import numpy as np  # noqa: E402
 import parameters as P  # noqa: E402
 import profiles  # noqa: E402
 from granshear_analysis import frontier as fr  # noqa: E402
-from granshear_analysis.stats import mean_se, ratio_se  # noqa: E402
+from granshear_analysis.stats import mean_se, ratio_se, slope_two_series  # noqa: E402
 
 CASES = {
     "c1": dict(mu_s=0.5, mu_r=0.1, phi=0.60, gamma=100.0),
@@ -55,6 +55,7 @@ RUN_VARIANTS = [("fin", {}), ("quick", PROFILE_VARIANTS["quick"]), ("N250", dict
 WINDOWS = [(3.0, 6.0), (4.0, 8.0), (6.0, 9.0), (9.0, 12.0)]
 SAMPLINGS = [2, 5, 10]
 REFERENCE_ORDER = ["fin", "N1000", "dt25", "N500"]     # the finest first
+MU_I_PAIR = ("c2", "c1")     # phi 0.58 and 0.60, same mu_s, mu_r, gamma: a two-point yield locus
 
 
 def setting_overrides(name):
@@ -125,17 +126,48 @@ def _values(series, d_m, kn):
     return (mu["mean"], mu["se"]), (t["mean"], t["se"])
 
 
+def variants(have, ref_name):
+    """Every setting the runs of one case allow, as (setting, kind, run, selected series,
+    wall_s, particle_steps): each run over its own window, and the reference's shorter
+    windows (costing the fraction of the run they need) and sparser samplings."""
+    def sel(series, ws, we):
+        return fr.window_variant(series, ws, we, lambda s: s)
+
+    for name, r in have.items():
+        p = r["params"]
+        yield (name, "profile" if name in PROFILE_VARIANTS else "run", r,
+               sel(r["series"], p["window_start"], p["window_end"]), r["cost"]["wall_s"], r["cost"]["particle_steps"])
+    ref = have[ref_name]
+    wall, ps = ref["cost"]["wall_s"], ref["cost"]["particle_steps"]
+    for ws, we in WINDOWS:
+        frac = we / ref["params"]["strain_end"]
+        yield "%s_win%g-%g" % (ref_name, ws, we), "window", ref, sel(ref["series"], ws, we), wall * frac, ps * frac
+    for k in SAMPLINGS:
+        yield ("%s_sample%g" % (ref_name, k * ref["params"]["sample_strain"]), "sampling", ref,
+               sel(fr.subsample(ref["series"], k), FINEST["window_start"], FINEST["window_end"]), wall, ps)
+
+
+def estimated_wall_s(params):
+    """The run's cost as studies/profiles.py estimates it from the default throughput (one
+    core): the measured wall time over this is the estimate's error on this machine."""
+    return profiles.cost([params], 1, bench_path=None)["core_hours"] * 3600.0
+
+
 def analyse(folder):
-    """The frontier table: one row per (case, setting) that exists."""
+    """(frontier table, selected series): one row per (case, setting) that exists, and
+    {case: (reference name, {setting: selected series})} for the internal-friction table."""
     res = _results(folder)
-    rows = []
+    rows, selected = [], {}
     for case in CASES:
         have = {k.split("_", 1)[1]: r for k, r in res.items() if k.startswith(case + "_")}
         ref_name = next((n for n in REFERENCE_ORDER if n in have), None)
         if ref_name is None:
             continue
         ref = have[ref_name]
-        ref_vals = window_variant_values(ref, FINEST["window_start"], FINEST["window_end"])
+        var = list(variants(have, ref_name))
+        selected[case] = (ref_name, {v[0]: v[3] for v in var})
+        d = ref["derived"]
+        ref_vals = _values(selected[case][1][ref_name], d["d_m"], d["kn_target_N_m"])
 
         def comparable(run, kind):
             """One setting at a time: a run is compared with the reference only if it
@@ -146,44 +178,57 @@ def analyse(folder):
             rp, qp = ref["params"], run["params"]
             return (rp["N"] != qp["N"]) + (rp["dt_frac"] != qp["dt_frac"]) <= 1
 
-        def row(setting, kind, vals, wall, psteps, run):
-            (mu, mu_se), (t, t_se) = vals
+        for setting, kind, run, series, wall, psteps in var:
+            (mu, mu_se), (t, t_se) = _values(series, run["derived"]["d_m"], run["derived"]["kn_target_N_m"])
             dm, rel, nse = fr.errors(mu, mu_se, ref_vals[0][0], ref_vals[0][1])
             dt_, relt, nset = fr.errors(t, t_se, ref_vals[1][0], ref_vals[1][1])
             if not comparable(run, kind):
                 dm = rel = nse = relt = nset = math.nan
-            return {"case": case, **CASES[case], "setting": setting, "kind": kind, "reference": ref_name,
-                    "N": run["params"]["N"], "dt_frac": run["params"]["dt_frac"],
-                    "mu_app": mu, "mu_app_se": mu_se, "diff_mu_app": dm, "rel_diff_mu_app": rel,
-                    "diff_mu_app_in_se": nse, "combined_se_mu_app": math.hypot(mu_se, ref_vals[0][1]),
-                    "tau_dkn": t, "tau_dkn_se": t_se, "rel_diff_tau_dkn": relt, "diff_tau_dkn_in_se": nset,
-                    "wall_s": wall, "particle_steps": psteps, "ref_se_mu_app": ref_vals[0][1]}
-
-        for name, r in have.items():
-            vals = window_variant_values(r, r["params"]["window_start"], r["params"]["window_end"])
-            rows.append(row(name, "profile" if name in PROFILE_VARIANTS else "run", vals, r["cost"]["wall_s"],
-                            r["cost"]["particle_steps"], r))
-        wall, ps = ref["cost"]["wall_s"], ref["cost"]["particle_steps"]
-        for ws, we in WINDOWS:
-            frac = we / ref["params"]["strain_end"]
-            rows.append(row("%s_win%g-%g" % (ref_name, ws, we), "window", window_variant_values(ref, ws, we),
-                            wall * frac, ps * frac, ref))
-        for k in SAMPLINGS:
-            sub = dict(ref, series=fr.subsample(ref["series"], k))
-            rows.append(row("%s_sample%g" % (ref_name, k * ref["params"]["sample_strain"]), "sampling",
-                            window_variant_values(sub, FINEST["window_start"], FINEST["window_end"]), wall, ps, ref))
+            est = estimated_wall_s(run["params"]) * (wall / run["cost"]["wall_s"])
+            rows.append({"case": case, **CASES[case], "setting": setting, "kind": kind, "reference": ref_name,
+                         "N": run["params"]["N"], "dt_frac": run["params"]["dt_frac"],
+                         "mu_app": mu, "mu_app_se": mu_se, "diff_mu_app": dm, "rel_diff_mu_app": rel,
+                         "diff_mu_app_in_se": nse, "combined_se_mu_app": math.hypot(mu_se, ref_vals[0][1]),
+                         "tau_dkn": t, "tau_dkn_se": t_se, "rel_diff_tau_dkn": relt, "diff_tau_dkn_in_se": nset,
+                         "wall_s": wall, "particle_steps": psteps, "estimated_wall_s": est,
+                         "ref_se_mu_app": ref_vals[0][1]})
     df = fr.as_frame(rows)
     if not df.empty:
         df["abs_diff"] = df["diff_mu_app"].abs()
         df["pareto"] = False
         for case, g in df.groupby("case"):
             df.loc[g.index, "pareto"] = fr.pareto_front(g["wall_s"], g["abs_diff"].where(g["abs_diff"] > 0, 1e-6))
-    return df
+    return df, selected
 
 
-def window_variant_values(r, ws, we):
-    d = r["derived"]
-    return fr.window_variant(r["series"], ws, we, lambda s: _values(s, d["d_m"], d["kn_target_N_m"]))
+def mu_i_table(df, selected):
+    """The internal friction coefficient mu_i of each setting that both cases of MU_I_PAIR
+    have (the slope of the two-point yield locus tau against sigma, phi 0.58 and 0.60 at
+    the same mu_s, mu_r and gamma), against the reference's: a setting compared in both
+    cases (finite diff_mu_app) with the same reference.  Cost: both runs."""
+    a, b = MU_I_PAIR
+    if a not in selected or b not in selected or selected[a][0] != selected[b][0]:
+        return fr.as_frame([])
+    ref_name = selected[a][0]
+
+    def mu_i(setting):
+        sa, sb = selected[a][1][setting], selected[b][1][setting]
+        return slope_two_series(-np.asarray(sa["s_yz"]), sa["s_zz"], -np.asarray(sb["s_yz"]), sb["s_zz"])
+
+    ref = mu_i(ref_name)
+    ga, gb = (df[df.case == c].set_index("setting") for c in (a, b))
+    rows = []
+    for setting in ga.index.intersection(gb.index):
+        if setting != ref_name and not (math.isfinite(ga.at[setting, "diff_mu_app"]) and
+                                        math.isfinite(gb.at[setting, "diff_mu_app"])):
+            continue
+        m = mu_i(setting)
+        diff, rel, nse = fr.errors(m["mean"], m["se"], ref["mean"], ref["se"])
+        rows.append({"cases": "%s+%s" % (a, b), "setting": setting, "kind": ga.at[setting, "kind"],
+                     "reference": ref_name, "mu_i": m["mean"], "mu_i_se": m["se"], "diff_mu_i": diff,
+                     "rel_diff_mu_i": rel, "diff_mu_i_in_se": nse,
+                     "wall_s": ga.at[setting, "wall_s"] + gb.at[setting, "wall_s"]})
+    return fr.as_frame(rows).sort_values("wall_s").reset_index(drop=True) if rows else fr.as_frame([])
 
 
 def recommend(df):
@@ -257,31 +302,39 @@ def main(argv=None):
         return 0
     out = a.out or os.path.join(a.results, "report")
     os.makedirs(out, exist_ok=True)
-    df = analyse(a.results)
+    df, selected = analyse(a.results)
     if df.empty:
         print("granshear: no complete frontier runs in %s yet" % a.results)
         return 1
     rec = recommend(df)
+    mu_i = mu_i_table(df, selected)
     cols = ["case", "setting", "kind", "reference", "N", "dt_frac", "mu_app", "mu_app_se", "diff_mu_app",
-            "diff_mu_app_in_se", "rel_diff_tau_dkn", "diff_tau_dkn_in_se", "wall_s", "particle_steps", "pareto"]
+            "diff_mu_app_in_se", "rel_diff_tau_dkn", "diff_tau_dkn_in_se", "wall_s", "estimated_wall_s",
+            "particle_steps", "pareto"]
     stamp = datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M UTC")
-    prov = ("Measured by studies/frontier.py on this machine (2 vCPU, YADE 2023.02a), %s, from %d complete"
-            " runs in %s.  Reference per case: the finest setting that exists (column reference)." %
-            (stamp, int((df.kind == "run").sum()), a.results))
+    prov = ("Measured by studies/frontier.py on this machine (2 vCPU, YADE 2023.02a, two runs at a time), %s,"
+            " from %d complete runs in %s.  Reference per case: the finest setting that exists (column"
+            " reference).  estimated_wall_s: what studies/profiles.py estimates from its default throughput." %
+            (stamp, int(df.kind.isin(["run", "profile"]).sum()), a.results))
     md = ["# Error against run time", "", prov, "", fr.table_markdown(df, cols), "", "## Recommended settings", "",
           fr.table_markdown(rec, list(rec.columns)), "",
           "Criterion: paper-equivalent = the cheapest setting with sqrt(diff^2 + se^2) <= 2 se_ref in tau/sigma;"
           " the quick profile's own setting is run and compared as a whole.", "",
-          "## What the profiles cost on this machine (make cost; throughput of make bench at N = 500, so"
-          " optimistic for N = 2000: c1's reference ran at %.2g particle-steps/s)" % (
-              df[(df.setting == "fin") & (df.kind == "run")].eval("particle_steps / wall_s").max()), ""]
-    md += ["- %s: %s; %s" % (prof, profiles.format_cost(profiles.cost(
-        [P.validate(r) for r in profiles.lines(prof)], 2)), fr.expected_error_text(prof, rec))
-        for prof in ("paper", "paper_equivalent", "quick")] + [""]
+          "## Internal friction mu_i (%s)" % "+".join(MU_I_PAIR), ""]
+    md += ([("Slope of the two-point yield locus tau against sigma through cases %s (phi %s), per setting both"
+             " cases have; SE by the delta method within each run (granshear_analysis.stats.slope_two_series)."
+             % (" and ".join(MU_I_PAIR), " and ".join("%.2f" % CASES[c]["phi"] for c in MU_I_PAIR))), "",
+            fr.table_markdown(mu_i, list(mu_i.columns))] if not mu_i.empty else
+           ["Not measured yet: needs the same reference setting in both cases %s." % " and ".join(MU_I_PAIR)])
+    md += ["", "## What the profiles cost on this machine (make cost)", ""]
+    md += ["- %s: %s; %s" % (prof, profiles.format_cost(
+        profiles.cost([P.validate(r) for r in profiles.lines(prof)], 2), profiles.measured_cost_ratio(prof, df)),
+        fr.expected_error_text(prof, rec)) for prof in ("paper", "paper_equivalent", "quick")] + [""]
     for folder in [out] + ([a.reference_out] if a.reference_out else []):
         os.makedirs(folder, exist_ok=True)
         df[cols].to_csv(os.path.join(folder, "frontier.csv"), index=False)
         rec.to_csv(os.path.join(folder, "frontier_recommended.csv"), index=False)
+        mu_i.to_csv(os.path.join(folder, "frontier_mu_i.csv"), index=False)
         with open(os.path.join(folder, "frontier.md"), "w") as f:
             f.write("\n".join(md))
     plot(df, os.path.join(out, "frontier.png"))

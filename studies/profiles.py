@@ -71,6 +71,7 @@ PROFILES = {
 # medians; viscel not benchmarked, taken as frictvisco's).  Throughput falls slowly with N
 # (SPEC.md: 1.8e6 at N = 250 to 1.4e6 at 2000 for frictvisco), so estimates for N = 2000-8000
 # are optimistic by 10-40 %.
+FRONTIER_CSV = os.path.join(HERE, "reference", "frontier.csv")
 DEFAULT_THROUGHPUT = {"cohfrict": 1.03e6, "frictvisco": 1.33e6, "viscel": 1.3e6,
                       "viscel_fixed": 2.0e5, "lammps": 3.0e6}
 
@@ -146,18 +147,60 @@ def cost(rows, jobs, bench_path=None, scene="lebc"):
     tp, source = throughput(bench_path)
     law = (lambda p: "lammps") if scene == "lammps" else (lambda p: p["contact_law"])
     kind = "lebc" if scene == "lammps" else scene
-    secs = [steps(p, kind) * p["N"] / tp[law(p)] for p in rows]
+    work = [steps(p, kind) * p["N"] for p in rows]
+    secs = [w / tp[law(p)] for w, p in zip(work, rows)]
+    secs_default = [w / DEFAULT_THROUGHPUT[law(p)] for w, p in zip(work, rows)]
     total = sum(secs)
     wall = max(total / max(jobs, 1), max(secs) if secs else 0.0)
-    return {"runs": len(rows), "core_hours": total / 3600.0, "wall_hours": wall / 3600.0,
+    return {"default_core_hours": sum(secs_default) / 3600.0,
+            "default_wall_hours": max(sum(secs_default) / max(jobs, 1), max(secs_default) if secs else 0.0) / 3600.0,
+            "runs": len(rows), "core_hours": total / 3600.0, "wall_hours": wall / 3600.0,
             "longest_run_hours": (max(secs) if secs else 0.0) / 3600.0, "jobs": jobs,
             "throughput_source": source}
 
 
-def format_cost(c):
-    return ("%d runs, %.2f core-hours; about %s wall time on %d parallel jobs (longest run %s);"
+def measured_cost_ratio(profile, table=FRONTIER_CSV):
+    """(median, n) of measured wall time / estimated wall time (default throughput) over the
+    frontier's runs of the profile's own setting (a frontier table, by default the committed
+    studies/reference/frontier.csv, runs made
+    two at a time on this 2-core machine), or None if no run of that setting was measured.
+    The estimate is from a lone N = 500 benchmark; real runs at the profile's N and dt_frac,
+    two jobs at a time, differ from it, and this says by how much."""
+    import pandas as pd
+    import frontier
+    if isinstance(table, str):
+        if not os.path.exists(table):
+            return None
+        table = pd.read_csv(table)
+    t = table
+    if scene_of(profile) != "lebc":
+        return None
+    if "estimated_wall_s" not in t.columns:
+        return None
+    fixed = PROFILES[profile]["fixed"]
+    t = t[t.kind.isin(["run", "profile"])]
+    mine = t[[dict(frontier.FINEST, **frontier.setting_overrides(s)) == fixed for s in t.setting]]
+    if mine.empty:
+        return None
+    return float((mine.wall_s / mine.estimated_wall_s).median()), len(mine)
+
+
+def format_cost(c, measured=None):
+    """One line on a cost estimate; with measured = (ratio, n) from measured_cost_ratio, also
+    the estimate corrected by the ratio measured on n runs of the same setting."""
+    line = ("%d runs, %.2f core-hours; about %s wall time on %d parallel jobs (longest run %s);"
             " throughput from %s" % (c["runs"], c["core_hours"], _dur(c["wall_hours"]), c["jobs"],
                                     _dur(c["longest_run_hours"]), c["throughput_source"]))
+    if measured:
+        ratio, n = measured
+        line += ("; runs of this setting measured in the frontier study took %.2f x the default-throughput"
+                 " estimate (median of %d), i.e. about %s core-hours, %s on %d jobs" % (
+                     ratio, n, _num(c["default_core_hours"] * ratio), _dur(c["default_wall_hours"] * ratio), c["jobs"]))
+    return line
+
+
+def _num(x):
+    return "%.0f" % x if x >= 10 else "%.2g" % x
 
 
 def _dur(hours):
@@ -201,7 +244,8 @@ def main(argv=None):
     else:
         for prof in sorted(PROFILES):
             rows = [P.validate(r, scene_of(prof)) for r in lines(prof)]
-            print("%-9s %s" % (prof, format_cost(cost(rows, a.jobs, a.bench, scene_of(prof)))))
+            print("%-9s %s" % (prof, format_cost(cost(rows, a.jobs, a.bench, scene_of(prof)),
+                                                 measured_cost_ratio(prof))))
     return 0
 
 

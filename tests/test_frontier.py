@@ -79,3 +79,46 @@ def test_paper_equivalent_profile_is_the_measured_one():
     want = dict(frontier.FINEST, **frontier.setting_overrides(costliest))
     assert profiles.PROFILES["paper_equivalent"]["fixed"] == want
     assert profiles.PROFILES["paper_equivalent"]["grid"] == profiles.PROFILES["paper"]["grid"]
+
+
+def _series(sigma, mu, n=512, seed=0):
+    """A synthetic stored series with tau = mu sigma + noise (s_yz = -tau)."""
+    rng = np.random.default_rng(seed)
+    s = sigma * (1 + 0.01 * rng.normal(size=n))
+    return {"s_zz": s, "s_yz": -(mu * s + 0.001 * sigma * rng.normal(size=n))}
+
+
+def test_mu_i_table_two_point_slope():
+    """mu_i of a setting is the slope through the two cases' means; only settings compared in
+    both cases count; its difference from the reference's slope is reported."""
+    import frontier
+    a, b = frontier.MU_I_PAIR
+    # tau = 1 + 0.4 sigma at the reference, 1 + 0.5 sigma for dt10: slopes 0.4 and 0.5
+    sel = {a: ("fin", {"fin": _series(4.0, 0.4 + 1 / 4.0), "dt10": _series(4.0, 0.5 + 1 / 4.0, seed=1),
+                       "N250": _series(4.0, 0.3)}),
+           b: ("fin", {"fin": _series(10.0, 0.4 + 1 / 10.0, seed=2), "dt10": _series(10.0, 0.5 + 1 / 10.0, seed=3),
+                       "N250": _series(10.0, 0.3)})}
+    df = pd.DataFrame({"case": [a, a, a, b, b, b], "setting": ["fin", "dt10", "N250"] * 2,
+                       "kind": ["run"] * 6, "diff_mu_app": [0.0, 0.1, math.nan, 0.0, 0.1, 0.2],
+                       "wall_s": [10.0, 2.0, 1.0, 10.0, 2.0, 1.0]})
+    t = frontier.mu_i_table(df, sel).set_index("setting")
+    assert list(t.index) == ["dt10", "fin"]               # N250 is not comparable in case a
+    assert t.at["fin", "mu_i"] == pytest.approx(0.4, abs=0.01)
+    assert t.at["dt10", "diff_mu_i"] == pytest.approx(0.1, abs=0.01)
+    assert t.at["dt10", "wall_s"] == 4.0
+    # different references in the two cases: nothing to compare
+    assert frontier.mu_i_table(df, dict(sel, **{b: ("N1000", sel[b][1])})).empty
+
+
+def test_measured_cost_ratio():
+    import profiles
+    t = pd.DataFrame({"setting": ["fin", "fin", "dt10", "fin_win6-9"], "kind": ["run", "run", "run", "window"],
+                      "wall_s": [14.0, 16.0, 30.0, 1.0], "estimated_wall_s": [10.0, 10.0, 10.0, 10.0]})
+    assert profiles.measured_cost_ratio("paper", t) == (1.5, 2)
+    assert profiles.measured_cost_ratio("paper_equivalent", t) == (3.0, 1)
+    assert profiles.measured_cost_ratio("quick", t) is None
+    assert profiles.measured_cost_ratio("sbc_quick", t) is None
+    assert profiles.measured_cost_ratio("paper", t.drop(columns="estimated_wall_s")) is None
+    c = profiles.cost([P.validate(r) for r in profiles.lines("quick")], 2)
+    assert "1.50 x" in profiles.format_cost(c, (1.5, 2)) and "%.2g core-hours" % (1.5 * c["default_core_hours"]) \
+        in profiles.format_cost(c, (1.5, 2))
