@@ -101,24 +101,22 @@ def sbc_section(sbc_dir, lebc_runs, out, profile):
     return "\n".join(md), True
 
 
-LAW_SUMMARY = os.path.join(ROOT, "studies", "reference", "lawcompare_summary.csv")
-
-
-def law_deviation_lines(runs, path=LAW_SUMMARY):
+def law_deviation_lines(runs):
     """One line per (law, mu_r) of the study: its measured deviation from the LAMMPS
-    paper-like reference (make law-comparison), or that it was not measured."""
-    summ = pd.read_csv(path) if os.path.exists(path) else None
+    paper-like reference (make law-comparison) as the runs recorded it
+    (contact.measured_deviation), or that it was not measured."""
     out = []
-    for (law, mu_r), _ in runs.groupby(["contact_law", "mu_r"]):
-        s = None if summ is None else summ[summ.law == law]
-        if s is None or s.empty:
-            out.append("- `%s` at mu_r = %g: deviation from the reference not measured." % (law, mu_r))
+    for (law, mu_r), g in runs.groupby(["contact_law", "mu_r"]):
+        r = g.iloc[0]
+        if not math.isfinite(r.get("law_dev_mu_app_median_rel", math.nan)):
+            out.append("- `%s` at mu_r = %g: its result files record no measured deviation from the reference"
+                       " (not measured, or run before it was: studies/reference/lawcompare.md)." % (law, mu_r))
             continue
-        r = s.iloc[(s.mu_r - mu_r).abs().argsort().iloc[0]]
         out.append("- `%s` at mu_r = %g: measured against LAMMPS with the paper-like model (%d cases at mu_r = %g):"
                    " tau/sigma %+.1f %% (median; chi2/case %.2f), sigma d/kn %+.1f %%, Z %+.1f %%."
-                   % (law, mu_r, r["cases"], r["mu_r"], 100 * r["mu_app_median_rel"], r["mu_app_chi2_per_case"],
-                      100 * r["sigma_dkn_median_rel"], 100 * r["Z_median_rel"]))
+                   % (law, mu_r, r["law_dev_cases"], r["law_dev_at_mu_r"], 100 * r["law_dev_mu_app_median_rel"],
+                      r["law_dev_mu_app_chi2_per_case"], 100 * r["law_dev_sigma_dkn_median_rel"],
+                      100 * r["law_dev_Z_median_rel"]))
     return out
 
 

@@ -23,6 +23,12 @@ from .stats import ols
 
 REGIME_BOUNDARY_MU_I = 0.325      # paper section 3.2
 SERIES = ["scene", "mu_s", "mu_r", "gamma"]
+# row column -> key of a result's contact.measured_deviation (yade_scripts/species.py)
+LAW_DEVIATION_COLUMNS = {"law_dev_cases": "cases", "law_dev_at_mu_r": "measured_at_mu_r",
+                         "law_dev_mu_app_median_rel": "mu_app_median_rel",
+                         "law_dev_mu_app_chi2_per_case": "mu_app_chi2_per_case",
+                         "law_dev_sigma_dkn_median_rel": "sigma_dkn_median_rel",
+                         "law_dev_Z_median_rel": "Z_median_rel"}
 
 
 def run_row(r, path):
@@ -54,6 +60,10 @@ def run_row(r, path):
            "particle_steps_per_s": r["cost"].get("shear_particle_steps_per_s", math.nan),
            "yade_version": r["provenance"]["yade_version"], "git_revision": r["provenance"]["git_revision"]}
     row["regime_from_I"] = inertial_regime(row["inertial_number"])
+    # the law's measured deviation from the LAMMPS paper-like reference, as the run recorded it
+    dev = c.get("measured_deviation") or {}
+    for col, key in LAW_DEVIATION_COLUMNS.items():
+        row[col] = dev.get(key, math.nan)
     if box:
         row.update(tau_region_Pa=st["tau_Pa"]["mean"], tau_base_Pa=st["tau_base_Pa"]["mean"],
                    tau_base_se_Pa=st["tau_base_Pa"]["se"], sigma_base_Pa=st["sigma_base_Pa"]["mean"])

@@ -191,13 +191,15 @@ def analyse(folder):
                          "diff_mu_app_in_se": nse, "combined_se_mu_app": math.hypot(mu_se, ref_vals[0][1]),
                          "tau_dkn": t, "tau_dkn_se": t_se, "rel_diff_tau_dkn": relt, "diff_tau_dkn_in_se": nset,
                          "wall_s": wall, "particle_steps": psteps, "estimated_wall_s": est,
-                         "ref_se_mu_app": ref_vals[0][1]})
+                         "ref_se_mu_app": ref_vals[0][1],
+                         # the error a user of the setting makes in one run: its bias and its noise
+                         "rms_error_mu_app": math.hypot(dm, mu_se),
+                         "rms_rel_error_tau_dkn": math.hypot(relt, t_se / ref_vals[1][0])})
     df = fr.as_frame(rows)
     if not df.empty:
-        df["abs_diff"] = df["diff_mu_app"].abs()
         df["pareto"] = False
         for case, g in df.groupby("case"):
-            df.loc[g.index, "pareto"] = fr.pareto_front(g["wall_s"], g["abs_diff"].where(g["abs_diff"] > 0, 1e-6))
+            df.loc[g.index, "pareto"] = fr.pareto_front(g["wall_s"], g["rms_error_mu_app"])
     return df, selected
 
 
@@ -242,8 +244,8 @@ def recommend(df):
     for case, g in df.groupby("case"):
         ref_se = g["ref_se_mu_app"].iloc[0]
         cand = g[(g.kind != "profile") & g["diff_mu_app"].notna()]
-        cand = cand.assign(bound=2 * ref_se, rms_error=np.hypot(cand["diff_mu_app"], cand["mu_app_se"]))
-        pe = fr.select_cheapest(cand[cand.setting != g["reference"].iloc[0]], "bound", None, error_col="rms_error")
+        pe = fr.select_cheapest(cand[cand.setting != g["reference"].iloc[0]], None, 2 * ref_se,
+                                error_col="rms_error_mu_app")
         q = g[g.kind == "profile"]
         q = q.iloc[0] if len(q) and math.isfinite(q["diff_mu_app"].iloc[0]) else None
         ref_row = g[g.setting == g["reference"].iloc[0]]
@@ -259,29 +261,44 @@ def recommend(df):
     return fr.as_frame(out)
 
 
-def plot(df, path):
+def plot(df, rec, path):
+    """Two log-log panels, error against wall time per case: tau/sigma (the error of one run,
+    sqrt(bias^2 + se^2), with the Pareto front and the paper-equivalent bound 2 se_ref) and
+    tau d/kn (the same, relative).  The recommended paper-equivalent setting is ringed."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(7, 5))
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharex=True)
     marks = {"run": "o", "window": "s", "sampling": "^", "profile": "*"}
+    pe = dict(zip(rec["case"], rec["paper_equivalent"]))
     for k, (case, g) in enumerate(df.groupby("case")):
-        for kind, s in g.groupby("kind"):
-            ax.scatter(s.wall_s, s.abs_diff.clip(lower=1e-5), marker=marks[kind], color="C%d" % k, alpha=0.8,
-                       label="%s %s" % (case, kind))
+        color = "C%d" % k
+        label = "%s: phi %.2f, mu_r %g, %g 1/s" % (case, CASES[case]["phi"], CASES[case]["mu_r"], CASES[case]["gamma"])
+        for ax, col in zip(axes, ("rms_error_mu_app", "rms_rel_error_tau_dkn")):
+            for kind, sub in g.groupby("kind"):
+                ax.scatter(sub.wall_s, sub[col], marker=marks[kind], color=color, alpha=0.8, s=40 if kind == "profile"
+                           else 22, label=label if kind == "run" and ax is axes[0] else None)
+            ring = g[g.setting == pe.get(case)]
+            ax.scatter(ring.wall_s, ring[col], s=160, facecolors="none", edgecolors=color, lw=1.5)
+            for _, r in g[g.kind.isin(["run", "profile"])].iterrows():
+                ax.annotate(r.setting, (r.wall_s, r[col]), fontsize=7, alpha=0.7, xytext=(3, 2),
+                            textcoords="offset points")
         front = g[g.pareto].sort_values("wall_s")
-        ax.plot(front.wall_s, front.abs_diff.clip(lower=1e-5), "-", color="C%d" % k, lw=1)
-        for _, r in g.iterrows():
-            ax.annotate(r.setting.split("_", 1)[-1] if r.kind != "run" else r.setting, (r.wall_s, max(r.abs_diff, 1e-5)),
-                        fontsize=6, alpha=0.7)
-        ax.axhline(2 * g["ref_se_mu_app"].iloc[0], color="C%d" % k, ls=":", lw=0.8)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("wall time of the run (s, one core)")
-    ax.set_ylabel("|tau/sigma - reference|")
-    ax.set_title("error against run time (lines: Pareto front; dotted: 2 SE of the reference)")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7)
+        axes[0].plot(front.wall_s, front.rms_error_mu_app, "-", color=color, lw=1)
+        axes[0].axhline(2 * g["ref_se_mu_app"].iloc[0], color=color, ls=":", lw=0.9)
+    for ax, lab in zip(axes, ("error of tau/sigma, sqrt(bias$^2$ + se$^2$)",
+                              "relative error of tau d/kn, sqrt(bias$^2$ + se$^2$)")):
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("wall time of the run (s, one core, two runs at a time)")
+        ax.set_ylabel(lab)
+        ax.grid(alpha=0.3, which="both")
+    axes[0].set_title("tau/sigma: Pareto front (line), 2 se of the paper's setting (dotted)", fontsize=10)
+    axes[1].set_title("tau d/kn; ringed: the paper-equivalent setting", fontsize=10)
+    handles = [plt.Line2D([], [], marker=m, ls="", color="0.4", label=k) for k, m in marks.items()]
+    leg = axes[0].legend(fontsize=7, loc="lower left")
+    axes[0].add_artist(leg)
+    axes[1].legend(handles=handles, fontsize=7, loc="lower left", title="setting kind", title_fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
@@ -309,8 +326,8 @@ def main(argv=None):
     rec = recommend(df)
     mu_i = mu_i_table(df, selected)
     cols = ["case", "setting", "kind", "reference", "N", "dt_frac", "mu_app", "mu_app_se", "diff_mu_app",
-            "diff_mu_app_in_se", "rel_diff_tau_dkn", "diff_tau_dkn_in_se", "wall_s", "estimated_wall_s",
-            "particle_steps", "pareto"]
+            "diff_mu_app_in_se", "rms_error_mu_app", "rel_diff_tau_dkn", "diff_tau_dkn_in_se", "wall_s",
+            "estimated_wall_s", "particle_steps", "pareto"]
     stamp = datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M UTC")
     prov = ("Measured by studies/frontier.py on this machine (2 vCPU, YADE 2023.02a, two runs at a time), %s,"
             " from %d complete runs in %s.  Reference per case: the finest setting that exists (column"
@@ -337,7 +354,7 @@ def main(argv=None):
         mu_i.to_csv(os.path.join(folder, "frontier_mu_i.csv"), index=False)
         with open(os.path.join(folder, "frontier.md"), "w") as f:
             f.write("\n".join(md))
-    plot(df, os.path.join(out, "frontier.png"))
+    plot(df, rec, os.path.join(out, "frontier.png"))
     print("\n".join(md))
     return 0
 

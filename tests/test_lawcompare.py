@@ -107,14 +107,18 @@ def test_results_carry_the_measured_deviation_of_their_law(tmp_path):
     assert species.measured_deviation("cohfrict", 0.0, str(tmp_path / "missing.csv")) is None
 
 
-def test_report_states_each_laws_measured_deviation(tmp_path):
+def test_report_states_each_laws_measured_deviation():
+    """The report quotes the deviation each run recorded (contact.measured_deviation, flattened
+    by simulation.run_row), one line per law and mu_r."""
     from granshear_analysis import report
-    path = tmp_path / "summary.csv"
-    pd.DataFrame([{"law": "cohfrict", "mu_r": 0.1, "cases": 9, "mu_app_median_rel": 0.027, "mu_app_chi2_per_case": 1.59,
-                   "sigma_dkn_median_rel": -0.004, "Z_median_rel": 0.001}]).to_csv(path, index=False)
-    runs = pd.DataFrame({"contact_law": ["cohfrict", "cohfrict", "frictvisco"], "mu_r": [0.1, 0.2, 0.0]})
-    lines = report.law_deviation_lines(runs, str(path))
+    from granshear_analysis.simulation import LAW_DEVIATION_COLUMNS
+    dev = {"cases": 9, "measured_at_mu_r": 0.1, "mu_app_median_rel": 0.027, "mu_app_chi2_per_case": 1.59,
+           "sigma_dkn_median_rel": -0.004, "Z_median_rel": 0.001}
+    row = {col: dev[key] for col, key in LAW_DEVIATION_COLUMNS.items()}
+    runs = pd.DataFrame([dict(row, contact_law="cohfrict", mu_r=0.1), dict(row, contact_law="cohfrict", mu_r=0.2),
+                         dict({c: math.nan for c in row}, contact_law="frictvisco", mu_r=0.0)])
+    lines = report.law_deviation_lines(runs)
     assert len(lines) == 3
     assert "+2.7 %" in lines[0] and "chi2/case 1.59" in lines[0]
     assert "at mu_r = 0.2" in lines[1] and "cases at mu_r = 0.1" in lines[1]
-    assert "not measured" in lines[2]
+    assert "no measured deviation" in lines[2]

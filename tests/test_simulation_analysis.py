@@ -3,6 +3,7 @@ import json
 import math
 import os
 
+import pandas as pd
 import pytest
 
 from granshear_analysis import report, simulation as sim
@@ -62,6 +63,17 @@ def test_load_lists_skipped_never_silent(study):
     row = runs[(runs.mu_s == 0.3)].iloc[0]
     assert row.tau_dkn == pytest.approx(row.tau_Pa * D / KN)
     assert row.inertial_number == pytest.approx(100.0 * D / math.sqrt(row.sigma_Pa / RHO))
+    assert math.isnan(row.law_dev_mu_app_median_rel)          # the file records no measured deviation
+
+
+def test_run_row_carries_the_recorded_law_deviation(tmp_path):
+    r = result(0.3, 0.1, 0.60, 100.0, 3.6e4, 1e5)
+    r["contact"]["measured_deviation"] = {"cases": 9, "measured_at_mu_r": 0.1, "mu_app_median_rel": 0.027,
+                                          "mu_app_chi2_per_case": 1.59, "sigma_dkn_median_rel": -0.004,
+                                          "Z_median_rel": 0.001}
+    row = sim.run_row(r, str(tmp_path / "x.json"))
+    assert (row["law_dev_cases"], row["law_dev_mu_app_median_rel"], row["law_dev_Z_median_rel"]) == (9, 0.027, 0.001)
+    assert "+2.7 %" in report.law_deviation_lines(pd.DataFrame([row]))[0]
 
 
 def test_yield_locus_known_slope(study):
