@@ -91,10 +91,11 @@ def load_recommended(path=RECOMMENDED_CSV):
 def expected_error_text(profile, recommended):
     """One sentence on the measured expected error of a study profile, from the frontier's
     per-case recommendations (a table like studies/reference/frontier_recommended.csv:
-    case, reference, reference_se, quick_error, quick_error_se, quick_rel_error,
-    paper_equivalent, paper_equivalent_error).  Says so when nothing was measured."""
-    need = {"case", "reference_se", "quick_error", "quick_error_se", "quick_rel_error", "paper_equivalent",
-            "paper_equivalent_error"}
+    case, reference, reference_se, quick_setting, quick_seeds, quick_error, quick_error_se,
+    quick_rel_error, quick_rms_error, paper_equivalent, paper_equivalent_error).  Says so when
+    nothing was measured."""
+    need = {"case", "reference_se", "quick_setting", "quick_seeds", "quick_error", "quick_error_se",
+            "quick_rel_error", "quick_rms_error", "paper_equivalent", "paper_equivalent_error"}
     if recommended is None or len(recommended) == 0 or not need <= set(recommended.columns):
         return "Expected error of profile %s: not measured yet (make error-vs-runtime)." % profile
     cases = ", ".join(recommended["case"])
@@ -106,11 +107,12 @@ def expected_error_text(profile, recommended):
         q = recommended[recommended["quick_error"].notna()]
         if q.empty:
             return "Expected error of profile quick: not measured yet (make error-vs-runtime)."
-        return ("Expected error of profile quick (measured against the paper's setting, case %s): tau/sigma"
-                " off by %s, i.e. %s relative." % (
-                    ", ".join(q["case"]),
+        return ("Expected error of profile quick (setting %s, measured against the paper's setting with %s seeds,"
+                " case %s): tau/sigma off by %s on average (%s relative), a single run by %s rms." % (
+                    q["quick_setting"].iloc[0], "/".join("%d" % n for n in q["quick_seeds"]), ", ".join(q["case"]),
                     ", ".join("%+.3f +- %.3f" % (e, s) for e, s in zip(q["quick_error"], q["quick_error_se"])),
-                    ", ".join("%+.0f %%" % (100 * r) for r in q["quick_rel_error"])))
+                    ", ".join("%+.0f %%" % (100 * r) for r in q["quick_rel_error"]),
+                    ", ".join("%.3f" % r for r in q["quick_rms_error"])))
     if profile == "paper_equivalent":
         return ("Profile paper_equivalent: the cheapest setting whose error (its bias and its own standard error"
                 " together) stays within twice the paper setting's standard error (measured, cases %s: %s,"

@@ -12,7 +12,12 @@ sample every 0.01), and one setting at a time is varied from it:
 * N: 1000, 500, 250 (new runs);
 * the averaging window: 3..6, 4..8, 6..9, 9..12 (recomputed from the finest run's series:
   sampling never changes the trajectory; a window ending at W costs W/12 of the run);
-* the sampling interval: every 0.02, 0.05, 0.1 (subsampled from the same series).
+* the sampling interval: every 0.02, 0.05, 0.1 (subsampled from the same series);
+* the quick profile's candidates (QUICK_CANDIDATES: at most the first quick profile's work per
+  run), each whole and with four seeds; the quick profile is the one whose single run is
+  nearest the reference (least worst-case rms error), and tests/test_frontier.py holds it to it.
+Where both phi = 0.58 and 0.60 have a setting, the internal friction mu_i of the two-point
+yield locus is compared too (MU_I_PAIR).
 Per case the table lists the reference first and then the variants from the cheapest up;
 the analysis uses, per case, the finest setting that exists and says which.  Runs checkpoint, so
 `make error-vs-runtime` resumes a cut-off study where it stopped.
@@ -43,19 +48,37 @@ CASES = {
 }
 FINEST = dict(N=2000, dt_frac=1.0 / 50.0, strain_end=12.0, window_start=6.0, window_end=12.0,
               sample_strain=0.01)
-# per case: the reference first (the longest run, in one job slot), then the variants from
-# the cheapest up (in the other slot), so a study cut short has a reference and its cheap
-# neighbours rather than many variants and nothing to compare them with
-# the quick profile's own setting (several settings changed at once: N, dt, window), run
-# directly so that its expected error is measured rather than added up from the others
-PROFILE_VARIANTS = {"quick": dict(profiles.PROFILES["quick"]["fixed"])}
-RUN_VARIANTS = [("fin", {}), ("quick", PROFILE_VARIANTS["quick"]), ("N250", dict(N=250)), ("N500", dict(N=500)),
-                ("dt10", dict(dt_frac=0.1)), ("dt15", dict(dt_frac=1.0 / 15.0)), ("N1000", dict(N=1000)),
-                ("dt25", dict(dt_frac=0.04))]
+# Quick-profile candidates: settings whose work per run (N x strain / dt_frac) is at most the
+# first quick profile's (q-t3: 250 x 3 x 25), so that `make study` still takes minutes.  Each
+# is run as a whole with QUICK_SEEDS seeds and compared with the finest reference only: a
+# 250-particle run over a short window scatters from seed to seed more than its own block SE
+# says, and the quick profile is the candidate whose single run is nearest the paper's setting.
+QUICK_CANDIDATES = {
+    "q-t3": dict(N=250, dt_frac=1.0 / 25.0, strain_end=3.0, window_start=1.5, window_end=3.0, sample_strain=0.01),
+    "q-t6": dict(N=250, dt_frac=0.1, strain_end=6.0, window_start=3.0, window_end=6.0, sample_strain=0.01),
+    "q-t7.5": dict(N=250, dt_frac=0.1, strain_end=7.5, window_start=3.0, window_end=7.5, sample_strain=0.01),
+    "q-n500": dict(N=500, dt_frac=0.1, strain_end=3.0, window_start=1.5, window_end=3.0, sample_strain=0.01),
+}
+QUICK_SEEDS = (1, 2, 3, 4)
+QUICK_FIRST = "q-t3"         # the quick profile until the candidates are measured
+# per case: the reference first (the longest run, in one job slot), then the quick candidates
+# and the variants from the cheapest up (in the other slot), so a study cut short has a
+# reference and its cheap neighbours rather than many variants and nothing to compare them with
+RUN_VARIANTS = ([("fin", {})] +
+                [(name if seed == 1 else "%s_seed%d" % (name, seed), dict(q) if seed == 1 else dict(q, seed=seed))
+                 for name, q in QUICK_CANDIDATES.items() for seed in QUICK_SEEDS] +
+                [("N250", dict(N=250)), ("N500", dict(N=500)), ("dt10", dict(dt_frac=0.1)),
+                 ("dt15", dict(dt_frac=1.0 / 15.0)), ("N1000", dict(N=1000)), ("dt25", dict(dt_frac=0.04))])
 WINDOWS = [(3.0, 6.0), (4.0, 8.0), (6.0, 9.0), (9.0, 12.0)]
 SAMPLINGS = [2, 5, 10]
 REFERENCE_ORDER = ["fin", "N1000", "dt25", "N500"]     # the finest first
 MU_I_PAIR = ("c2", "c1")     # phi 0.58 and 0.60, same mu_s, mu_r, gamma: a two-point yield locus
+
+
+def candidate(setting):
+    """The quick candidate a setting is a seed of ('q-t6_seed3' -> 'q-t6'), or None."""
+    base = setting.split("_seed")[0]
+    return base if base in QUICK_CANDIDATES else None
 
 
 def setting_overrides(name):
@@ -82,7 +105,7 @@ def table_lines():
     out = []
     for case in ("c1", "c2", "c3", "c4"):
         for name, over in RUN_VARIANTS:
-            p = dict(FINEST, **CASES[case], **over)
+            p = {**FINEST, "seed": 1, **CASES[case], **over}
             P.validate(p)
             out.append(("%s_%s" % (case, name), p))
     return out
@@ -135,7 +158,7 @@ def variants(have, ref_name):
 
     for name, r in have.items():
         p = r["params"]
-        yield (name, "profile" if name in PROFILE_VARIANTS else "run", r,
+        yield (name, "quick" if candidate(name) else "run", r,
                sel(r["series"], p["window_start"], p["window_end"]), r["cost"]["wall_s"], r["cost"]["particle_steps"])
     ref = have[ref_name]
     wall, ps = ref["cost"]["wall_s"], ref["cost"]["particle_steps"]
@@ -172,8 +195,8 @@ def analyse(folder):
         def comparable(run, kind):
             """One setting at a time: a run is compared with the reference only if it
             differs from it in at most one of N and dt (a cut-short study may lack 'fin');
-            a profile's own setting is compared as a whole, with the finest reference only."""
-            if kind == "profile":
+            a quick candidate is compared as a whole, with the finest reference only."""
+            if kind == "quick":
                 return ref_name == "fin"
             rp, qp = ref["params"], run["params"]
             return (rp["N"] != qp["N"]) + (rp["dt_frac"] != qp["dt_frac"]) <= 1
@@ -233,30 +256,76 @@ def mu_i_table(df, selected):
     return fr.as_frame(rows).sort_values("wall_s").reset_index(drop=True) if rows else fr.as_frame([])
 
 
-def recommend(df):
+def quick_table(df):
+    """Per (case, quick candidate): its seeds' tau/sigma against the finest reference: the
+    mean difference (bias) with its SE (seed scatter / sqrt(n) and the reference's SE; with one
+    seed, the run's own block SE and the reference's, which understate the scatter), the
+    seed-to-seed standard deviation, and the rms error of a single run, sqrt(mean (x_i - ref)^2),
+    which holds the bias, the scatter and the reference's own noise; cost per run."""
+    q = df[(df.kind == "quick") & df["diff_mu_app"].notna()]
+    rows = []
+    for (case, cand), g in q.groupby([q.case, q.setting.map(candidate)]):
+        n = len(g)
+        sd = float(g["mu_app"].std(ddof=1)) if n > 1 else math.nan
+        ref_se, ref = g["ref_se_mu_app"].iloc[0], (g["mu_app"] - g["diff_mu_app"]).iloc[0]
+        bias = float(g["diff_mu_app"].mean())
+        rows.append({"case": case, "candidate": cand, "seeds": n, "mu_app_mean": float(g["mu_app"].mean()),
+                     "bias": bias, "bias_se": math.hypot(sd / math.sqrt(n), ref_se) if n > 1 else g["combined_se_mu_app"].iloc[0],
+                     "rel_bias": bias / ref, "seed_sd": sd,
+                     "rms_error": math.sqrt(float((g["diff_mu_app"] ** 2).mean())),
+                     "wall_s": float(g["wall_s"].mean()), "particle_steps": float(g["particle_steps"].mean())})
+    return fr.as_frame(rows)
+
+
+def profile_candidate():
+    """The quick candidate that the quick profile (studies/profiles.py) runs, or None."""
+    return next((c for c, q in QUICK_CANDIDATES.items() if q == profiles.PROFILES["quick"]["fixed"]), None)
+
+
+def recommend_quick(qt, min_seeds=2):
+    """The quick profile's candidate: over the cases in which every candidate has at least
+    `min_seeds` seeds, the one whose worst rms error of a single run is least.  None while no
+    case has them all."""
+    if qt.empty:
+        return None
+    ok = qt[qt.seeds >= min_seeds]
+    full = [c for c, g in ok.groupby("case") if set(g.candidate) == set(QUICK_CANDIDATES)]
+    if not full:
+        return None
+    worst = ok[ok.case.isin(full)].groupby("candidate")["rms_error"].max()
+    return worst.idxmin()
+
+
+def recommend(df, quick=None):
     """Per case: the paper-equivalent setting, the cheapest setting (a run, a shorter window
     of the reference or a sparser sampling) whose error in tau/sigma stays within the
     statistical uncertainty of the paper's setting at 95 %: its measured difference from the
     reference and its own standard error together, sqrt(diff^2 + se^2), at most twice the
     reference's standard error (so a noisy setting cannot pass by a lucky mean); and the
-    measured error of the quick profile's setting."""
+    measured error of the quick profile's candidate `quick` (default: the recommended one, else
+    the first quick profile's), over its seeds."""
+    qt = quick_table(df)
+    quick = quick or recommend_quick(qt) or QUICK_FIRST
     out = []
     for case, g in df.groupby("case"):
         ref_se = g["ref_se_mu_app"].iloc[0]
-        cand = g[(g.kind != "profile") & g["diff_mu_app"].notna()]
-        pe = fr.select_cheapest(cand[cand.setting != g["reference"].iloc[0]], None, 2 * ref_se,
-                                error_col="rms_error_mu_app")
-        q = g[g.kind == "profile"]
-        q = q.iloc[0] if len(q) and math.isfinite(q["diff_mu_app"].iloc[0]) else None
+        cand = g[(g.kind == "run") | g.kind.isin(["window", "sampling"])]
+        cand = cand[cand["diff_mu_app"].notna() & (cand.setting != g["reference"].iloc[0])]
+        pe = fr.select_cheapest(cand, None, 2 * ref_se, error_col="rms_error_mu_app")
+        q = qt[(qt.case == case) & (qt.candidate == quick)] if not qt.empty else qt
+        q = q.iloc[0] if len(q) else None
         ref_row = g[g.setting == g["reference"].iloc[0]]
         out.append({"case": case, "reference": g["reference"].iloc[0], "reference_se": ref_se,
                     "reference_wall_s": ref_row["wall_s"].iloc[0] if len(ref_row) else math.nan,
                     "paper_equivalent": pe["setting"] if pe is not None else "none measured",
                     "paper_equivalent_error": pe["diff_mu_app"] if pe is not None else math.nan,
                     "paper_equivalent_wall_s": pe["wall_s"] if pe is not None else math.nan,
-                    "quick_error": q["diff_mu_app"] if q is not None else math.nan,
-                    "quick_error_se": q["combined_se_mu_app"] if q is not None else math.nan,
-                    "quick_rel_error": q["rel_diff_mu_app"] if q is not None else math.nan,
+                    "quick_setting": quick,
+                    "quick_seeds": q["seeds"] if q is not None else 0,
+                    "quick_error": q["bias"] if q is not None else math.nan,
+                    "quick_error_se": q["bias_se"] if q is not None else math.nan,
+                    "quick_rel_error": q["rel_bias"] if q is not None else math.nan,
+                    "quick_rms_error": q["rms_error"] if q is not None else math.nan,
                     "quick_wall_s": q["wall_s"] if q is not None else math.nan})
     return fr.as_frame(out)
 
@@ -269,18 +338,18 @@ def plot(df, rec, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharex=True)
-    marks = {"run": "o", "window": "s", "sampling": "^", "profile": "*"}
+    marks = {"run": "o", "window": "s", "sampling": "^", "quick": "*"}
     pe = dict(zip(rec["case"], rec["paper_equivalent"]))
     for k, (case, g) in enumerate(df.groupby("case")):
         color = "C%d" % k
         label = "%s: phi %.2f, mu_r %g, %g 1/s" % (case, CASES[case]["phi"], CASES[case]["mu_r"], CASES[case]["gamma"])
         for ax, col in zip(axes, ("rms_error_mu_app", "rms_rel_error_tau_dkn")):
             for kind, sub in g.groupby("kind"):
-                ax.scatter(sub.wall_s, sub[col], marker=marks[kind], color=color, alpha=0.8, s=40 if kind == "profile"
+                ax.scatter(sub.wall_s, sub[col], marker=marks[kind], color=color, alpha=0.8, s=40 if kind == "quick"
                            else 22, label=label if kind == "run" and ax is axes[0] else None)
             ring = g[g.setting == pe.get(case)]
             ax.scatter(ring.wall_s, ring[col], s=160, facecolors="none", edgecolors=color, lw=1.5)
-            for _, r in g[g.kind.isin(["run", "profile"])].iterrows():
+            for _, r in g[(g.kind == "run") | ((g.kind == "quick") & ~g.setting.str.contains("_seed"))].iterrows():
                 ax.annotate(r.setting, (r.wall_s, r[col]), fontsize=7, alpha=0.7, xytext=(3, 2),
                             textcoords="offset points")
         front = g[g.pareto].sort_values("wall_s")
@@ -323,7 +392,11 @@ def main(argv=None):
     if df.empty:
         print("granshear: no complete frontier runs in %s yet" % a.results)
         return 1
-    rec = recommend(df)
+    qt = quick_table(df)
+    best, current = recommend_quick(qt), profile_candidate()
+    rec = recommend(df, quick=current)
+    if not qt.empty:
+        qt = qt.assign(recommended=qt.candidate == best, profile=qt.candidate == current)
     mu_i = mu_i_table(df, selected)
     cols = ["case", "setting", "kind", "reference", "N", "dt_frac", "mu_app", "mu_app_se", "diff_mu_app",
             "diff_mu_app_in_se", "rms_error_mu_app", "rel_diff_tau_dkn", "diff_tau_dkn_in_se", "wall_s",
@@ -332,11 +405,17 @@ def main(argv=None):
     prov = ("Measured by studies/frontier.py on this machine (2 vCPU, YADE 2023.02a, two runs at a time), %s,"
             " from %d complete runs in %s.  Reference per case: the finest setting that exists (column"
             " reference).  estimated_wall_s: what studies/profiles.py estimates from its default throughput." %
-            (stamp, int(df.kind.isin(["run", "profile"]).sum()), a.results))
+            (stamp, int(df.kind.isin(["run", "quick"]).sum()), a.results))
     md = ["# Error against run time", "", prov, "", fr.table_markdown(df, cols), "", "## Recommended settings", "",
           fr.table_markdown(rec, list(rec.columns)), "",
-          "Criterion: paper-equivalent = the cheapest setting with sqrt(diff^2 + se^2) <= 2 se_ref in tau/sigma;"
-          " the quick profile's own setting is run and compared as a whole.", "",
+          "Criterion: paper-equivalent = the cheapest setting with sqrt(diff^2 + se^2) <= 2 se_ref in tau/sigma."
+          "  The quick_* columns are the quick profile's own setting (%s), run and compared as a whole." % current,
+          "", "## Quick-profile candidates", "",
+          "Settings of at most the first quick profile's work per run, %d seeds each, against the finest"
+          " reference; rms_error = the rms difference of a single run from the reference.  Recommended (least"
+          " worst-case rms_error over the cases where every candidate has 2 seeds or more): **%s**; the quick"
+          " profile is %s." % (len(QUICK_SEEDS), best or "not yet (too few seeds measured)", current), "",
+          fr.table_markdown(qt, list(qt.columns)) if not qt.empty else "No candidate measured yet.", "",
           "## Internal friction mu_i (%s)" % "+".join(MU_I_PAIR), ""]
     md += ([("Slope of the two-point yield locus tau against sigma through cases %s (phi %s), per setting both"
              " cases have; SE by the delta method within each run (granshear_analysis.stats.slope_two_series)."
@@ -352,6 +431,7 @@ def main(argv=None):
         df[cols].to_csv(os.path.join(folder, "frontier.csv"), index=False)
         rec.to_csv(os.path.join(folder, "frontier_recommended.csv"), index=False)
         mu_i.to_csv(os.path.join(folder, "frontier_mu_i.csv"), index=False)
+        qt.to_csv(os.path.join(folder, "frontier_quick.csv"), index=False)
         with open(os.path.join(folder, "frontier.md"), "w") as f:
             f.write("\n".join(md))
     plot(df, rec, os.path.join(out, "frontier.png"))

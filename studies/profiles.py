@@ -11,7 +11,8 @@ Profiles
          mu_s {0.3,0.7} x mu_r {0,0.1} x phi {0.56,0.58,0.60,0.62}, gamma = 100 1/s only,
          N = 250, dt = tc/25, gamma*t to 3, averages over 1.5..3 (16 runs).  Its numbers
          are not the paper's: smaller cell, coarser step, shorter window (the error-against-
-         run-time study, issue 7, measures what that costs in accuracy).
+         run-time study, issue 7, measures what that costs in accuracy, and picks the setting
+         from its quick candidates, studies/frontier.py QUICK_CANDIDATES).
 * paper_equivalent  The paper's grid at the cheapest setting whose measured error stays
          within the statistical uncertainty of the paper's setting (the error-against-run-time
          study, issue 7): dt = tc/10, otherwise the paper's.  Provisional: measured on one
@@ -178,8 +179,11 @@ def measured_cost_ratio(profile, table=FRONTIER_CSV):
     if "estimated_wall_s" not in t.columns:
         return None
     fixed = PROFILES[profile]["fixed"]
-    t = t[t.kind.isin(["run", "profile"])]
-    mine = t[[dict(frontier.FINEST, **frontier.setting_overrides(s)) == fixed for s in t.setting]]
+    t = t[t.kind.isin(["run", "quick"])]
+
+    def setting(name):       # the setting without its seed: the seeds of a setting cost the same
+        return {k: v for k, v in dict(frontier.FINEST, **frontier.setting_overrides(name)).items() if k != "seed"}
+    mine = t[[setting(s) == fixed for s in t.setting]]
     if mine.empty:
         return None
     return float((mine.wall_s / mine.estimated_wall_s).median()), len(mine)

@@ -44,14 +44,59 @@ def test_errors_and_variants():
 
 
 def test_expected_error_text():
-    rec = pd.DataFrame({"case": ["c1"], "reference": ["fin"], "reference_se": [0.008], "quick_error": [-0.03],
-                        "quick_error_se": [0.012], "quick_rel_error": [-0.066], "paper_equivalent": ["N1000"],
+    rec = pd.DataFrame({"case": ["c1"], "reference": ["fin"], "reference_se": [0.008], "quick_setting": ["q-t6"],
+                        "quick_seeds": [4], "quick_error": [-0.03], "quick_error_se": [0.012],
+                        "quick_rel_error": [-0.066], "quick_rms_error": [0.041], "paper_equivalent": ["N1000"],
                         "paper_equivalent_error": [0.004]})
-    assert "-0.030 +- 0.012" in fr.expected_error_text("quick", rec) and "-7 %" in fr.expected_error_text("quick", rec)
+    text = fr.expected_error_text("quick", rec)
+    assert "-0.030 +- 0.012" in text and "-7 %" in text and "q-t6" in text and "4 seeds" in text and "0.041 rms" in text
     assert "0.008" in fr.expected_error_text("paper", rec)
     assert "N1000" in fr.expected_error_text("paper_equivalent", rec)
     assert "not measured yet" in fr.expected_error_text("quick", rec.iloc[0:0])
     assert "not measured yet" in fr.expected_error_text("quick", rec.assign(quick_error=math.nan))
+    assert "not measured yet" in fr.expected_error_text("quick", rec.drop(columns="quick_rms_error"))
+
+
+def _quick_rows(case, cand, values, ref=0.40, ref_se=0.01):
+    import frontier
+    names = [cand if k == 0 else "%s_seed%d" % (cand, k + 1) for k in range(len(values))]
+    return [{"case": case, "setting": n, "kind": "quick", "mu_app": v, "diff_mu_app": v - ref, "ref_se_mu_app": ref_se,
+             "combined_se_mu_app": 0.02, "wall_s": 60.0, "particle_steps": 1e7} for n, v in zip(names, values)]
+
+
+def test_quick_table_and_recommendation():
+    """rms error of a single run = sqrt(mean (x_i - ref)^2); the recommendation is the least
+    worst-case rms error over the cases where every candidate has 2 seeds or more."""
+    import frontier
+    cands = list(frontier.QUICK_CANDIDATES)
+    good, biased, noisy = cands[1], cands[0], cands[2]
+    rows = (_quick_rows("c1", good, [0.41, 0.39, 0.42, 0.38]) + _quick_rows("c1", biased, [0.46, 0.46, 0.47, 0.45]) +
+            _quick_rows("c1", noisy, [0.30, 0.50, 0.35, 0.45]))
+    rows += [r for c in cands[3:] for r in _quick_rows("c1", c, [0.50, 0.30])]
+    qt = frontier.quick_table(pd.DataFrame(rows)).set_index("candidate")
+    assert qt.at[good, "rms_error"] == pytest.approx(math.sqrt((0.01 ** 2 * 2 + 0.02 ** 2 * 2) / 4))
+    assert qt.at[biased, "bias"] == pytest.approx(0.06) and qt.at[biased, "seeds"] == 4
+    assert qt.at[noisy, "seed_sd"] == pytest.approx(np.std([0.30, 0.50, 0.35, 0.45], ddof=1))
+    assert qt.at[good, "bias_se"] == pytest.approx(math.hypot(np.std([0.41, 0.39, 0.42, 0.38], ddof=1) / 2, 0.01))
+    assert frontier.recommend_quick(qt.reset_index()) == good
+    # a case where one candidate lacks seeds does not count; none complete -> None
+    one = pd.DataFrame(_quick_rows("c2", good, [0.41]))
+    assert frontier.recommend_quick(frontier.quick_table(one)) is None
+    assert frontier.recommend_quick(frontier.quick_table(pd.DataFrame(rows + _quick_rows("c2", biased, [0.9])))) == good
+
+
+def test_quick_profile_is_the_recommended_candidate():
+    """The quick profile runs the candidate the committed measurement recommends (the first
+    quick profile's until one is recommended)."""
+    import frontier
+    import profiles
+    path = os.path.join(ROOT, "studies", "reference", "frontier_quick.csv")
+    t = pd.read_csv(path) if os.path.exists(path) else pd.DataFrame()
+    best = t[t.recommended].candidate.iloc[0] if not t.empty and t.recommended.any() else frontier.QUICK_FIRST
+    assert profiles.PROFILES["quick"]["fixed"] == frontier.QUICK_CANDIDATES[best]
+    assert frontier.profile_candidate() == best
+    work = {c: q["N"] * q["strain_end"] / q["dt_frac"] for c, q in frontier.QUICK_CANDIDATES.items()}
+    assert max(work.values()) <= work[frontier.QUICK_FIRST] * (1 + 1e-9)
 
 
 def test_setting_overrides():
