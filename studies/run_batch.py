@@ -6,7 +6,8 @@
 1. Every line of TABLE is validated (yade_scripts/parameters.py); one bad line refuses the
    whole batch before the first job starts.
 2. Each line's result file RESULTS_DIR/<description>.json is read: complete lines are
-   skipped, so rerunning runs only what is missing, failed or incomplete.
+   skipped, so rerunning runs only what is missing, failed, incomplete or stale (made with
+   other parameters than the line's, e.g. after a profile changed).
 3. The estimated cost of what will run is printed (steps x N over the measured throughput).
 4. yade-batch runs the remaining lines (--lines), one thread per job, logs in
    RESULTS_DIR/logs (created first: a missing log folder makes yade-batch hang).
@@ -28,8 +29,10 @@ import parameters as P   # noqa: E402
 import profiles          # noqa: E402
 
 
-def line_status(results_dir, desc):
-    """('complete'|'incomplete'|'failed'|'running'|'missing'|'unreadable', reason)."""
+def line_status(results_dir, desc, params=None):
+    """('complete'|'stale'|'incomplete'|'failed'|'running'|'missing'|'unreadable', reason).
+    'stale': complete, but made with other parameters than the line's `params` (the table
+    changed since), so it is run again (yade_scripts/parameters.py param_diff)."""
     path = os.path.join(results_dir, desc + ".json")
     if not os.path.exists(path):
         return "missing", "no result file"
@@ -39,6 +42,11 @@ def line_status(results_dir, desc):
     except (OSError, ValueError) as exc:
         return "unreadable", str(exc)
     status = r.get("status", "unreadable")
+    if status == "complete" and params is not None:
+        diff = P.param_diff(r.get("params", {}), params)
+        if diff:
+            return "stale", "made with other parameters (%s); runs again" % ", ".join(
+                "%s %r, the table %r" % d for d in diff)
     if status == "running":
         return "incomplete", "the run stopped without finishing (last partial write %s)" % \
             r.get("provenance", {}).get("written_utc", "?")
@@ -48,8 +56,8 @@ def line_status(results_dir, desc):
 def summary(rows, results_dir):
     """Print done / not done per line; return the list of lines not complete."""
     counts, bad = {}, []
-    for lineno, desc, _ in rows:
-        st, reason = line_status(results_dir, desc)
+    for lineno, desc, params in rows:
+        st, reason = line_status(results_dir, desc, params)
         counts[st] = counts.get(st, 0) + 1
         if st != "complete":
             bad.append((lineno, desc, st, reason))
@@ -81,7 +89,7 @@ def main(argv=None):
     if a.summary_only:
         return 1 if summary(rows, a.results) else 0
 
-    todo = [(ln, d, p) for ln, d, p in rows if line_status(a.results, d)[0] != "complete"]
+    todo = [(ln, d, p) for ln, d, p in rows if line_status(a.results, d, p)[0] != "complete"]
     print("granshear: %s: %d lines, %d complete, %d to run" % (a.table, len(rows), len(rows) - len(todo), len(todo)))
     if todo:
         c = profiles.cost([p for _, _, p in todo], a.jobs, a.bench, a.scene_kind)

@@ -40,3 +40,30 @@ def test_bad_table_refused_before_any_job(tmp_path):
     assert p.returncode == 2
     assert "the table is refused, nothing was run" in p.stdout and "t.table:3 (bad): phi=0.8" in p.stdout
     assert not (tmp_path / "res").exists()
+
+
+def test_changed_line_is_stale_and_runs_again(tmp_path):
+    """A complete result made with other parameters than its line's (a profile changed) is
+    not reused: it is reported stale, naming what differs, and runs again."""
+    import json
+    import sys
+    sys.path.insert(0, os.path.join(ROOT, "studies"))
+    import parameters as P
+    import run_batch
+    res = tmp_path / "res"
+    res.mkdir()
+    line = "one 150 0.58 0.05 0 0.05 0.005 0 0.4\n"
+    t = tmp_path / "t.table"
+    t.write_text(COLS + line)
+    params = P.check_table(str(t))[0][2]
+    old = {k: v for k, v in params.items() if k != "aspect"}      # a parameter added since counts as its default
+    (res / "one.json").write_text(json.dumps({"status": "complete", "params": old}))
+    assert run_batch.line_status(str(res), "one", params) == ("complete", "")
+    assert "1 lines, 1 complete, 0 to run" in drive(t, res, "--dry-run").stdout
+    t.write_text(COLS + line.replace("one 150", "one 200"))
+    st, why = run_batch.line_status(str(res), "one", P.check_table(str(t))[0][2])
+    assert st == "stale" and "N 150, the table 200" in why
+    assert "1 lines, 0 complete, 1 to run" in drive(t, res, "--dry-run").stdout
+    s = drive(t, res, "--summary-only")
+    assert s.returncode == 1 and "STALE" in s.stdout
+    assert run_batch.line_status(str(res), "one")[0] == "complete"    # without the line's params: as before

@@ -252,9 +252,6 @@ class Checkpoint:
         self.json_path = base + ".ckpt.json"
         self.base = base
 
-    def _identity(self, params):
-        return {k: v for k, v in params.items() if k not in parameters.RUN_CONTROL}
-
     def load(self, params):
         """The saved state, or None if there is no checkpoint.  Refuses (ParameterError) a
         checkpoint made with other parameters."""
@@ -262,15 +259,12 @@ class Checkpoint:
             return None
         with open(self.json_path) as f:
             state = json.load(f)
-        # a parameter added since the checkpoint was made had its default's behaviour then
-        old = self._identity(dict(parameters.DEFAULTS, **state["params"]))
-        new = self._identity(params)
-        diff = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
+        diff = parameters.param_diff(state["params"], params)
         if diff:
             raise parameters.ParameterError(
                 "checkpoint %s was made with other parameters (%s); delete it, or run with the"
                 " same parameters to resume" % (self.json_path, ", ".join(
-                    "%s: %r there, %r now" % (k, old.get(k), new.get(k)) for k in diff)))
+                    "%s: %r there, %r now" % d for d in diff)))
         scene = os.path.join(os.path.dirname(self.json_path), state["scene_file"])
         if not os.path.exists(scene):
             raise RuntimeError("checkpoint %s names a missing scene file %s" % (self.json_path, scene))

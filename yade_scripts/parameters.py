@@ -159,6 +159,15 @@ DEFAULTS = {name: spec[1] for name, spec in SPEC.items()}
 RUN_CONTROL = ("keep_checkpoint",)
 
 
+def param_diff(old, new):
+    """[(name, old value, new value)] of the parameters that make two runs different runs
+    (all but RUN_CONTROL); a parameter missing from `old` (added since it was written) counts
+    as its default, which is the behaviour the old run had."""
+    a, b = dict(DEFAULTS, **old), dict(DEFAULTS, **new)
+    return [(k, a.get(k), b.get(k)) for k in sorted(set(a) | set(b))
+            if k not in RUN_CONTROL and a.get(k) != b.get(k)]
+
+
 class ParameterError(ValueError):
     """A parameter value outside its allowed range, of the wrong type, or unknown."""
 
