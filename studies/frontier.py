@@ -204,7 +204,7 @@ def analyse(folder):
         for setting, kind, run, series, wall, psteps in var:
             (mu, mu_se), (t, t_se) = _values(series, run["derived"]["d_m"], run["derived"]["kn_target_N_m"])
             dm, rel, nse = fr.errors(mu, mu_se, ref_vals[0][0], ref_vals[0][1])
-            dt_, relt, nset = fr.errors(t, t_se, ref_vals[1][0], ref_vals[1][1])
+            _, relt, nset = fr.errors(t, t_se, ref_vals[1][0], ref_vals[1][1])
             if not comparable(run, kind):
                 dm = rel = nse = relt = nset = math.nan
             est = estimated_wall_s(run["params"]) * (wall / run["cost"]["wall_s"])
