@@ -114,11 +114,14 @@ def expected_error_text(profile, recommended):
                     ", ".join("%+.0f %%" % (100 * r) for r in q["quick_rel_error"]),
                     ", ".join("%.3f" % r for r in q["quick_rms_error"])))
     if profile == "paper_equivalent":
-        return ("Profile paper_equivalent: the cheapest setting whose error (its bias and its own standard error"
-                " together) stays within twice the paper setting's standard error (measured, cases %s: %s,"
-                " tau/sigma off by %s)." % (
-                    cases, ", ".join(recommended["paper_equivalent"]),
-                    ", ".join("%+.3f" % e for e in recommended["paper_equivalent_error"])))
+        if "profile_paper_equivalent" not in recommended.columns or \
+                recommended["profile_paper_equivalent"].iloc[0] == "none measured":
+            return "Expected error of profile paper_equivalent: no setting measured within the bound in every case yet."
+        return ("Profile paper_equivalent: setting %s, the cheapest whose error (its bias and its own standard"
+                " error together) stays within twice the paper setting's standard error in every measured case"
+                " (%s: tau/sigma off by %s)." % (
+                    recommended["profile_paper_equivalent"].iloc[0], cases,
+                    ", ".join("%+.3f" % e for e in recommended["profile_paper_equivalent_error"])))
     return "Expected error of profile %s: not measured (only quick, paper and paper_equivalent are)." % profile
 
 

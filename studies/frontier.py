@@ -296,16 +296,30 @@ def recommend_quick(qt, min_seeds=2):
     return worst.idxmin()
 
 
+def paper_equivalent_all_cases(df):
+    """The setting for the paper_equivalent profile: of the settings measured (and compared)
+    in every case, the cheapest (summed wall time) whose error sqrt(diff^2 + se^2) is within
+    2 se_ref in each case; None if none is."""
+    cand = df[df.kind.isin(["run", "window", "sampling"]) & df["diff_mu_app"].notna() & (df.setting != df.reference)]
+    ok = cand.assign(inside=cand["rms_error_mu_app"] <= 2 * cand["ref_se_mu_app"])
+    ncases = df.case.nunique()
+    g = ok.groupby("setting").agg(cases=("case", "nunique"), inside=("inside", "all"), wall_s=("wall_s", "sum"))
+    g = g[(g.cases == ncases) & g.inside]
+    return g["wall_s"].idxmin() if len(g) else None
+
+
 def recommend(df, quick=None):
-    """Per case: the paper-equivalent setting, the cheapest setting (a run, a shorter window
+    """Per case: the paper-equivalent setting of the case, the cheapest setting (a run, a shorter window
     of the reference or a sparser sampling) whose error in tau/sigma stays within the
     statistical uncertainty of the paper's setting at 95 %: its measured difference from the
     reference and its own standard error together, sqrt(diff^2 + se^2), at most twice the
-    reference's standard error (so a noisy setting cannot pass by a lucky mean); and the
+    reference's standard error (so a noisy setting cannot pass by a lucky mean); the
+    paper_equivalent profile's setting (within the bound in every case) and its error; and the
     measured error of the quick profile's candidate `quick` (default: the recommended one, else
     the first quick profile's), over its seeds."""
     qt = quick_table(df)
     quick = quick or recommend_quick(qt) or QUICK_FIRST
+    pe_all = paper_equivalent_all_cases(df)
     out = []
     for case, g in df.groupby("case"):
         ref_se = g["ref_se_mu_app"].iloc[0]
@@ -320,6 +334,9 @@ def recommend(df, quick=None):
                     "paper_equivalent": pe["setting"] if pe is not None else "none measured",
                     "paper_equivalent_error": pe["diff_mu_app"] if pe is not None else math.nan,
                     "paper_equivalent_wall_s": pe["wall_s"] if pe is not None else math.nan,
+                    "profile_paper_equivalent": pe_all or "none measured",
+                    "profile_paper_equivalent_error": (g[g.setting == pe_all]["diff_mu_app"].iloc[0]
+                                                       if pe_all else math.nan),
                     "quick_setting": quick,
                     "quick_seeds": q["seeds"] if q is not None else 0,
                     "quick_error": q["bias"] if q is not None else math.nan,
@@ -408,7 +425,8 @@ def main(argv=None):
             (stamp, int(df.kind.isin(["run", "quick"]).sum()), a.results))
     md = ["# Error against run time", "", prov, "", fr.table_markdown(df, cols), "", "## Recommended settings", "",
           fr.table_markdown(rec, list(rec.columns)), "",
-          "Criterion: paper-equivalent = the cheapest setting with sqrt(diff^2 + se^2) <= 2 se_ref in tau/sigma."
+          "Criterion: paper-equivalent = the cheapest setting with sqrt(diff^2 + se^2) <= 2 se_ref in tau/sigma;"
+          " the profile's (profile_paper_equivalent) is the cheapest within that bound in every case."
           "  The quick_* columns are the quick profile's own setting (%s), run and compared as a whole." % current,
           "", "## Quick-profile candidates", "",
           "Settings of at most the first quick profile's work per run, %d seeds each, against the finest"

@@ -46,12 +46,15 @@ def test_errors_and_variants():
 def test_expected_error_text():
     rec = pd.DataFrame({"case": ["c1"], "reference": ["fin"], "reference_se": [0.008], "quick_setting": ["q-t6"],
                         "quick_seeds": [4], "quick_error": [-0.03], "quick_error_se": [0.012],
-                        "quick_rel_error": [-0.066], "quick_rms_error": [0.041], "paper_equivalent": ["N1000"],
-                        "paper_equivalent_error": [0.004]})
+                        "quick_rel_error": [-0.066], "quick_rms_error": [0.041], "paper_equivalent": ["N500"],
+                        "paper_equivalent_error": [0.004], "profile_paper_equivalent": ["N1000"],
+                        "profile_paper_equivalent_error": [0.002]})
     text = fr.expected_error_text("quick", rec)
     assert "-0.030 +- 0.012" in text and "-7 %" in text and "q-t6" in text and "4 seeds" in text and "0.041 rms" in text
     assert "0.008" in fr.expected_error_text("paper", rec)
-    assert "N1000" in fr.expected_error_text("paper_equivalent", rec)
+    assert "N1000" in fr.expected_error_text("paper_equivalent", rec) and "+0.002" in \
+        fr.expected_error_text("paper_equivalent", rec)
+    assert "no setting" in fr.expected_error_text("paper_equivalent", rec.assign(profile_paper_equivalent="none measured"))
     assert "not measured yet" in fr.expected_error_text("quick", rec.iloc[0:0])
     assert "not measured yet" in fr.expected_error_text("quick", rec.assign(quick_error=math.nan))
     assert "not measured yet" in fr.expected_error_text("quick", rec.drop(columns="quick_rms_error"))
@@ -110,20 +113,37 @@ def test_setting_overrides():
 
 def test_paper_equivalent_profile_is_the_measured_one():
     """The paper_equivalent profile's settings are those of the committed measurement: the
-    paper's setting with the overrides of the most expensive per-case recommendation (so it
-    is within the bound in every measured case)."""
+    paper's setting with the overrides of the cheapest setting within the bound in every case."""
     import frontier
     import profiles
     rec = fr.load_recommended()
     assert rec is not None, "studies/reference/frontier_recommended.csv is missing"
-    measured = [s for s in rec["paper_equivalent"] if s != "none measured"]
-    assert measured, "no case has a paper-equivalent setting measured"
-    steps = {s: profiles.steps(dict(P.validate(dict(frontier.FINEST, **frontier.setting_overrides(s))))) *
-             dict(frontier.FINEST, **frontier.setting_overrides(s))["N"] for s in measured}
-    costliest = max(measured, key=steps.get)
-    want = dict(frontier.FINEST, **frontier.setting_overrides(costliest))
-    assert profiles.PROFILES["paper_equivalent"]["fixed"] == want
+    setting = rec["profile_paper_equivalent"].iloc[0]
+    assert setting != "none measured", "no setting is within the bound in every case"
+    assert profiles.PROFILES["paper_equivalent"]["fixed"] == dict(frontier.FINEST, **frontier.setting_overrides(setting))
     assert profiles.PROFILES["paper_equivalent"]["grid"] == profiles.PROFILES["paper"]["grid"]
+
+
+def test_paper_equivalent_all_cases_known_answer():
+    """Cheapest (summed wall time) among the settings inside 2 se_ref in every case; a setting
+    missing from a case or outside the bound in one case does not qualify."""
+    import frontier
+    rows = []
+    for case, se in (("c1", 0.01), ("c2", 0.02)):
+        rows.append(dict(case=case, setting="fin", kind="run", reference="fin", diff_mu_app=0.0,
+                         rms_error_mu_app=se, ref_se_mu_app=se, wall_s=100.0))
+    def add(case, setting, rms, wall, kind="run"):
+        rows.append(dict(case=case, setting=setting, kind=kind, reference="fin", diff_mu_app=rms,
+                         rms_error_mu_app=rms, ref_se_mu_app=0.01 if case == "c1" else 0.02, wall_s=wall))
+    add("c1", "cheap_bad", 0.05, 1.0); add("c2", "cheap_bad", 0.001, 1.0)      # outside in c1
+    add("c1", "only_c1", 0.001, 2.0)                                           # not measured in c2
+    add("c1", "dt10", 0.015, 10.0); add("c2", "dt10", 0.03, 10.0)             # inside in both
+    add("c1", "N1000", 0.001, 30.0); add("c2", "N1000", 0.001, 30.0)
+    add("c1", "q-t3", 0.0, 0.5, "quick"); add("c2", "q-t3", 0.0, 0.5, "quick")  # quick candidates do not count
+    df = pd.DataFrame(rows)
+    assert frontier.paper_equivalent_all_cases(df) == "dt10"
+    assert frontier.paper_equivalent_all_cases(df[df.setting != "dt10"]) == "N1000"
+    assert frontier.paper_equivalent_all_cases(df[~df.setting.isin(["dt10", "N1000"])]) is None
 
 
 def _series(sigma, mu, n=512, seed=0):
