@@ -87,7 +87,7 @@ def sbc_section(sbc_dir, lebc_runs, out, profile):
     runs, skipped = sim.load_study(sbc_dir)
     md = ["## Baffled box (standard boundaries): %s" % os.path.relpath(sbc_dir, ROOT), ""]
     if skipped:
-        md += ["Skipped (not complete): %d file(s)" % len(skipped), ""] + ["- `%s`: %s %s" % s for s in skipped] + [""]
+        md += ["Skipped (not complete, or not lines of the study table): %d file(s)" % len(skipped), ""] + ["- `%s`: %s %s" % s for s in skipped] + [""]
     if runs.empty:
         md += ["_missing: no baffled-box (standard boundary) results yet_ (`make study SCENE=sbc`)", ""]
         return "\n".join(md), False
@@ -124,7 +124,7 @@ def sim_section(study_dir, out, profile, ft4_steady):
     runs, skipped = sim.load_study(study_dir)
     md = ["## Simulations: %s" % os.path.relpath(study_dir, ROOT), ""]
     if skipped:
-        md += ["Skipped (not complete): %d file(s)" % len(skipped), ""]
+        md += ["Skipped (not complete, or not lines of the study table): %d file(s)" % len(skipped), ""]
         md += ["- `%s`: %s %s" % s for s in skipped] + [""]
     if runs.empty:
         md += ["**No complete runs yet.** Run `make study` (quick) or `make study PROFILE=paper`.", ""]

@@ -70,12 +70,35 @@ def run_row(r, path):
     return row
 
 
+def table_descriptions(path):
+    """The descriptions (result names) of the lines of a yade-batch study table."""
+    names, header = set(), None
+    with open(path) as f:
+        for raw in f:
+            cols = raw.split("#", 1)[0].split()
+            if not cols:
+                continue
+            if header is None:
+                header = cols
+                continue
+            if "description" in header:
+                names.add(cols[header.index("description")])
+    return names
+
+
 def load_study(folder):
     """(runs, skipped): a DataFrame of the complete runs of `folder`, and a list of
-    (file, status, reason) for the files that are not complete or not readable."""
+    (file, status, reason) for the files that are not complete, not readable, or not lines
+    of the folder's study.table when it has one (left from an earlier setting of the profile)."""
     rows, skipped = [], []
+    table = os.path.join(folder, "study.table")
+    wanted = table_descriptions(table) if os.path.exists(table) else None
     for path in sorted(glob.glob(os.path.join(folder, "*.json"))):
         if os.path.basename(path).startswith(".") or os.path.basename(path) == "bench.json":
+            continue
+        if wanted is not None and os.path.basename(path)[:-5] not in wanted:
+            skipped.append((os.path.basename(path), "not in study.table",
+                            "(left from an earlier table of this study; not used)"))
             continue
         try:
             with open(path) as f:

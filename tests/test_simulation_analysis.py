@@ -107,7 +107,7 @@ def test_report_from_partial_study_says_what_is_missing(study, tmp_path_factory)
     ft4 = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data", "ft4")
     path = report.build(str(study), ft4, str(out), profile="quick")
     text = open(path).read()
-    assert "Skipped (not complete): 3 file(s)" in text
+    assert "Skipped (not complete, or not lines of the study table): 3 file(s)" in text
     assert "mus0.9_mur0_phi0.60_g10.json`: incomplete guard" in text
     assert "Not yet run: mu_r = 0.2." in text
     assert "missing: no baffled-box" in text
@@ -131,3 +131,14 @@ def test_regime_per_run_from_inertial_number(study):
     runs, _ = sim.load_study(str(study))
     assert [sim.inertial_regime(i) for i in (1e-4, 1e-2, 0.5)] == ["quasi-static", "dense inertial", "collisional"]
     assert (runs.regime_from_I == [sim.inertial_regime(i) for i in runs.inertial_number]).all()
+
+
+def test_study_table_selects_its_lines(study):
+    """With a study.table in the folder, only its lines' results are the study; the rest are
+    listed as skipped (left from an earlier setting), never silently mixed in."""
+    (study / "study.table").write_text("# a table\ndescription mu_s phi\nmus0.3_mur0.1_phi0.56_g100 0.3 0.56\n"
+                                       "mus0.3_mur0.1_phi0.58_g100 0.3 0.58 # a comment\n")
+    runs, skipped = sim.load_study(str(study))
+    assert sorted(runs.description) == ["mus0.3_mur0.1_phi0.56_g100", "mus0.3_mur0.1_phi0.58_g100"]
+    names = {s[0]: s[1] for s in skipped}
+    assert names["mus0.5_mur0_phi0.60_g10.json"] == "not in study.table" and len(skipped) == 15
