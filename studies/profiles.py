@@ -16,8 +16,8 @@ Profiles
          (until 2026-12-13 it was N = 250, dt = tc/25, candidate q-t3).
 * paper_equivalent  The paper's grid at the cheapest setting whose measured error stays
          within the statistical uncertainty of the paper's setting (the error-against-run-time
-         study, issue 7): dt = tc/10, otherwise the paper's.  Provisional: measured on one
-         reference case so far.
+         study, issue 7): dt = tc/10, otherwise the paper's.  Provisional: measured on two
+         of the four reference cases so far (c1, c2).
 * sbc_paper, sbc_quick  The baffled box (yade_scripts/sbc_shear.py): H/L = 1, 2, 4 with
          N = 2000, 4000, 8000, mu_s = 0.5, mu_r = 0.1, both shear rates, phi 0.56..0.62
          (42 runs); the quick variant H/L = 1, 2 with N = 250, 500 at 100 1/s (8 runs).
@@ -50,7 +50,7 @@ PROFILES = {
                              window_end=3.0, sample_strain=0.01)),
     # the cheapest setting measured to stay within the paper setting's uncertainty
     # (make error-vs-runtime, studies/reference/frontier_recommended.csv; tests/test_frontier.py
-    # checks that this profile is that measurement's): PROVISIONAL, case c1 only so far
+    # checks that this profile is that measurement's): PROVISIONAL, cases c1 and c2 so far
     "paper_equivalent": dict(grid=dict(mu_s=(0.1, 0.3, 0.5, 0.7, 0.9), mu_r=(0.0, 0.1, 0.2), phi=PHI_PAPER,
                                        gamma=(10.0, 100.0)),
                              fixed=dict(N=2000, dt_frac=1.0 / 10.0, strain_end=12.0, window_start=6.0,
@@ -165,28 +165,22 @@ def cost(rows, jobs, bench_path=None, scene="lebc"):
 
 def measured_cost_ratio(profile, table=FRONTIER_CSV):
     """(median, n) of measured wall time / estimated wall time (default throughput) over the
-    frontier's runs of the profile's own setting (a frontier table, by default the committed
-    studies/reference/frontier.csv, runs made
-    two at a time on this 2-core machine), or None if no run of that setting was measured.
-    The estimate is from a lone N = 500 benchmark; real runs at the profile's N and dt_frac,
-    two jobs at a time, differ from it, and this says by how much."""
+    frontier's runs of the profile's own setting, any seed (a frontier table or its path, by
+    default the committed studies/reference/frontier.csv: runs made two at a time on this
+    2-core machine), or None if no run of that setting was measured.  The estimate comes
+    from a lone N = 500 benchmark; this says how far real runs of the setting were from it."""
     import pandas as pd
     import frontier
-    if isinstance(table, str):
-        if not os.path.exists(table):
-            return None
-        table = pd.read_csv(table)
-    t = table
-    if scene_of(profile) != "lebc":
+    if scene_of(profile) != "lebc" or (isinstance(table, str) and not os.path.exists(table)):
         return None
+    t = pd.read_csv(table) if isinstance(table, str) else table
     if "estimated_wall_s" not in t.columns:
         return None
-    fixed = PROFILES[profile]["fixed"]
     t = t[t.kind.isin(["run", "quick"])]
 
-    def setting(name):       # the setting without its seed: the seeds of a setting cost the same
+    def setting(name):
         return {k: v for k, v in dict(frontier.FINEST, **frontier.setting_overrides(name)).items() if k != "seed"}
-    mine = t[[setting(s) == fixed for s in t.setting]]
+    mine = t[[setting(s) == PROFILES[profile]["fixed"] for s in t.setting]]
     if mine.empty:
         return None
     return float((mine.wall_s / mine.estimated_wall_s).median()), len(mine)
