@@ -296,11 +296,17 @@ def recommend_quick(qt, min_seeds=2):
     return worst.idxmin()
 
 
+def equivalence_candidates(df):
+    """The rows that may be a paper-equivalent setting: runs, windows and samplings compared
+    with their case's reference, the reference itself and the quick candidates left out."""
+    return df[df.kind.isin(["run", "window", "sampling"]) & df["diff_mu_app"].notna() & (df.setting != df.reference)]
+
+
 def paper_equivalent_all_cases(df):
     """The setting for the paper_equivalent profile: of the settings measured (and compared)
     in every case, the cheapest (summed wall time) whose error sqrt(diff^2 + se^2) is within
     2 se_ref in each case; None if none is."""
-    cand = df[df.kind.isin(["run", "window", "sampling"]) & df["diff_mu_app"].notna() & (df.setting != df.reference)]
+    cand = equivalence_candidates(df)
     ok = cand.assign(inside=cand["rms_error_mu_app"] <= 2 * cand["ref_se_mu_app"])
     ncases = df.case.nunique()
     g = ok.groupby("setting").agg(cases=("case", "nunique"), inside=("inside", "all"), wall_s=("wall_s", "sum"))
@@ -323,9 +329,7 @@ def recommend(df, quick=None):
     out = []
     for case, g in df.groupby("case"):
         ref_se = g["ref_se_mu_app"].iloc[0]
-        cand = g[(g.kind == "run") | g.kind.isin(["window", "sampling"])]
-        cand = cand[cand["diff_mu_app"].notna() & (cand.setting != g["reference"].iloc[0])]
-        pe = fr.select_cheapest(cand, None, 2 * ref_se, error_col="rms_error_mu_app")
+        pe = fr.select_cheapest(equivalence_candidates(g), None, 2 * ref_se, error_col="rms_error_mu_app")
         q = qt[(qt.case == case) & (qt.candidate == quick)] if not qt.empty else qt
         q = q.iloc[0] if len(q) else None
         ref_row = g[g.setting == g["reference"].iloc[0]]

@@ -152,13 +152,17 @@ def cost(rows, jobs, bench_path=None, scene="lebc"):
     law = (lambda p: "lammps") if scene == "lammps" else (lambda p: p["contact_law"])
     kind = "lebc" if scene == "lammps" else scene
     work = [steps(p, kind) * p["N"] for p in rows]
-    secs = [w / tp[law(p)] for w, p in zip(work, rows)]
-    secs_default = [w / DEFAULT_THROUGHPUT[law(p)] for w, p in zip(work, rows)]
+
+    def seconds(throughput_of):
+        return [w / throughput_of[law(p)] for w, p in zip(work, rows)]
+
+    def wall_hours(secs):
+        return max(sum(secs) / max(jobs, 1), max(secs) if secs else 0.0) / 3600.0
+
+    secs, secs_default = seconds(tp), seconds(DEFAULT_THROUGHPUT)
     total = sum(secs)
-    wall = max(total / max(jobs, 1), max(secs) if secs else 0.0)
-    return {"default_core_hours": sum(secs_default) / 3600.0,
-            "default_wall_hours": max(sum(secs_default) / max(jobs, 1), max(secs_default) if secs else 0.0) / 3600.0,
-            "runs": len(rows), "core_hours": total / 3600.0, "wall_hours": wall / 3600.0,
+    return {"default_core_hours": sum(secs_default) / 3600.0, "default_wall_hours": wall_hours(secs_default),
+            "runs": len(rows), "core_hours": total / 3600.0, "wall_hours": wall_hours(secs),
             "longest_run_hours": (max(secs) if secs else 0.0) / 3600.0, "jobs": jobs,
             "throughput_source": source}
 

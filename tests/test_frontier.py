@@ -61,7 +61,6 @@ def test_expected_error_text():
 
 
 def _quick_rows(case, cand, values, ref=0.40, ref_se=0.01):
-    import frontier
     names = [cand if k == 0 else "%s_seed%d" % (cand, k + 1) for k in range(len(values))]
     return [{"case": case, "setting": n, "kind": "quick", "mu_app": v, "diff_mu_app": v - ref, "ref_se_mu_app": ref_se,
              "combined_se_mu_app": 0.02, "wall_s": 60.0, "particle_steps": 1e7} for n, v in zip(names, values)]
