@@ -6,7 +6,8 @@
 1. Every line of TABLE is validated (yade_scripts/parameters.py); one bad line refuses the
    whole batch before the first job starts.
 2. Each line's result file RESULTS_DIR/<description>.json is read: complete lines are
-   skipped, so rerunning runs only what is missing, failed, incomplete or stale (made with
+   skipped, so rerunning runs only what is missing, failed, incomplete, interrupted (it
+   resumes from its checkpoint) or stale (made with
    other parameters than the line's, e.g. after a profile changed).
 3. The estimated cost of what will run is printed (steps x N over the measured throughput).
 4. yade-batch runs the remaining lines (--lines), one thread per job, logs in
@@ -30,7 +31,8 @@ import profiles          # noqa: E402
 
 
 def line_status(results_dir, desc, params=None):
-    """('complete'|'stale'|'incomplete'|'failed'|'running'|'missing'|'unreadable', reason).
+    """('complete'|'stale'|'incomplete'|'interrupted'|'failed'|'running'|'missing'|'unreadable',
+    reason).
     'stale': complete, but made with other parameters than the line's `params` (the table
     changed since), so it is run again (yade_scripts/parameters.py param_diff)."""
     path = os.path.join(results_dir, desc + ".json")

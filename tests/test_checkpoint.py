@@ -95,3 +95,48 @@ def test_checkpoint_from_before_a_new_parameter_resumes(tmp_path):
     assert ck.load(p)["done"] == 10
     with pytest.raises(P.ParameterError, match="mu_s"):
         ck.load(dict(p, mu_s=0.3))
+
+
+def test_sigterm_checkpoints_at_the_next_sample_and_resumes(tmp_path):
+    """SIGTERM mid-shear: the run stops at its next sample after a checkpoint there (exit 5,
+    status 'interrupted'), and started again it resumes from that very step.  Up to the
+    interruption its series is the uninterrupted run's, float for float (same trajectory);
+    after it they may part at round-off, so only the length and the schedule are compared."""
+    import harness
+    ref_dir, cut_dir = tmp_path / "ref", tmp_path / "cut"
+    args = [a for a in ARGS if not a.startswith("checkpoint_strain")] + ["checkpoint_strain=10"]
+    run_yade(SCENE, args, env={"GRANSHEAR_RESULTS": str(ref_dir)})
+    ref = only_result(ref_dir)
+
+    env = dict(os.environ, GRANSHEAR_RESULTS=str(cut_dir), OMP_NUM_THREADS="1")
+    env.pop("DISPLAY", None)
+    proc = subprocess.Popen(["yade", "-n", "-j1", "-x", SCENE] + args, env=env, stdin=subprocess.DEVNULL,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    out = []
+    for line in proc.stdout:             # wait for the shear phase, then a few samples more
+        out.append(line)
+        if "phase shear" in line:
+            time.sleep(0.5)
+            proc.send_signal(signal.SIGTERM)
+            break
+    out += proc.stdout.readlines()
+    assert proc.wait(timeout=120) == harness.EXIT_INTERRUPTED, "".join(out[-20:])
+    text = "".join(out)
+    assert "SIGTERM received: stopping at the next sample" in text
+    cut = only_result(cut_dir)
+    assert cut["status"] == "interrupted"
+    assert "SIGTERM at gamma*t" in cut["reason"] and "start the run again to resume" in cut["reason"]
+    (ck,) = [f for f in os.listdir(cut_dir) if f.endswith(".ckpt.json")]
+    with open(cut_dir / ck) as f:
+        done = json.load(f)["done"]
+    assert 0 < done < ref["derived"]["shear_steps"], "the checkpoint is the interrupt's (no regular one here)"
+    n_before = len(cut["series"]["strain"])
+    assert cut["series"]["s_yz"] == ref["series"]["s_yz"][:n_before]
+
+    p = run_yade(SCENE, args, env={"GRANSHEAR_RESULTS": str(cut_dir)})
+    assert "resumed from its checkpoint at shear step %d" % done in p.stdout
+    res = only_result(cut_dir)
+    assert res["status"] == "complete"
+    assert res["series"]["strain"] == ref["series"]["strain"]
+    assert res["series"]["s_yz"][:n_before] == ref["series"]["s_yz"][:n_before]
+    assert not [f for f in os.listdir(cut_dir) if ".ckpt" in f]

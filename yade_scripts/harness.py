@@ -12,14 +12,20 @@ and one result file out.
   data, marked incomplete.  A guard trip writes status 'incomplete' with the reason and
   exits 3; any other error writes 'failed' and exits 4.
 * Guards: NaN, runaway overlap, runaway kinetic energy, checked at every sample.
+* Interruption: SIGTERM or SIGINT (kill, Ctrl-C, the end of a session) stops the shear at
+  the next sample, after a checkpoint, writes status 'interrupted' and exits 5; started
+  again with the same parameters the run resumes there (at round-off from an
+  uninterrupted run: the extra checkpoint is off the regular ones).  A second signal
+  stops at once, from the last regular checkpoint.
 
-Exit statuses: 0 complete, 2 bad parameters, 3 stopped by a guard, 4 failed.
+Exit statuses: 0 complete, 2 bad parameters, 3 stopped by a guard, 4 failed, 5 interrupted.
 """
 import datetime
 import json
 import math
 import os
 import platform
+import signal
 import socket
 import subprocess
 import sys
@@ -31,7 +37,8 @@ import parameters
 
 FORMAT = "granshear-result/1"
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-EXIT_BAD_PARAMS, EXIT_GUARD, EXIT_FAILED = 2, 3, 4
+EXIT_BAD_PARAMS, EXIT_GUARD, EXIT_FAILED, EXIT_INTERRUPTED = 2, 3, 4, 5
+STOP_SIGNALS = (signal.SIGTERM, signal.SIGINT)
 
 
 def _say(msg):
@@ -113,6 +120,10 @@ class GuardTripped(Exception):
     pass
 
 
+class Interrupted(Exception):
+    """A stop signal: the run stops (at a sample, after a checkpoint, or at once)."""
+
+
 class Guards:
     """Stop conditions checked on each sample: a NaN, an overlap above max_overlap d, a
     particle escaped from the baffled box, or a fluctuation kinetic energy above
@@ -156,6 +167,8 @@ class Run:
         self._last_steps = 0
         self.series_fn = lambda: None
         self.where = "start"          # the scene says where it is: phase, gamma*t
+        self.stop_signal = None       # the name of a stop signal received (SIGTERM, SIGINT)
+        self._old_handlers = {}
 
     # --- progress and partial output -------------------------------------------------
     def phase(self, name, steps_done=0):
@@ -203,13 +216,31 @@ class Run:
         write_json_atomic(self.path, self.result)
 
     # --- the run as a context ---------------------------------------------------------
+    def _on_signal(self, signum, frame):
+        name = signal.Signals(signum).name
+        if self.stop_signal is not None:
+            raise Interrupted("%s, then %s: stopped at once; the last regular checkpoint (if any)"
+                              " resumes it" % (self.stop_signal, name))
+        self.stop_signal = name
+        _say("%s: %s received: stopping at the next sample, after a checkpoint (send it again"
+             " to stop at once)" % (self.description, name))
+
     def __enter__(self):
         _say("%s: result file %s" % (self.description, self.path))
+        for sig in STOP_SIGNALS:
+            self._old_handlers[sig] = signal.signal(sig, self._on_signal)
         return self
 
     def __exit__(self, typ, exc, tb):
         from yade import O
+        for sig, old in self._old_handlers.items():
+            signal.signal(sig, old)
         where = "in %s (step %d, t = %.6g s)" % (self.where, O.iter, O.time)
+        if typ is not None and issubclass(typ, Interrupted):
+            reason = "interrupted: %s %s" % (exc, where)
+            self.save("interrupted", reason)
+            _say("%s: INTERRUPTED %s; partial result kept in %s" % (self.description, reason, self.path))
+            sys.exit(EXIT_INTERRUPTED)
         if typ is None:
             self.save("complete")
             _say("%s: complete in %s -> %s" % (self.description, _hms(time.time() - self.t0), self.path))
@@ -375,9 +406,16 @@ def finish(run, checkpoint, p, sampler, steps, shear_steps, start):
 def shear_loop(O, run, checkpoint, sampler, guards, p, dt, shear_steps, start):
     """The shear phase shared by the scenes: from `start` steps to shear_steps, sampling
     every sample_strain, checking the guards at every sample, checkpointing every
-    checkpoint_strain (with the reload discipline of Checkpoint)."""
+    checkpoint_strain (with the reload discipline of Checkpoint).  A stop signal received
+    (Run.stop_signal) checkpoints at the next sample and raises Interrupted."""
     sample_every = parameters.shear_schedule(p, dt)[1]
     ckpt_every = int(round(p["checkpoint_strain"] / p["sample_strain"])) if p["checkpoint_strain"] > 0 else 0
+
+    def save(done):
+        checkpoint.save(O, {"params": p, "done": done, "rows": sampler.rows,
+                            "result": {k: run.result[k] for k in ("derived", "contact", "structure", "cost", "geometry")
+                                       if k in run.result},
+                            "wall_s": run.elapsed()})
 
     def on_sample(done):
         strain = p["gamma"] * dt * done
@@ -385,11 +423,16 @@ def shear_loop(O, run, checkpoint, sampler, guards, p, dt, shear_steps, start):
         inject_fault(O, strain)
         guards.check(sampler.sample(strain))
         run.tick(strain, p["strain_end"], done, shear_steps, sampler.N)
-        if ckpt_every and (done // sample_every) % ckpt_every == 0 and done < shear_steps:
-            checkpoint.save(O, {"params": p, "done": done, "rows": sampler.rows,
-                                "result": {k: run.result[k] for k in ("derived", "contact", "structure", "cost", "geometry")
-                                           if k in run.result},
-                                "wall_s": run.elapsed()})
+        if done >= shear_steps:
+            return
+        if run.stop_signal is not None:
+            if ckpt_every:
+                save(done)
+            raise Interrupted("%s at gamma*t = %.4f; %s" % (
+                run.stop_signal, strain, "checkpoint at shear step %d: start the run again to resume" % done
+                if ckpt_every else "no checkpoint (checkpoint_strain=0)"))
+        if ckpt_every and (done // sample_every) % ckpt_every == 0:
+            save(done)
 
     if start == 0:
         sampler.sample(0.0)
