@@ -61,9 +61,10 @@ QUICK_CANDIDATES = {
 }
 QUICK_SEEDS = (1, 2, 3, 4)
 QUICK_FIRST = "q-t3"         # the quick profile until the candidates are measured
-# per case: the reference first (the longest run, in one job slot), then the quick candidates
-# and the variants from the cheapest up (in the other slot), so a study cut short has a
-# reference and its cheap neighbours rather than many variants and nothing to compare them with
+# per case: the reference first (the longest run, in one job slot), then (run_order) the
+# settings of the profiles in use, then the quick candidates and the variants from the
+# cheapest up (in the other slot), so a study cut short has a reference and the errors users
+# meet rather than many variants and nothing to compare them with
 RUN_VARIANTS = ([("fin", {})] +
                 [(name if seed == 1 else "%s_seed%d" % (name, seed), dict(q) if seed == 1 else dict(q, seed=seed))
                  for name, q in QUICK_CANDIDATES.items() for seed in QUICK_SEEDS] +
@@ -100,11 +101,26 @@ def setting_overrides(name):
     return over
 
 
+def in_use(name):
+    """True for a run variant that the quick or the paper_equivalent profile runs (any seed)."""
+    s = {k: v for k, v in dict(FINEST, **setting_overrides(name)).items() if k != "seed"}
+    return any(s == profiles.PROFILES[prof]["fixed"] for prof in ("quick", "paper_equivalent"))
+
+
+def run_order():
+    """The run variants in the order a case runs them: the reference, then the settings of
+    the profiles in use (the errors users meet first), then the rest as RUN_VARIANTS lists
+    them.  A case as costly as the 10 1/s one (about 50 core-hours, several sessions) thus
+    measures what matters first."""
+    rest = RUN_VARIANTS[1:]
+    return RUN_VARIANTS[:1] + [v for v in rest if in_use(v[0])] + [v for v in rest if not in_use(v[0])]
+
+
 def table_lines():
-    """(description, params) of every run, cheapest cases and lines first."""
+    """(description, params) of every run, cheapest cases first, each case in run_order()."""
     out = []
     for case in ("c1", "c2", "c3", "c4"):
-        for name, over in RUN_VARIANTS:
+        for name, over in run_order():
             p = {**FINEST, "seed": 1, **CASES[case], **over}
             P.validate(p)
             out.append(("%s_%s" % (case, name), p))

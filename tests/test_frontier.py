@@ -110,6 +110,26 @@ def test_setting_overrides():
         frontier.setting_overrides("fin_bogus")
 
 
+def test_table_runs_the_reference_then_the_profiles_in_use():
+    """Each case: fin first, then every setting a profile in use runs (all its seeds), then
+    the rest; every run variant exactly once per case, cases in order."""
+    import frontier
+    import profiles
+    lines = frontier.table_lines()
+    names = [n for n, _ in frontier.RUN_VARIANTS]
+    assert len(lines) == len(frontier.CASES) * len(names)
+    for i, case in enumerate(frontier.CASES):
+        got = [d.split("_", 1)[1] for d, _ in lines[i * len(names):(i + 1) * len(names)]]
+        assert sorted(got) == sorted(names) and got[0] == "fin"
+        used = [frontier.in_use(n) for n in got[1:]]
+        k = sum(used)
+        assert k >= 5 and used == [True] * k + [False] * (len(used) - k)   # 4 quick seeds + dt10
+        for n in got[1:k + 1]:
+            s = {kk: v for kk, v in dict(frontier.FINEST, **frontier.setting_overrides(n)).items() if kk != "seed"}
+            assert s in (profiles.PROFILES["quick"]["fixed"], profiles.PROFILES["paper_equivalent"]["fixed"])
+    assert not frontier.in_use("N1000") and not frontier.in_use("fin")
+
+
 def test_paper_equivalent_profile_is_the_measured_one():
     """The paper_equivalent profile's settings are those of the committed measurement: the
     paper's setting with the overrides of the cheapest setting within the bound in every case."""
