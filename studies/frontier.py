@@ -156,6 +156,44 @@ def _results(folder):
     return out
 
 
+def progress(folder):
+    """Per case of the table: (case, complete, total, [(run, status, gamma*t reached,
+    strain_end)] of the runs begun and not complete), from the result files (partial ones
+    are rewritten every minute, interrupted ones at the stop)."""
+    out = []
+    for case in CASES:
+        descs = [(d, p) for d, p in table_lines() if d.startswith(case + "_")]
+        done, begun = 0, []
+        for d, p in descs:
+            path = os.path.join(folder, d + ".json")
+            try:
+                with open(path) as f:
+                    r = json.load(f)
+            except (OSError, ValueError):
+                continue
+            status = r.get("status", "?")
+            if status == "complete":
+                if not P.param_diff(r.get("params", {}), P.validate(p)):
+                    done += 1
+                    continue
+                status = "stale"        # made with other parameters: runs again
+            strain = ((r.get("series") or {}).get("strain") or [0.0])[-1]
+            begun.append((d, status, strain, p["strain_end"]))
+        out.append((case, done, len(descs), begun))
+    return out
+
+
+def progress_lines(folder):
+    """The Markdown lines of progress(): one bullet per case."""
+    lines = []
+    for case, done, total, begun in progress(folder):
+        what = ", ".join("%s %s at gamma*t %.2f of %g" % b for b in begun)
+        lines.append("- %s (%s): %d of %d runs complete%s" % (
+            case, ", ".join("%s %g" % kv for kv in CASES[case].items()), done, total,
+            "; begun: " + what if what else ""))
+    return lines
+
+
 def _values(series, d_m, kn):
     """(tau/sigma mean, se), (tau d/kn mean, se) of a (selected) series."""
     tau = -np.asarray(series["s_yz"], dtype=float)
@@ -443,7 +481,10 @@ def main(argv=None):
             " from %d complete runs in %s.  Reference per case: the finest setting that exists (column"
             " reference).  estimated_wall_s: what studies/profiles.py estimates from its default throughput." %
             (stamp, int(df.kind.isin(["run", "quick"]).sum()), a.results))
-    md = ["# Error against run time", "", prov, "", fr.table_markdown(df, cols), "", "## Recommended settings", "",
+    md = ["# Error against run time", "", prov, "", "## Progress of the study", ""] + progress_lines(a.results) + [
+          "", "A case enters the tables below once one of its reference runs (%s, the finest first) is"
+          " complete." % ", ".join(REFERENCE_ORDER), "",
+          "## Measured settings", "", fr.table_markdown(df, cols), "", "## Recommended settings", "",
           fr.table_markdown(rec, list(rec.columns)), "",
           "Criterion: paper-equivalent = the cheapest setting with sqrt(diff^2 + se^2) <= 2 se_ref in tau/sigma;"
           " the profile's (profile_paper_equivalent) is the cheapest within that bound in every case."

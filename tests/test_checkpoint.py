@@ -125,7 +125,8 @@ def test_sigterm_checkpoints_at_the_next_sample_and_resumes(tmp_path):
     assert "SIGTERM received: stopping at the next sample" in text
     cut = only_result(cut_dir)
     assert cut["status"] == "interrupted"
-    assert "SIGTERM at gamma*t" in cut["reason"] and "start the run again to resume" in cut["reason"]
+    assert cut["reason"].startswith("interrupted in shear, gamma*t = ") and "SIGTERM; checkpoint at shear step" \
+        in cut["reason"] and "start the run again to resume" in cut["reason"]
     (ck,) = [f for f in os.listdir(cut_dir) if f.endswith(".ckpt.json")]
     with open(cut_dir / ck) as f:
         done = json.load(f)["done"]

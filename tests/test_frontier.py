@@ -130,6 +130,30 @@ def test_table_runs_the_reference_then_the_profiles_in_use():
     assert not frontier.in_use("N1000") and not frontier.in_use("fin")
 
 
+def test_progress_counts_complete_and_begun_runs(tmp_path):
+    """Complete with the table's parameters counts; stale (other parameters), interrupted
+    and running ones are listed as begun with the gamma*t their series reached."""
+    import json
+    import frontier
+    lines = dict(frontier.table_lines())
+
+    def put(desc, status, strains, **over):
+        r = {"status": status, "params": P.validate(dict(lines[desc], **over)), "series": {"strain": strains}}
+        (tmp_path / (desc + ".json")).write_text(json.dumps(r))
+    put("c1_fin", "complete", [0.0, 12.0])
+    put("c1_dt10", "complete", [0.0, 12.0], N=1000)              # stale
+    put("c4_fin", "interrupted", [0.0, 0.25, 0.5])
+    put("c4_q-n500", "running", [0.0, 1.0])
+    (tmp_path / "c4_dt10.json").write_text("{not json")          # unreadable: not begun
+    prog = {c: (done, total, begun) for c, done, total, begun in frontier.progress(str(tmp_path))}
+    n = len(frontier.RUN_VARIANTS)
+    assert prog["c1"] == (1, n, [("c1_dt10", "stale", 12.0, 12.0)])
+    assert prog["c2"] == (0, n, [])
+    assert prog["c4"] == (0, n, [("c4_fin", "interrupted", 0.5, 12.0), ("c4_q-n500", "running", 1.0, 3.0)])
+    text = "\n".join(frontier.progress_lines(str(tmp_path)))
+    assert "c4_fin interrupted at gamma*t 0.50 of 12" in text and "- c2 (" in text
+
+
 def test_paper_equivalent_profile_is_the_measured_one():
     """The paper_equivalent profile's settings are those of the committed measurement: the
     paper's setting with the overrides of the cheapest setting within the bound in every case."""

@@ -237,7 +237,7 @@ class Run:
             signal.signal(sig, old)
         where = "in %s (step %d, t = %.6g s)" % (self.where, O.iter, O.time)
         if typ is not None and issubclass(typ, Interrupted):
-            reason = "interrupted: %s %s" % (exc, where)
+            reason = "interrupted %s: %s" % (where, exc)
             self.save("interrupted", reason)
             _say("%s: INTERRUPTED %s; partial result kept in %s" % (self.description, reason, self.path))
             sys.exit(EXIT_INTERRUPTED)
@@ -428,9 +428,8 @@ def shear_loop(O, run, checkpoint, sampler, guards, p, dt, shear_steps, start):
         if run.stop_signal is not None:
             if ckpt_every:
                 save(done)
-            raise Interrupted("%s at gamma*t = %.4f; %s" % (
-                run.stop_signal, strain, "checkpoint at shear step %d: start the run again to resume" % done
-                if ckpt_every else "no checkpoint (checkpoint_strain=0)"))
+            raise Interrupted("%s; %s" % (run.stop_signal, "checkpoint at shear step %d: start the run again"
+                                          " to resume" % done if ckpt_every else "no checkpoint (checkpoint_strain=0)"))
         if ckpt_every and (done // sample_every) % ckpt_every == 0:
             save(done)
 
