@@ -141,3 +141,29 @@ def test_sigterm_checkpoints_at_the_next_sample_and_resumes(tmp_path):
     assert res["series"]["strain"] == ref["series"]["strain"]
     assert res["series"]["s_yz"][:n_before] == ref["series"]["s_yz"][:n_before]
     assert not [f for f in os.listdir(cut_dir) if ".ckpt" in f]
+
+
+def test_second_sigterm_stops_at_once(tmp_path):
+    """Two signals during the packing of 2000 spheres (tens of seconds): the second stops
+    the run there and then, status 'interrupted', exit 5, without waiting for a sample."""
+    import harness
+    env = dict(os.environ, GRANSHEAR_RESULTS=str(tmp_path), OMP_NUM_THREADS="1")
+    env.pop("DISPLAY", None)
+    args = ["N=2000", "phi=0.6", "mu_s=0.5", "mu_r=0.0", "strain_end=0.2", "window_start=0.1", "window_end=0.2"]
+    proc = subprocess.Popen(["yade", "-n", "-j1", "-x", SCENE] + args, env=env, stdin=subprocess.DEVNULL,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    out, t0 = [], None
+    for line in proc.stdout:
+        out.append(line)
+        if "phase pack" in line:
+            t0 = time.time()
+            proc.send_signal(signal.SIGTERM)
+            time.sleep(0.3)
+            proc.send_signal(signal.SIGTERM)
+            break
+    out += proc.stdout.readlines()
+    assert proc.wait(timeout=60) == harness.EXIT_INTERRUPTED, "".join(out[-20:])
+    assert t0 is not None and time.time() - t0 < 10, "stopped at once, not at the end of the packing"
+    r = only_result(tmp_path)
+    assert r["status"] == "interrupted"
+    assert "SIGTERM, then SIGTERM: stopped at once" in r["reason"] and r["reason"].startswith("interrupted in pack")

@@ -174,6 +174,7 @@ class Run:
     def phase(self, name, steps_done=0):
         self.phase_t0 = self._last_progress = time.time()
         self._last_steps = steps_done
+        self.where = name
         _say("%s: phase %s" % (self.description, name))
 
     def end_phase(self, name, steps):
