@@ -97,13 +97,18 @@ stability: | setup
 	$(PYTHON) studies/stability.py $(RESULTS)/stability --jobs $(JOBS)
 
 ## error-vs-runtime: the accuracy-cost frontier (long: resumes from checkpoints), then its
-##                   tables and plot; the summary tables are also written to studies/reference
+##                   tables and plot; the summary tables are also written to studies/reference,
+##                   and the cases they hold whole are taken from there, not rerun (REMEASURE=1)
 error-vs-runtime: $(RESULTS)/frontier/study.table | setup
 	-$(PYTHON) studies/run_batch.py $< $(RESULTS)/frontier --jobs $(JOBS)
 	$(PYTHON) studies/frontier.py analyse $(RESULTS)/frontier --reference-out studies/reference
 
-$(RESULTS)/frontier/study.table: studies/frontier.py yade_scripts/parameters.py | setup
-	$(PYTHON) studies/frontier.py table $@
+# the cases the committed tables hold whole are not run again (REMEASURE=1 runs them too)
+$(RESULTS)/frontier/study.table: studies/frontier.py yade_scripts/parameters.py studies/reference/frontier.csv \
+                                 $(if $(REMEASURE),FORCE) | setup
+	$(PYTHON) studies/frontier.py table $@ $(if $(REMEASURE),--remeasure)
+
+FORCE:
 
 ## law-comparison: every runnable YADE law against LAMMPS with the paper-like model (issue 3;
 ##                 resumable), then its tables; the summary tables also go to studies/reference

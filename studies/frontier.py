@@ -1,8 +1,9 @@
 """The accuracy-cost frontier: what a cheaper setting costs in accuracy, measured.
 
-    /usr/bin/python3 studies/frontier.py table results/frontier/study.table
+    /usr/bin/python3 studies/frontier.py table results/frontier/study.table [--remeasure]
     /usr/bin/python3 studies/frontier.py analyse results/frontier [--out results/frontier/report]
                                                 [--reference-out studies/reference]
+                                                [--committed studies/reference]
 
 Reference cases (issue 7): mu_s = 0.5, mu_r = 0.1 at phi = 0.58 and 0.60, gamma = 100 1/s;
 the phi = 0.60 case at gamma = 10 1/s; the phi = 0.60 case without rolling friction.
@@ -20,13 +21,15 @@ Where both phi = 0.58 and 0.60 have a setting, the internal friction mu_i of the
 yield locus is compared too (MU_I_PAIR).
 Per case the table lists the reference first and then the variants from the cheapest up;
 the analysis uses, per case, the finest setting that exists and says which.  Runs checkpoint, so
-`make error-vs-runtime` resumes a cut-off study where it stopped.
+`make error-vs-runtime` resumes a cut-off study where it stopped; a case the committed tables
+(COMMITTED) hold whole is not run again, and its rows come from them (committed()).
 """
 import argparse
 import datetime
 import json
 import math
 import os
+import re
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -74,6 +77,19 @@ WINDOWS = [(3.0, 6.0), (4.0, 8.0), (6.0, 9.0), (9.0, 12.0)]
 SAMPLINGS = [2, 5, 10]
 REFERENCE_ORDER = ["fin", "N1000", "dt25", "N500"]     # the finest first
 MU_I_PAIR = ("c2", "c1")     # phi 0.58 and 0.60, same mu_s, mu_r, gamma: a two-point yield locus
+# The committed summary tables (make error-vs-runtime writes them; README there).  A case whose
+# every run they hold is not run again (table --remeasure does), and the analysis takes such
+# a case's rows from them when results/ has none of its reference runs, so a fresh machine
+# neither repeats nor loses the hours already measured.
+COMMITTED = os.path.join(HERE, "reference")
+# the columns of frontier.csv, in order: those of the Markdown table, then what the analysis
+# needs to take a committed row back (recommend, quick_table, plot), then its provenance
+TABLE_COLS = ["case", "setting", "kind", "reference", "N", "dt_frac", "mu_app", "mu_app_se", "diff_mu_app",
+              "diff_mu_app_in_se", "rms_error_mu_app", "rel_diff_tau_dkn", "diff_tau_dkn_in_se", "wall_s",
+              "estimated_wall_s", "particle_steps", "pareto"]
+CSV_COLS = TABLE_COLS + ["rel_diff_mu_app", "combined_se_mu_app", "ref_se_mu_app", "tau_dkn", "tau_dkn_se",
+                         "combined_rel_se_tau_dkn", "rms_rel_error_tau_dkn", "source", "measured_utc",
+                         "yade_version", "git_revision"]
 
 
 def candidate(setting):
@@ -116,10 +132,11 @@ def run_order():
     return RUN_VARIANTS[:1] + [v for v in rest if in_use(v[0])] + [v for v in rest if not in_use(v[0])]
 
 
-def table_lines():
-    """(description, params) of every run, cheapest cases first, each case in run_order()."""
+def table_lines(skip=()):
+    """(description, params) of every run, cheapest cases first, each case in run_order();
+    the cases in `skip` left out."""
     out = []
-    for case in ("c1", "c2", "c3", "c4"):
+    for case in (c for c in ("c1", "c2", "c3", "c4") if c not in skip):
         for name, over in run_order():
             p = {**FINEST, "seed": 1, **CASES[case], **over}
             P.validate(p)
@@ -127,9 +144,17 @@ def table_lines():
     return out
 
 
-def write_table(path):
-    rows = table_lines()
-    cols = list(rows[0][1])
+def write_table(path, remeasure=False, ref_dir=COMMITTED):
+    """The study table: every run of the cases the committed tables do not hold whole (all
+    of them with remeasure)."""
+    skip = () if remeasure else measured_cases(ref_dir)
+    if skip:
+        print("granshear: cases %s are measured in %s: not run again (--remeasure runs them)" % (
+            ", ".join(skip), _shown(ref_dir)))
+    rows = table_lines(skip)
+    if not rows:
+        print("granshear: every case is measured; %s lists no run" % path)
+    cols = list(rows[0][1]) if rows else list(FINEST) + ["seed"] + list(CASES["c1"])
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     with open(path + ".tmp", "w") as f:
         f.write("# granshear error-against-run-time study (studies/frontier.py); one line per run\n")
@@ -154,6 +179,64 @@ def _results(folder):
         if r.get("status") == "complete":
             out[f[:-5]] = r
     return out
+
+
+def _shown(path):
+    """A folder as the tables name it: relative to the repository if inside it."""
+    full = os.path.abspath(path)
+    return os.path.relpath(full, ROOT) if full.startswith(ROOT + os.sep) else path
+
+
+def _committed_stamp(ref_dir):
+    """When the committed tables were written (the provenance line of frontier.md), or None."""
+    try:
+        with open(os.path.join(ref_dir, "frontier.md")) as f:
+            m = re.search(r", (\d{4}-\d\d-\d\d \d\d:\d\d UTC),", f.read())
+    except OSError:
+        return None
+    return m.group(1) if m else None
+
+
+def committed(ref_dir=COMMITTED):
+    """(frontier rows, mu_i rows) of the committed tables in ref_dir (empty frames if none).
+    Tables written before every CSV_COLS column was kept lack some; those that the row's case
+    reference determines are recomputed: ref_se_mu_app (the reference row's mu_app_se),
+    combined_se_mu_app = sqrt(se^2 + se_ref^2), rel_diff_mu_app = diff / mu_ref, and
+    combined_rel_se_tau_dkn = rel_diff_tau_dkn / diff_tau_dkn_in_se (errors(): the difference
+    over sqrt(se^2 + se_ref^2)/tau_ref, so the ratio; NaN where the difference is 0).  tau_dkn,
+    its SE and rms_rel_error_tau_dkn cannot be recomputed and stay NaN."""
+    import pandas as pd
+    path = os.path.join(ref_dir, "frontier.csv")
+    if not os.path.exists(path):
+        return fr.as_frame([]), fr.as_frame([])
+    df = pd.read_csv(path, float_precision="round_trip")
+    for c in CSV_COLS:
+        if c not in df.columns:
+            df[c] = math.nan
+    ref = df[df.setting == df.reference].set_index("case")
+    mu_ref, se_ref = df.case.map(ref["mu_app"]), df.case.map(ref["mu_app_se"])
+    df["ref_se_mu_app"] = df["ref_se_mu_app"].fillna(se_ref)
+    df["combined_se_mu_app"] = df["combined_se_mu_app"].fillna(np.hypot(df.mu_app_se, se_ref))
+    df["rel_diff_mu_app"] = df["rel_diff_mu_app"].fillna(df.diff_mu_app / mu_ref)
+    ratio = (df.rel_diff_tau_dkn.abs() / df.diff_tau_dkn_in_se).where(df.diff_tau_dkn_in_se > 0)
+    df["combined_rel_se_tau_dkn"] = df["combined_rel_se_tau_dkn"].fillna(ratio)
+    stamp = _committed_stamp(ref_dir)
+    df["source"] = df["source"].astype(object).fillna(_shown(ref_dir))
+    df["measured_utc"] = df["measured_utc"].astype(object).fillna("by " + stamp if stamp else "unknown")
+    for c in ("yade_version", "git_revision"):
+        df[c] = df[c].astype(object).fillna("unknown")
+    mu_path = os.path.join(ref_dir, "frontier_mu_i.csv")
+    mu_i = pd.read_csv(mu_path, float_precision="round_trip") if os.path.exists(mu_path) and os.path.getsize(mu_path) > 1 else fr.as_frame([])
+    return df, mu_i
+
+
+def measured_cases(ref_dir=COMMITTED):
+    """The cases whose every run (RUN_VARIANTS, each seed) the committed tables hold."""
+    df, _ = committed(ref_dir)
+    if df.empty:
+        return []
+    need = {name for name, _ in RUN_VARIANTS}
+    return [c for c in CASES if need <= set(df[(df.case == c) & df.kind.isin(["run", "quick"])].setting)]
 
 
 def progress(folder):
@@ -183,13 +266,16 @@ def progress(folder):
     return out
 
 
-def progress_lines(folder):
-    """The Markdown lines of progress(): one bullet per case."""
+def progress_lines(folder, measured=()):
+    """The Markdown lines of progress(): one bullet per case; a case in `measured` (whose
+    committed rows the tables use) without a run in `folder` says so."""
     lines = []
     for case, done, total, begun in progress(folder):
         what = ", ".join("%s %s at gamma*t %.2f of %g" % b for b in begun)
-        lines.append("- %s (%s): %d of %d runs complete%s" % (
-            case, ", ".join("%s %g" % kv for kv in CASES[case].items()), done, total,
+        state = ("all %d runs measured earlier, in the committed tables (not run again)" % total
+                 if case in measured and not done and not begun else "%d of %d runs complete" % (done, total))
+        lines.append("- %s (%s): %s%s" % (
+            case, ", ".join("%s %g" % kv for kv in CASES[case].items()), state,
             "; begun: " + what if what else ""))
     return lines
 
@@ -230,9 +316,11 @@ def estimated_wall_s(params):
     return profiles.cost([params], 1, bench_path=None)["core_hours"] * 3600.0
 
 
-def analyse(folder):
-    """(frontier table, selected series): one row per (case, setting) that exists, and
-    {case: (reference name, {setting: selected series})} for the internal-friction table."""
+def analyse(folder, ref_dir=COMMITTED):
+    """(frontier table, selected series, committed cases): one row per (case, setting) that
+    exists; {case: (reference name, {setting: selected series})} for the internal-friction
+    table; and the cases taken from the committed tables in ref_dir (committed()) because
+    `folder` has none of their reference runs (ref_dir None: none taken)."""
     res = _results(folder)
     rows, selected = [], {}
     for case in CASES:
@@ -269,15 +357,27 @@ def analyse(folder):
                          "tau_dkn": t, "tau_dkn_se": t_se, "rel_diff_tau_dkn": relt, "diff_tau_dkn_in_se": nset,
                          "wall_s": wall, "particle_steps": psteps, "estimated_wall_s": est,
                          "ref_se_mu_app": ref_vals[0][1],
+                         "combined_rel_se_tau_dkn": math.hypot(t_se, ref_vals[1][1]) / ref_vals[1][0],
                          # the error a user of the setting makes in one run: its bias and its noise
                          "rms_error_mu_app": math.hypot(dm, mu_se),
-                         "rms_rel_error_tau_dkn": math.hypot(relt, t_se / ref_vals[1][0])})
+                         "rms_rel_error_tau_dkn": math.hypot(relt, t_se / ref_vals[1][0]),
+                         "source": _shown(folder),
+                         "measured_utc": run.get("provenance", {}).get("written_utc", "unknown"),
+                         "yade_version": run.get("provenance", {}).get("yade_version", "unknown"),
+                         "git_revision": run.get("provenance", {}).get("git_revision", "unknown")})
     df = fr.as_frame(rows)
+    old, _ = committed(ref_dir) if ref_dir else (fr.as_frame([]), None)
+    taken = [c for c in CASES if c not in selected and not old.empty and c in set(old.case)]
+    if taken:
+        import pandas as pd
+        df = pd.concat([df, old[old.case.isin(taken)]], ignore_index=True) if not df.empty else \
+            old[old.case.isin(taken)].reset_index(drop=True)
     if not df.empty:
         df["pareto"] = False
         for case, g in df.groupby("case"):
             df.loc[g.index, "pareto"] = fr.pareto_front(g["wall_s"], g["rms_error_mu_app"])
-    return df, selected
+        df = df.sort_values("case", kind="stable").reset_index(drop=True)
+    return df, selected, taken
 
 
 def mu_i_table(df, selected):
@@ -408,7 +508,8 @@ def recommend(df, quick=None):
 def plot(df, rec, path):
     """Two log-log panels, error against wall time per case: tau/sigma (the error of one run,
     sqrt(bias^2 + se^2), with the Pareto front and the paper-equivalent bound 2 se_ref) and
-    tau d/kn (the same, relative).  The recommended paper-equivalent setting is ringed."""
+    tau d/kn (the relative difference from the reference with its combined SE as a bar: the
+    columns a committed row keeps).  The recommended paper-equivalent setting is ringed."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -418,10 +519,14 @@ def plot(df, rec, path):
     for k, (case, g) in enumerate(df.groupby("case")):
         color = "C%d" % k
         label = "%s: phi %.2f, mu_r %g, %g 1/s" % (case, CASES[case]["phi"], CASES[case]["mu_r"], CASES[case]["gamma"])
-        for ax, col in zip(axes, ("rms_error_mu_app", "rms_rel_error_tau_dkn")):
+        g = g.assign(abs_rel_diff_tau_dkn=g.rel_diff_tau_dkn.abs())
+        for ax, col in zip(axes, ("rms_error_mu_app", "abs_rel_diff_tau_dkn")):
             for kind, sub in g.groupby("kind"):
                 ax.scatter(sub.wall_s, sub[col], marker=marks[kind], color=color, alpha=0.8, s=40 if kind == "quick"
                            else 22, label=label if kind == "run" and ax is axes[0] else None)
+                if ax is axes[1]:
+                    ax.errorbar(sub.wall_s, sub[col], yerr=[np.minimum(sub.combined_rel_se_tau_dkn, 0.9 * sub[col]),
+                                sub.combined_rel_se_tau_dkn], fmt="none", ecolor=color, alpha=0.35, lw=0.8)
             ring = g[g.setting == pe.get(case)]
             ax.scatter(ring.wall_s, ring[col], s=160, facecolors="none", edgecolors=color, lw=1.5)
             for _, r in g[(g.kind == "run") | ((g.kind == "quick") & ~g.setting.str.contains("_seed"))].iterrows():
@@ -431,14 +536,14 @@ def plot(df, rec, path):
         axes[0].plot(front.wall_s, front.rms_error_mu_app, "-", color=color, lw=1)
         axes[0].axhline(2 * g["ref_se_mu_app"].iloc[0], color=color, ls=":", lw=0.9)
     for ax, lab in zip(axes, ("error of tau/sigma, sqrt(bias$^2$ + se$^2$)",
-                              "relative error of tau d/kn, sqrt(bias$^2$ + se$^2$)")):
+                              "|difference| of tau d/kn from the reference, relative")):
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("wall time of the run (s, one core, two runs at a time)")
         ax.set_ylabel(lab)
         ax.grid(alpha=0.3, which="both")
     axes[0].set_title("tau/sigma: Pareto front (line), 2 se of the paper's setting (dotted)", fontsize=10)
-    axes[1].set_title("tau d/kn; ringed: the paper-equivalent setting", fontsize=10)
+    axes[1].set_title("tau d/kn, bars: combined SE; ringed: the paper-equivalent setting", fontsize=10)
     handles = [plt.Line2D([], [], marker=m, ls="", color="0.4", label=k) for k, m in marks.items()]
     leg = axes[0].legend(fontsize=7, loc="lower left")
     axes[0].add_artist(leg)
@@ -453,17 +558,20 @@ def main(argv=None):
     sub = ap.add_subparsers(dest="cmd", required=True)
     t = sub.add_parser("table")
     t.add_argument("path")
+    t.add_argument("--remeasure", action="store_true", help="list every case, also those the committed tables hold")
     a_ = sub.add_parser("analyse")
     a_.add_argument("results")
     a_.add_argument("--out", default=None)
     a_.add_argument("--reference-out", default=None, help="also write the summary tables here (to commit)")
+    a_.add_argument("--committed", default=COMMITTED,
+                    help="take the cases without a reference run in RESULTS from the tables here (default %(default)s)")
     a = ap.parse_args(argv)
     if a.cmd == "table":
-        write_table(a.path)
+        write_table(a.path, a.remeasure)
         return 0
     out = a.out or os.path.join(a.results, "report")
     os.makedirs(out, exist_ok=True)
-    df, selected = analyse(a.results)
+    df, selected, taken = analyse(a.results, a.committed)
     if df.empty:
         print("granshear: no complete frontier runs in %s yet" % a.results)
         return 1
@@ -473,18 +581,22 @@ def main(argv=None):
     if not qt.empty:
         qt = qt.assign(recommended=qt.candidate == best, profile=qt.candidate == current)
     mu_i = mu_i_table(df, selected)
-    cols = ["case", "setting", "kind", "reference", "N", "dt_frac", "mu_app", "mu_app_se", "diff_mu_app",
-            "diff_mu_app_in_se", "rms_error_mu_app", "rel_diff_tau_dkn", "diff_tau_dkn_in_se", "wall_s",
-            "estimated_wall_s", "particle_steps", "pareto"]
+    if mu_i.empty and set(MU_I_PAIR) <= set(taken):
+        mu_i = committed(a.committed)[1]          # both cases committed: their mu_i table with them
     stamp = datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M UTC")
+    fresh = df[~df.case.isin(taken)]
     prov = ("Measured by studies/frontier.py on this machine (2 vCPU, YADE 2023.02a, two runs at a time), %s,"
-            " from %d complete runs in %s.  Reference per case: the finest setting that exists (column"
-            " reference).  estimated_wall_s: what studies/profiles.py estimates from its default throughput." %
-            (stamp, int(df.kind.isin(["run", "quick"]).sum()), a.results))
-    md = ["# Error against run time", "", prov, "", "## Progress of the study", ""] + progress_lines(a.results) + [
+            " from %d complete runs in %s%s.  Reference per case: the finest setting that exists (column"
+            " reference).  estimated_wall_s: what studies/profiles.py estimates from its default throughput;"
+            " frontier.csv also gives each row's source, measured_utc and git_revision." %
+            (stamp, int(fresh.kind.isin(["run", "quick"]).sum()), a.results,
+             "" if not taken else "; cases %s from the committed tables (%s, rows measured %s), not rerun" % (
+                 ", ".join(taken), _shown(a.committed),
+                 ", ".join(sorted(set(df[df.case.isin(taken)].measured_utc.astype(str)))))))
+    md = ["# Error against run time", "", prov, "", "## Progress of the study", ""] + progress_lines(a.results, taken) + [
           "", "A case enters the tables below once one of its reference runs (%s, the finest first) is"
           " complete." % ", ".join(REFERENCE_ORDER), "",
-          "## Measured settings", "", fr.table_markdown(df, cols), "", "## Recommended settings", "",
+          "## Measured settings", "", fr.table_markdown(df, TABLE_COLS), "", "## Recommended settings", "",
           fr.table_markdown(rec, list(rec.columns)), "",
           "Criterion: paper-equivalent = the cheapest setting with sqrt(diff^2 + se^2) <= 2 se_ref in tau/sigma;"
           " the profile's (profile_paper_equivalent) is the cheapest within that bound in every case."
@@ -507,7 +619,7 @@ def main(argv=None):
         fr.expected_error_text(prof, rec)) for prof in ("paper", "paper_equivalent", "quick")] + [""]
     for folder in [out] + ([a.reference_out] if a.reference_out else []):
         os.makedirs(folder, exist_ok=True)
-        df[cols].to_csv(os.path.join(folder, "frontier.csv"), index=False)
+        df[CSV_COLS].to_csv(os.path.join(folder, "frontier.csv"), index=False)
         rec.to_csv(os.path.join(folder, "frontier_recommended.csv"), index=False)
         mu_i.to_csv(os.path.join(folder, "frontier_mu_i.csv"), index=False)
         qt.to_csv(os.path.join(folder, "frontier_quick.csv"), index=False)

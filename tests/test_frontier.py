@@ -230,3 +230,80 @@ def test_measured_cost_ratio():
     c = profiles.cost([P.validate(r) for r in profiles.lines("quick")], 2)
     assert "1.50 x" in profiles.format_cost(c, (1.5, 2)) and "%.2g core-hours" % (1.5 * c["default_core_hours"]) \
         in profiles.format_cost(c, (1.5, 2))
+
+
+def _committed_dir(tmp_path):
+    """A committed frontier.csv in the format written before 2026-12-15 (TABLE_COLS only):
+    case c1 with every run of the table (reference fin: 0.40 +- 0.01, the others 0.42 +- 0.02,
+    tau d/kn 10 % off at 2 combined SEs), case c2 with its reference only."""
+    import frontier
+    rows = []
+    for case, names in (("c1", [n for n, _ in frontier.RUN_VARIANTS]), ("c2", ["fin"])):
+        for n in names:
+            ref = n == "fin"
+            rows.append({"case": case, "setting": n, "kind": "quick" if frontier.candidate(n) else "run",
+                         "reference": "fin", "N": 2000, "dt_frac": 0.02, "mu_app": 0.40 if ref else 0.42,
+                         "mu_app_se": 0.01 if ref else 0.02, "diff_mu_app": 0.0 if ref else 0.02,
+                         "diff_mu_app_in_se": 0.0 if ref else 0.02 / math.hypot(0.01, 0.02),
+                         "rms_error_mu_app": 0.01 if ref else math.hypot(0.02, 0.02),
+                         "rel_diff_tau_dkn": 0.0 if ref else -0.1, "diff_tau_dkn_in_se": 0.0 if ref else 2.0,
+                         "wall_s": 100.0 if ref else 10.0, "estimated_wall_s": 90.0, "particle_steps": 1e9,
+                         "pareto": False})
+    d = tmp_path / "reference"
+    d.mkdir()
+    pd.DataFrame(rows)[frontier.TABLE_COLS].to_csv(d / "frontier.csv", index=False)
+    (d / "frontier.md").write_text("# Error against run time\n\nMeasured by x (y), 2026-12-13 13:42 UTC, from 46\n")
+    return str(d)
+
+
+def test_committed_rows_recompute_what_old_tables_did_not_keep(tmp_path):
+    import frontier
+    df, mu_i = frontier.committed(_committed_dir(tmp_path))
+    assert mu_i.empty and list(df.columns[:len(frontier.TABLE_COLS)]) == frontier.TABLE_COLS
+    r = df[(df.case == "c1") & (df.setting == "dt10")].iloc[0]
+    assert r.ref_se_mu_app == pytest.approx(0.01)
+    assert r.combined_se_mu_app == pytest.approx(math.hypot(0.02, 0.01))
+    assert r.rel_diff_mu_app == pytest.approx(0.02 / 0.40)
+    assert r.combined_rel_se_tau_dkn == pytest.approx(0.05)          # 0.1 off at 2 SEs
+    assert math.isnan(df[(df.case == "c1") & (df.setting == "fin")].combined_rel_se_tau_dkn.iloc[0])
+    assert r.source.endswith("reference") and r.measured_utc == "by 2026-12-13 13:42 UTC"
+    assert frontier.committed(str(tmp_path / "nowhere"))[0].empty
+
+
+def test_a_case_the_committed_tables_hold_whole_is_not_rerun(tmp_path):
+    import frontier
+    ref = _committed_dir(tmp_path)
+    assert frontier.measured_cases(ref) == ["c1"]                 # c2 has only its reference
+    path = tmp_path / "study.table"
+    frontier.write_table(str(path), ref_dir=ref)
+    descs = [ln.split()[0] for ln in path.read_text().splitlines()[2:]]
+    assert descs and not any(d.startswith("c1_") for d in descs) and "c2_fin" in descs
+    frontier.write_table(str(path), remeasure=True, ref_dir=ref)
+    assert len(path.read_text().splitlines()[2:]) == len(frontier.table_lines())
+
+
+def test_analyse_takes_committed_cases_and_prefers_fresh_runs(tmp_path):
+    """Without results the committed cases come back as they were (Pareto recomputed); a
+    case with a fresh reference run comes from the results, not from the committed rows."""
+    import json
+    import frontier
+    ref = _committed_dir(tmp_path)
+    res = tmp_path / "results"
+    res.mkdir()
+    df, selected, taken = frontier.analyse(str(res), ref)
+    assert taken == ["c1", "c2"] and selected == {}
+    assert len(df[df.case == "c1"]) == len(frontier.RUN_VARIANTS) and df.pareto.any()
+    assert frontier.analyse(str(res), None)[0].empty
+    # a fresh c2_fin: tau/sigma 0.5 exactly
+    p = P.validate(dict(frontier.table_lines())["c2_fin"])
+    n = 601
+    strain = list(np.linspace(0.0, 12.0, n))
+    series = {"strain": strain, "s_zz": [1000.0] * n, "s_yz": [-500.0 + (i % 2) for i in range(n)]}
+    r = {"status": "complete", "params": p, "series": series, "cost": {"wall_s": 50.0, "particle_steps": 1e9},
+         "derived": {"d_m": 1e-3, "kn_target_N_m": 1e3}, "provenance": {"written_utc": "2026-12-15T10:00:00"}}
+    (res / "c2_fin.json").write_text(json.dumps(r))
+    df, selected, taken = frontier.analyse(str(res), ref)
+    assert taken == ["c1"] and list(selected) == ["c2"]
+    c2 = df[df.case == "c2"]
+    assert set(c2.source) == {str(res)} and (c2.measured_utc == "2026-12-15T10:00:00").all()
+    assert c2[c2.setting == "fin"].mu_app.iloc[0] == pytest.approx(0.5, abs=1e-3)
