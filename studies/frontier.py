@@ -226,7 +226,8 @@ def committed(ref_dir=COMMITTED):
     for c in ("yade_version", "git_revision"):
         df[c] = df[c].astype(object).fillna("unknown")
     mu_path = os.path.join(ref_dir, "frontier_mu_i.csv")
-    mu_i = pd.read_csv(mu_path, float_precision="round_trip") if os.path.exists(mu_path) and os.path.getsize(mu_path) > 1 else fr.as_frame([])
+    has_mu_i = os.path.exists(mu_path) and os.path.getsize(mu_path) > 1        # an empty table is a bare newline
+    mu_i = pd.read_csv(mu_path, float_precision="round_trip") if has_mu_i else fr.as_frame([])
     return df, mu_i
 
 
@@ -370,8 +371,7 @@ def analyse(folder, ref_dir=COMMITTED):
     taken = [c for c in CASES if c not in selected and not old.empty and c in set(old.case)]
     if taken:
         import pandas as pd
-        df = pd.concat([df, old[old.case.isin(taken)]], ignore_index=True) if not df.empty else \
-            old[old.case.isin(taken)].reset_index(drop=True)
+        df = pd.concat([d for d in (df, old[old.case.isin(taken)]) if not d.empty], ignore_index=True)
     if not df.empty:
         df["pareto"] = False
         for case, g in df.groupby("case"):
