@@ -155,3 +155,38 @@ def test_lammps_shear_scene(tmp_path):
     assert s["overlap_max_d"][0] == pytest.approx(y["overlap_max_d"], rel=1e-3)
     st = r["steady"]
     assert st["sigma_Pa"]["mean"] > 0 and st["tau_Pa"]["mean"] > 0 and 0.05 < st["mu_app"]["mean"] < 1.5
+
+
+def test_lammps_shear_stops_on_sigterm(tmp_path):
+    """SIGTERM to the scene while LAMMPS shears (a run of minutes): LAMMPS is stopped at once,
+    the run is marked interrupted (exit 5) with the samples LAMMPS had logged, and the reason
+    says the run starts again from the packing."""
+    import signal
+    import sys
+    import time
+    sys.path.insert(0, os.path.join(ROOT, "yade_scripts"))
+    import harness
+    env = dict(os.environ, OMP_NUM_THREADS="1", GRANSHEAR_RESULTS=str(tmp_path))
+    env.pop("DISPLAY", None)
+    proc = subprocess.Popen(["yade", "-n", "-j1", "-x", os.path.join(ROOT, "yade_scripts", "lammps_shear.py"),
+                             "N=200", "phi=0.62", "strain_end=60", "window_start=1", "window_end=60",
+                             "sample_strain=0.01"], env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    out = []
+    for line in proc.stdout:
+        out.append(line)
+        if "phase shear" in line:
+            time.sleep(3.0)
+            t0 = time.time()
+            proc.send_signal(signal.SIGTERM)
+            break
+    out += proc.stdout.readlines()
+    assert proc.wait(timeout=60) == harness.EXIT_INTERRUPTED, "".join(out[-20:])
+    assert time.time() - t0 < 10.0
+    (res,) = [f for f in os.listdir(tmp_path) if f.endswith(".json")]
+    with open(tmp_path / res) as f:
+        r = json.load(f)
+    assert r["status"] == "interrupted"
+    assert "SIGTERM: LAMMPS stopped after" in r["reason"] and "starts again from the packing" in r["reason"]
+    s = r["series"]["strain"]
+    assert 0 < len(s) and s[-1] < 60 and s == sorted(s)

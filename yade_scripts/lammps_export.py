@@ -118,10 +118,13 @@ run {steps}
 
 def read_thermo_table(log):
     """(column names, [rows of floats]) of the thermo output in a LAMMPS log (every run
-    block; a repeated first row of a block is kept once)."""
+    block; a repeated first row of a block is kept once; a last line without its newline, cut
+    off by a LAMMPS that was stopped or died, is left out)."""
     names, rows, on = None, [], False
     with open(log) as f:
         for line in f:
+            if not line.endswith("\n"):
+                break
             parts = line.split()
             if parts[:1] == ["Step"]:
                 names, on = parts, True

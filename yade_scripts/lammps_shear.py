@@ -20,11 +20,14 @@ The result file has the Lees-Edwards scene's format (docs/RESULT_FORMAT.md), sce
 'lammps_shear', with engine 'lammps'.  Columns LAMMPS does not give here (the kinetic
 stress, the sliding fraction) are NaN.  LAMMPS runs in one piece (about three times
 YADE's speed); if it dies, the samples it logged are kept and the run is marked failed.
+SIGTERM or Ctrl-C stops LAMMPS within STOP_POLL_S and marks the run interrupted (exit 5); with
+no checkpoint of the LAMMPS part, started again it reruns from the packing.
 """
 import os
 import shutil
 import subprocess
 import sys
+import time
 
 sys.path[:0] = [os.path.dirname(os.path.abspath(sys.argv[0])),
                 os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0])))]
@@ -36,6 +39,7 @@ import periodic
 import sampling
 import species
 
+STOP_POLL_S = 0.5          # how often the shear phase looks for a stop signal (SIGTERM, SIGINT)
 p, description, explicit = harness.read_params("lebc")     # refused here if invalid
 lmp = shutil.which("lmp")
 if not lmp:
@@ -117,13 +121,23 @@ with run:
     run.phase("shear")
     run.where = "LAMMPS shear (%s)" % work
     with open(os.path.join(work, "lammps.screen"), "w") as screen:
-        proc = subprocess.run([lmp, "-in", "in.shear", "-screen", "none"], cwd=work, stdout=screen,
-                              stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                              env=dict(os.environ, OMP_NUM_THREADS="1"))
+        proc = subprocess.Popen([lmp, "-in", "in.shear", "-screen", "none"], cwd=work, stdout=screen,
+                                stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                                env=dict(os.environ, OMP_NUM_THREADS="1"))
+        try:
+            while proc.poll() is None and run.stop_signal is None:
+                time.sleep(STOP_POLL_S)
+        finally:                                  # stopped (or a second signal): LAMMPS goes too
+            if proc.poll() is None:
+                proc.terminate()
+                proc.wait()
     run.end_phase("shear", shear_steps)
     names, table = lx.read_thermo_table(os.path.join(work, "lammps.log")) if \
         os.path.exists(os.path.join(work, "lammps.log")) else (None, [])
     rows[:] = to_rows(names, table) if table else []
+    if run.stop_signal is not None:                # its samples so far are kept
+        raise harness.Interrupted("%s: LAMMPS stopped after %d samples (it has no checkpoint here:"
+                                  " the run starts again from the packing)" % (run.stop_signal, len(rows)))
     if proc.returncode != 0:
         with open(os.path.join(work, "lammps.screen")) as f:
             tail = f.read()[-1500:]
