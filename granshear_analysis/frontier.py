@@ -44,11 +44,10 @@ def errors(value, se, ref_value, ref_se):
     return diff, diff / ref_value if ref_value else math.nan, abs(diff) / comb if comb > 0 else math.inf
 
 
-def select_cheapest(table, bound_col, bound, cost_col="wall_s", error_col="abs_diff"):
-    """The row of `table` with the least cost among those whose error_col <= bound (a number)
-    or <= table[bound_col] (a column name, per row); None if no row qualifies."""
-    lim = table[bound_col] if isinstance(bound_col, str) and bound is None else bound
-    ok = table[table[error_col] <= lim]
+def select_cheapest(table, bound, cost_col="wall_s", error_col="abs_diff"):
+    """The row of `table` with the least cost among those whose error_col <= bound; None if
+    no row qualifies."""
+    ok = table[table[error_col] <= bound]
     if ok.empty:
         return None
     return ok.loc[ok[cost_col].idxmin()]

@@ -483,7 +483,7 @@ def recommend(df, quick=None):
     out = []
     for case, g in df.groupby("case"):
         ref_se = g["ref_se_mu_app"].iloc[0]
-        pe = fr.select_cheapest(equivalence_candidates(g), None, 2 * ref_se, error_col="rms_error_mu_app")
+        pe = fr.select_cheapest(equivalence_candidates(g), 2 * ref_se, error_col="rms_error_mu_app")
         q = qt[(qt.case == case) & (qt.candidate == quick)] if not qt.empty else qt
         q = q.iloc[0] if len(q) else None
         ref_row = g[g.setting == g["reference"].iloc[0]]

@@ -27,11 +27,12 @@ def test_pareto_known_front():
 
 def test_select_cheapest_inside_bound():
     t = pd.DataFrame({"setting": ["a", "b", "c", "d"], "wall_s": [10, 20, 5, 40],
-                      "abs_diff": [0.03, 0.01, 0.2, 0.0], "bound": [0.02, 0.02, 0.02, 0.02]})
-    assert fr.select_cheapest(t, "bound", None)["setting"] == "b"      # a and c are outside
-    assert fr.select_cheapest(t, None, 0.05)["setting"] == "a"
-    assert fr.select_cheapest(t, None, 1e-9)["setting"] == "d"
-    assert fr.select_cheapest(t, None, -1) is None
+                      "abs_diff": [0.03, 0.01, 0.2, 0.0]})
+    assert fr.select_cheapest(t, 0.02)["setting"] == "b"      # a and c are outside
+    assert fr.select_cheapest(t, 0.05)["setting"] == "a"
+    assert fr.select_cheapest(t, 1e-9)["setting"] == "d"
+    assert fr.select_cheapest(t, -1) is None
+    assert fr.select_cheapest(t.assign(err=[0.0, 1, 1, 1]), 0.5, error_col="err")["setting"] == "a"
 
 
 def test_errors_and_variants():
