@@ -2,8 +2,8 @@
 
     /usr/bin/python3 studies/slurm.py submit TABLE RESULTS_DIR [--scene-kind lebc|sbc]
         [--partition P] [--account A] [--sbatch-extra "--qos=x ..."] [--preamble "module load yade"]
-        [--margin 1.5] [--max-parallel K] [--wait] [--timeout S] [--dry-run]
-    /usr/bin/python3 studies/slurm.py wait JOBID TABLE RESULTS_DIR [--timeout S]
+        [--margin 1.5] [--max-parallel K] [--wait] [--timeout S] [--poll S] [--dry-run]
+    /usr/bin/python3 studies/slurm.py wait JOBID TABLE RESULTS_DIR [--timeout S] [--poll S]
     /usr/bin/python3 studies/slurm.py status TABLE RESULTS_DIR
 
 There is one code path for a run, whoever schedules it: each array task sets
@@ -127,13 +127,14 @@ def in_queue(job):
     return [line for line in out.stdout.splitlines() if line.strip()]
 
 
-def wait(job, table, results, kind, timeout):
+def wait(job, table, results, kind, timeout, poll_s=2.0):
+    """Poll squeue every poll_s until the array has left the queue, then summarise its lines."""
     t0 = time.time()
     while in_queue(job):
         if time.time() - t0 > timeout:
             print("granshear: timed out after %d s waiting for job %s" % (timeout, job))
             return 1
-        time.sleep(2)
+        time.sleep(poll_s)
     rows = P.check_table(table, kind)
     return 1 if run_batch.summary(rows, results) else 0
 
@@ -156,6 +157,7 @@ def main(argv=None):
     s.add_argument("--bench", default=os.path.join(ROOT, "results", "bench.json"))
     s.add_argument("--wait", action="store_true")
     s.add_argument("--timeout", type=float, default=7 * 86400)
+    s.add_argument("--poll", type=float, default=2.0, help="seconds between looks at the queue with --wait")
     s.add_argument("--dry-run", action="store_true")
     w = sub.add_parser("wait")
     w.add_argument("job")
@@ -163,6 +165,7 @@ def main(argv=None):
     w.add_argument("results")
     w.add_argument("--scene-kind", default="lebc", choices=sorted(SCENES))
     w.add_argument("--timeout", type=float, default=7 * 86400)
+    w.add_argument("--poll", type=float, default=2.0, help="seconds between looks at the queue")
     st = sub.add_parser("status")
     st.add_argument("table")
     st.add_argument("results")
@@ -171,13 +174,13 @@ def main(argv=None):
     if a.cmd == "status":
         return 1 if run_batch.summary(P.check_table(a.table, a.scene_kind), a.results) else 0
     if a.cmd == "wait":
-        return wait(a.job, a.table, a.results, a.scene_kind, a.timeout)
+        return wait(a.job, a.table, a.results, a.scene_kind, a.timeout, a.poll)
     rc, job = submit(a)
     if rc or not a.wait:
         return rc
     if job is None:
         return 1 if run_batch.summary(P.check_table(a.table, a.scene_kind), a.results) else 0
-    return wait(job, a.table, a.results, a.scene_kind, a.timeout)
+    return wait(job, a.table, a.results, a.scene_kind, a.timeout, a.poll)
 
 
 if __name__ == "__main__":

@@ -24,7 +24,8 @@ def timed(cpus, folder):
         with open(t, "w") as f:
             f.write(TABLE)
         t0 = time.time()
-        rc = slurm.main(["submit", t, os.path.join(folder, "res%d" % cpus), "--wait", "--timeout", "900"])
+        rc = slurm.main(["submit", t, os.path.join(folder, "res%d" % cpus), "--wait", "--timeout", "900",
+                         "--poll", "0.2"])       # the wall time to 0.2 s, not to the default 2 s
         return time.time() - t0, rc
 
 
