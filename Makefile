@@ -104,7 +104,7 @@ error-vs-runtime: $(RESULTS)/frontier/study.table | setup
 	$(PYTHON) studies/frontier.py analyse $(RESULTS)/frontier --reference-out studies/reference
 
 # the cases the committed tables hold whole are not run again (REMEASURE=1 runs them too)
-$(RESULTS)/frontier/study.table: studies/frontier.py yade_scripts/parameters.py studies/reference/frontier.csv \
+$(RESULTS)/frontier/study.table: studies/frontier.py studies/profiles.py yade_scripts/parameters.py studies/reference/frontier.csv \
                                  $(if $(REMEASURE),FORCE) | setup
 	$(PYTHON) studies/frontier.py table $@ $(if $(REMEASURE),--remeasure)
 

@@ -16,8 +16,9 @@ Profiles
          (until 2026-12-13 it was N = 250, dt = tc/25, candidate q-t3).
 * paper_equivalent  The paper's grid at the cheapest setting whose measured error stays
          within the statistical uncertainty of the paper's setting (the error-against-run-time
-         study, issue 7): dt = tc/10, otherwise the paper's.  Provisional: measured on two
-         of the four reference cases so far (c1, c2).
+         study, issue 7): dt = tc/15, otherwise the paper's.  Measured on three of the four
+         reference cases (c1, c2, c3, all at 100 1/s); tc/10 was the pick on c1 and c2 and
+         missed the bound without rolling friction (c3).
 * sbc_paper, sbc_quick  The baffled box (yade_scripts/sbc_shear.py): H/L = 1, 2, 4 with
          N = 2000, 4000, 8000, mu_s = 0.5, mu_r = 0.1, both shear rates, phi 0.56..0.62
          (42 runs); the quick variant H/L = 1, 2 with N = 250, 500 at 100 1/s (8 runs).
@@ -50,10 +51,11 @@ PROFILES = {
                              window_end=3.0, sample_strain=0.01)),
     # the cheapest setting measured to stay within the paper setting's uncertainty
     # (make error-vs-runtime, studies/reference/frontier_recommended.csv; tests/test_frontier.py
-    # checks that this profile is that measurement's): PROVISIONAL, cases c1 and c2 so far
+    # checks that this profile is that measurement's): measured on cases c1, c2, c3 (100 1/s),
+    # not yet at 10 1/s (c4); tc/10 until c3 was measured on 2026-12-15
     "paper_equivalent": dict(grid=dict(mu_s=(0.1, 0.3, 0.5, 0.7, 0.9), mu_r=(0.0, 0.1, 0.2), phi=PHI_PAPER,
                                        gamma=(10.0, 100.0)),
-                             fixed=dict(N=2000, dt_frac=1.0 / 10.0, strain_end=12.0, window_start=6.0,
+                             fixed=dict(N=2000, dt_frac=1.0 / 15.0, strain_end=12.0, window_start=6.0,
                                         window_end=12.0, sample_strain=0.01)),
     # the baffled box (sbc_shear.py): H/L = 1, 2, 4 with N = 2000, 4000, 8000 (section 2.3.2)
     "sbc_paper": dict(scene="sbc",

@@ -221,7 +221,7 @@ def test_mu_i_table_two_point_slope():
 
 def test_measured_cost_ratio():
     import profiles
-    t = pd.DataFrame({"setting": ["fin", "fin", "dt10", "fin_win6-9"], "kind": ["run", "run", "run", "window"],
+    t = pd.DataFrame({"setting": ["fin", "fin", "dt15", "fin_win6-9"], "kind": ["run", "run", "run", "window"],
                       "wall_s": [14.0, 16.0, 30.0, 1.0], "estimated_wall_s": [10.0, 10.0, 10.0, 10.0]})
     assert profiles.measured_cost_ratio("paper", t) == (1.5, 2)
     assert profiles.measured_cost_ratio("paper_equivalent", t) == (3.0, 1)
