@@ -197,6 +197,15 @@ def _committed_stamp(ref_dir):
     return m.group(1) if m else None
 
 
+def _when(measured_utc):
+    """When rows were measured, in a few words: the range of their times ('2026-12-15T10:05:01Z
+    to ...'), and the 'by <time>' of rows from tables that kept no time per row."""
+    vals = {str(v) for v in measured_utc if str(v) not in ("", "nan", "unknown")}
+    times = sorted(v for v in vals if not v.startswith("by "))
+    span = [] if not times else [times[0] if len(times) == 1 else "%s to %s" % (times[0], times[-1])]
+    return ", ".join(span + sorted(v for v in vals if v.startswith("by "))) or "at unknown times"
+
+
 def committed(ref_dir=COMMITTED):
     """(frontier rows, mu_i rows) of the committed tables in ref_dir (empty frames if none).
     Tables written before every CSV_COLS column was kept lack some; those that the row's case
@@ -592,7 +601,7 @@ def main(argv=None):
             (stamp, int(fresh.kind.isin(["run", "quick"]).sum()), a.results,
              "" if not taken else "; cases %s from the committed tables (%s, rows measured %s), not rerun" % (
                  ", ".join(taken), _shown(a.committed),
-                 ", ".join(sorted(set(df[df.case.isin(taken)].measured_utc.astype(str)))))))
+                 _when(df[df.case.isin(taken)].measured_utc))))
     md = ["# Error against run time", "", prov, "", "## Progress of the study", ""] + progress_lines(a.results, taken) + [
           "", "A case enters the tables below once one of its reference runs (%s, the finest first) is"
           " complete." % ", ".join(REFERENCE_ORDER), "",

@@ -269,6 +269,8 @@ def test_committed_rows_recompute_what_old_tables_did_not_keep(tmp_path):
     assert math.isnan(df[(df.case == "c1") & (df.setting == "fin")].combined_rel_se_tau_dkn.iloc[0])
     assert r.source.endswith("reference") and r.measured_utc == "by 2026-12-13 13:42 UTC"
     assert frontier.committed(str(tmp_path / "nowhere"))[0].empty
+    assert frontier._when(["2026-12-15T10:00:00Z", "by X", "2026-12-14T09:00:00Z", "unknown"]) == \
+        "2026-12-14T09:00:00Z to 2026-12-15T10:00:00Z, by X"
 
 
 def test_a_case_the_committed_tables_hold_whole_is_not_rerun(tmp_path):
