@@ -424,7 +424,10 @@ def quick_table(df):
     mean difference (bias) with its SE (seed scatter / sqrt(n) and the reference's SE; with one
     seed, the run's own block SE and the reference's, which understate the scatter), the
     seed-to-seed standard deviation, and the rms error of a single run, sqrt(mean (x_i - ref)^2),
-    which holds the bias, the scatter and the reference's own noise; cost per run."""
+    which holds the bias, the scatter and the reference's own noise; cost per run.  Whether a
+    run's block SE tells its scatter: seed_sd_over_se (tau/sigma) and tau_dkn_sd_over_se
+    (tau d/kn), the seeds' standard deviation over their mean block SE (NaN where the rows
+    lack tau_dkn: committed before 2026-12-15)."""
     q = df[(df.kind == "quick") & df["diff_mu_app"].notna()]
     rows = []
     for (case, cand), g in q.groupby([q.case, q.setting.map(candidate)]):
@@ -435,6 +438,9 @@ def quick_table(df):
         rows.append({"case": case, "candidate": cand, "seeds": n, "mu_app_mean": float(g["mu_app"].mean()),
                      "bias": bias, "bias_se": math.hypot(sd / math.sqrt(n), ref_se) if n > 1 else g["combined_se_mu_app"].iloc[0],
                      "rel_bias": bias / ref, "seed_sd": sd,
+                     "seed_sd_over_se": sd / float(g["mu_app_se"].mean()) if n > 1 else math.nan,
+                     "tau_dkn_sd_over_se": (float(g["tau_dkn"].std(ddof=1)) / float(g["tau_dkn_se"].mean())
+                                            if n > 1 and "tau_dkn" in g else math.nan),
                      "rms_error": math.sqrt(float((g["diff_mu_app"] ** 2).mean())),
                      "wall_s": float(g["wall_s"].mean()), "particle_steps": float(g["particle_steps"].mean())})
     return fr.as_frame(rows)

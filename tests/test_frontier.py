@@ -64,6 +64,7 @@ def test_expected_error_text():
 def _quick_rows(case, cand, values, ref=0.40, ref_se=0.01):
     names = [cand if k == 0 else "%s_seed%d" % (cand, k + 1) for k in range(len(values))]
     return [{"case": case, "setting": n, "kind": "quick", "mu_app": v, "diff_mu_app": v - ref, "ref_se_mu_app": ref_se,
+             "mu_app_se": 0.01, "tau_dkn": 1e-3 * (1 + v), "tau_dkn_se": 1e-5,
              "combined_se_mu_app": 0.02, "wall_s": 60.0, "particle_steps": 1e7} for n, v in zip(names, values)]
 
 
@@ -80,6 +81,8 @@ def test_quick_table_and_recommendation():
     assert qt.at[good, "rms_error"] == pytest.approx(math.sqrt((0.01 ** 2 * 2 + 0.02 ** 2 * 2) / 4))
     assert qt.at[biased, "bias"] == pytest.approx(0.06) and qt.at[biased, "seeds"] == 4
     assert qt.at[noisy, "seed_sd"] == pytest.approx(np.std([0.30, 0.50, 0.35, 0.45], ddof=1))
+    assert qt.at[noisy, "seed_sd_over_se"] == pytest.approx(qt.at[noisy, "seed_sd"] / 0.01)
+    assert qt.at[noisy, "tau_dkn_sd_over_se"] == pytest.approx(1e-3 * qt.at[noisy, "seed_sd"] / 1e-5)
     assert qt.at[good, "bias_se"] == pytest.approx(math.hypot(np.std([0.41, 0.39, 0.42, 0.38], ddof=1) / 2, 0.01))
     assert frontier.recommend_quick(qt.reset_index()) == good
     # a case where one candidate lacks seeds does not count; none complete -> None
