@@ -144,8 +144,9 @@ def test_sigterm_checkpoints_at_the_next_sample_and_resumes(tmp_path):
 
 
 def test_second_sigterm_stops_at_once(tmp_path):
-    """Two signals during the packing of 2000 spheres (tens of seconds): the second stops
-    the run there and then, status 'interrupted', exit 5, without waiting for a sample."""
+    """Two signals during the packing of 2000 spheres (tens of seconds): the second, sent once
+    the first is acknowledged, stops the run there and then (after the chunk of steps under
+    way), status 'interrupted', exit 5, without waiting for a sample."""
     import harness
     env = dict(os.environ, GRANSHEAR_RESULTS=str(tmp_path), OMP_NUM_THREADS="1")
     env.pop("DISPLAY", None)
@@ -154,11 +155,13 @@ def test_second_sigterm_stops_at_once(tmp_path):
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     out, t0 = [], None
     for line in proc.stdout:
+        # the second signal after the first is acknowledged: two that arrive while YADE is
+        # still inside one chunk of steps reach Python as one (its signal flag does not count)
         out.append(line)
         if "phase pack" in line:
-            t0 = time.time()
             proc.send_signal(signal.SIGTERM)
-            time.sleep(0.3)
+        if "SIGTERM received" in line:
+            t0 = time.time()
             proc.send_signal(signal.SIGTERM)
             break
     out += proc.stdout.readlines()

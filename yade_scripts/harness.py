@@ -218,6 +218,9 @@ class Run:
 
     # --- the run as a context ---------------------------------------------------------
     def _on_signal(self, signum, frame):
+        """The first stop signal asks for a stop at the next sample; one after it has been
+        acknowledged (its message printed) stops at once.  Python runs this handler between
+        chunks of YADE steps, so signals that arrive within one chunk count as one."""
         name = signal.Signals(signum).name
         if self.stop_signal is not None:
             raise Interrupted("%s, then %s: stopped at once; the last regular checkpoint (if any)"
