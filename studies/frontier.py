@@ -154,7 +154,7 @@ def write_table(path, remeasure=False, ref_dir=COMMITTED):
     rows = table_lines(skip)
     if not rows:
         print("granshear: every case is measured; %s lists no run" % path)
-    cols = list(rows[0][1]) if rows else list(FINEST) + ["seed"] + list(CASES["c1"])
+    cols = list(table_lines()[0][1])          # the header even when no case is left to run
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     with open(path + ".tmp", "w") as f:
         f.write("# granshear error-against-run-time study (studies/frontier.py); one line per run\n")
@@ -372,9 +372,9 @@ def analyse(folder, ref_dir=COMMITTED):
                          "rms_error_mu_app": math.hypot(dm, mu_se),
                          "rms_rel_error_tau_dkn": math.hypot(relt, t_se / ref_vals[1][0]),
                          "source": _shown(folder),
-                         "measured_utc": run.get("provenance", {}).get("written_utc", "unknown"),
-                         "yade_version": run.get("provenance", {}).get("yade_version", "unknown"),
-                         "git_revision": run.get("provenance", {}).get("git_revision", "unknown")})
+                         **{col: run.get("provenance", {}).get(key, "unknown") for col, key in
+                            (("measured_utc", "written_utc"), ("yade_version", "yade_version"),
+                             ("git_revision", "git_revision"))}})
     df = fr.as_frame(rows)
     old, _ = committed(ref_dir) if ref_dir else (fr.as_frame([]), None)
     taken = [c for c in CASES if c not in selected and not old.empty and c in set(old.case)]
