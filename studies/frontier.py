@@ -21,8 +21,9 @@ Where both phi = 0.58 and 0.60 have a setting, the internal friction mu_i of the
 yield locus is compared too (MU_I_PAIR).
 Per case the table lists the reference first and then the variants from the cheapest up;
 the analysis uses, per case, the finest setting that exists and says which.  Runs checkpoint, so
-`make error-vs-runtime` resumes a cut-off study where it stopped; a case the committed tables
-(COMMITTED) hold whole is not run again, and its rows come from them (committed()).
+`make error-vs-runtime` resumes a cut-off study where it stopped; a run the committed tables
+(COMMITTED) hold is not run again, and its row comes from them (committed()) unless results/
+has it too.  A case's complete runs are kept there before its reference is (uncompared rows).
 """
 import argparse
 import datetime
@@ -77,10 +78,9 @@ WINDOWS = [(3.0, 6.0), (4.0, 8.0), (6.0, 9.0), (9.0, 12.0)]
 SAMPLINGS = [2, 5, 10]
 REFERENCE_ORDER = ["fin", "N1000", "dt25", "N500"]     # the finest first
 MU_I_PAIR = ("c2", "c1")     # phi 0.58 and 0.60, same mu_s, mu_r, gamma: a two-point yield locus
-# The committed summary tables (make error-vs-runtime writes them; README there).  A case whose
-# every run they hold is not run again (table --remeasure does), and the analysis takes such
-# a case's rows from them when results/ has none of its reference runs, so a fresh machine
-# neither repeats nor loses the hours already measured.
+# The committed summary tables (make error-vs-runtime writes them; README there).  A run whose
+# row they hold is not run again (table --remeasure does), and the analysis takes its row from
+# them when results/ lacks it, so a new machine neither repeats nor loses the hours measured.
 COMMITTED = os.path.join(HERE, "reference")
 # the columns of frontier.csv, in order: those of the Markdown table, then what the analysis
 # needs to take a committed row back (recommend, quick_table, plot), then its provenance
@@ -134,23 +134,27 @@ def run_order():
 
 def table_lines(skip=()):
     """(description, params) of every run, cheapest cases first, each case in run_order();
-    the cases in `skip` left out."""
+    the runs (descriptions) in `skip` left out."""
     out = []
-    for case in (c for c in ("c1", "c2", "c3", "c4") if c not in skip):
+    for case in ("c1", "c2", "c3", "c4"):
         for name, over in run_order():
             p = {**FINEST, "seed": 1, **CASES[case], **over}
             P.validate(p)
-            out.append(("%s_%s" % (case, name), p))
+            if "%s_%s" % (case, name) not in skip:
+                out.append(("%s_%s" % (case, name), p))
     return out
 
 
 def write_table(path, remeasure=False, ref_dir=COMMITTED):
-    """The study table: every run of the cases the committed tables do not hold whole (all
-    of them with remeasure)."""
-    skip = () if remeasure else measured_cases(ref_dir)
+    """The study table: every run the committed tables do not hold (all of them with
+    remeasure)."""
+    skip = set() if remeasure else held_runs(ref_dir)
     if skip:
-        print("granshear: cases %s are measured in %s: not run again (--remeasure runs them)" % (
-            ", ".join(skip), _shown(ref_dir)))
+        whole = measured_cases(ref_dir)
+        part = {c: n for c in CASES if c not in whole and (n := sum(d.startswith(c + "_") for d in skip))}
+        said = ["cases %s whole" % ", ".join(whole)] * bool(whole) + ["%d runs of %s" % kv[::-1] for kv in part.items()]
+        print("granshear: measured in %s, not run again (--remeasure runs them): %s" % (
+            _shown(ref_dir), "; ".join(said)))
     rows = table_lines(skip)
     if not rows:
         print("granshear: every case is measured; %s lists no run" % path)
@@ -208,12 +212,12 @@ def _when(measured_utc):
 
 def committed(ref_dir=COMMITTED):
     """(frontier rows, mu_i rows) of the committed tables in ref_dir (empty frames if none).
-    Tables written before every CSV_COLS column was kept lack some; those that the row's case
-    reference determines are recomputed: ref_se_mu_app (the reference row's mu_app_se),
-    combined_se_mu_app = sqrt(se^2 + se_ref^2), rel_diff_mu_app = diff / mu_ref, and
-    combined_rel_se_tau_dkn = rel_diff_tau_dkn / diff_tau_dkn_in_se (errors(): the difference
-    over sqrt(se^2 + se_ref^2)/tau_ref, so the ratio; NaN where the difference is 0).  tau_dkn,
-    its SE and rms_rel_error_tau_dkn cannot be recomputed and stay NaN."""
+    Tables written before every CSV_COLS column was kept lack some: compare() recomputes those
+    of tau/sigma from the rows; of tau d/kn, rows without tau_dkn keep their differences, and
+    combined_rel_se_tau_dkn = |rel_diff_tau_dkn| / diff_tau_dkn_in_se is recomputed (errors():
+    the difference over sqrt(se^2 + se_ref^2)/tau_ref, so the ratio; NaN where the difference
+    is 0).  tau_dkn, its SE and rms_rel_error_tau_dkn of such rows cannot be recomputed and stay
+    NaN.  Rows of a case whose reference run is not measured yet have no reference."""
     import pandas as pd
     path = os.path.join(ref_dir, "frontier.csv")
     if not os.path.exists(path):
@@ -222,42 +226,50 @@ def committed(ref_dir=COMMITTED):
     for c in CSV_COLS:
         if c not in df.columns:
             df[c] = math.nan
-    ref = df[df.setting == df.reference].set_index("case")
-    mu_ref, se_ref = df.case.map(ref["mu_app"]), df.case.map(ref["mu_app_se"])
-    df["ref_se_mu_app"] = df["ref_se_mu_app"].fillna(se_ref)
-    df["combined_se_mu_app"] = df["combined_se_mu_app"].fillna(np.hypot(df.mu_app_se, se_ref))
-    df["rel_diff_mu_app"] = df["rel_diff_mu_app"].fillna(df.diff_mu_app / mu_ref)
     ratio = (df.rel_diff_tau_dkn.abs() / df.diff_tau_dkn_in_se).where(df.diff_tau_dkn_in_se > 0)
     df["combined_rel_se_tau_dkn"] = df["combined_rel_se_tau_dkn"].fillna(ratio)
     stamp = _committed_stamp(ref_dir)
     df["source"] = df["source"].astype(object).fillna(_shown(ref_dir))
     df["measured_utc"] = df["measured_utc"].astype(object).fillna("by " + stamp if stamp else "unknown")
+    for c in ("reference", "yade_version", "git_revision"):
+        df[c] = df[c].astype(object)
     for c in ("yade_version", "git_revision"):
-        df[c] = df[c].astype(object).fillna("unknown")
+        df[c] = df[c].fillna("unknown")
     mu_path = os.path.join(ref_dir, "frontier_mu_i.csv")
     has_mu_i = os.path.exists(mu_path) and os.path.getsize(mu_path) > 1        # an empty table is a bare newline
     mu_i = pd.read_csv(mu_path, float_precision="round_trip") if has_mu_i else fr.as_frame([])
     return df, mu_i
 
 
-def measured_cases(ref_dir=COMMITTED):
-    """The cases whose every run (RUN_VARIANTS, each seed) the committed tables hold."""
+def held_runs(ref_dir=COMMITTED):
+    """The descriptions ('c4_q-n500_seed2') of the runs whose rows the committed tables hold:
+    they are not run again, so that a new machine repeats none of the hours measured."""
     df, _ = committed(ref_dir)
     if df.empty:
-        return []
-    need = {name for name, _ in RUN_VARIANTS}
-    return [c for c in CASES if need <= set(df[(df.case == c) & df.kind.isin(["run", "quick"])].setting)]
+        return set()
+    runs = df[df.kind.isin(["run", "quick"])]
+    return {"%s_%s" % cs for cs in zip(runs.case, runs.setting)}
 
 
-def progress(folder):
+def measured_cases(ref_dir=COMMITTED):
+    """The cases whose every run (RUN_VARIANTS, each seed) the committed tables hold."""
+    held = held_runs(ref_dir)
+    return [c for c in CASES if all("%s_%s" % (c, name) in held for name, _ in RUN_VARIANTS)]
+
+
+def progress(folder, held=()):
     """Per case of the table: (case, complete, total, [(run, status, gamma*t reached,
     strain_end)] of the runs begun and not complete), from the result files (partial ones
-    are rewritten every minute, interrupted ones at the stop)."""
+    are rewritten every minute, interrupted ones at the stop); a run in `held` (held_runs:
+    the committed tables hold it) counts as complete."""
     out = []
     for case in CASES:
         descs = [(d, p) for d, p in table_lines() if d.startswith(case + "_")]
         done, begun = 0, []
         for d, p in descs:
+            if d in held:
+                done += 1
+                continue
             path = os.path.join(folder, d + ".json")
             try:
                 with open(path) as f:
@@ -276,14 +288,15 @@ def progress(folder):
     return out
 
 
-def progress_lines(folder, measured=()):
-    """The Markdown lines of progress(): one bullet per case; a case in `measured` (whose
-    committed rows the tables use) without a run in `folder` says so."""
+def progress_lines(folder, held=()):
+    """The Markdown lines of progress(): one bullet per case, saying how many of its
+    complete runs the committed tables hold (`held`)."""
     lines = []
-    for case, done, total, begun in progress(folder):
+    for case, done, total, begun in progress(folder, held):
+        n_held = sum(d.startswith(case + "_") for d in held)
         what = ", ".join("%s %s at gamma*t %.2f of %g" % b for b in begun)
-        state = ("all %d runs measured earlier, in the committed tables (not run again)" % total
-                 if case in measured and not done and not begun else "%d of %d runs complete" % (done, total))
+        state = "%d of %d runs complete" % (done, total) + (
+            " (%s in the committed tables, not run again)" % ("all" if n_held == total else n_held) if n_held else "")
         lines.append("- %s (%s): %s%s" % (
             case, ", ".join("%s %g" % kv for kv in CASES[case].items()), state,
             "; begun: " + what if what else ""))
@@ -301,8 +314,9 @@ def _values(series, d_m, kn):
 
 def variants(have, ref_name):
     """Every setting the runs of one case allow, as (setting, kind, run, selected series,
-    wall_s, particle_steps): each run over its own window, and the reference's shorter
-    windows (costing the fraction of the run they need) and sparser samplings."""
+    wall_s, particle_steps): each run over its own window, and (ref_name not None) the
+    reference's shorter windows (costing the fraction of the run they need) and sparser
+    samplings."""
     def sel(series, ws, we):
         return fr.window_variant(series, ws, we, lambda s: s)
 
@@ -310,6 +324,8 @@ def variants(have, ref_name):
         p = r["params"]
         yield (name, "quick" if candidate(name) else "run", r,
                sel(r["series"], p["window_start"], p["window_end"]), r["cost"]["wall_s"], r["cost"]["particle_steps"])
+    if ref_name is None:
+        return
     ref = have[ref_name]
     wall, ps = ref["cost"]["wall_s"], ref["cost"]["particle_steps"]
     for ws, we in WINDOWS:
@@ -326,67 +342,91 @@ def estimated_wall_s(params):
     return profiles.cost([params], 1, bench_path=None)["core_hours"] * 3600.0
 
 
+def measured_row(case, setting, kind, run, series, wall, psteps, folder):
+    """A setting's measurement, before any comparison: tau/sigma and tau d/kn with their
+    block SEs over the selected series, its cost (wall time, particle-steps, and the
+    estimate scaled to the same fraction of the run) and where and when it was measured."""
+    (mu, mu_se), (t, t_se) = _values(series, run["derived"]["d_m"], run["derived"]["kn_target_N_m"])
+    return {"case": case, "setting": setting, "kind": kind, "N": run["params"]["N"],
+            "dt_frac": run["params"]["dt_frac"], "mu_app": mu, "mu_app_se": mu_se, "tau_dkn": t, "tau_dkn_se": t_se,
+            "wall_s": wall, "particle_steps": psteps,
+            "estimated_wall_s": estimated_wall_s(run["params"]) * (wall / run["cost"]["wall_s"]),
+            "source": _shown(folder),
+            **{col: run.get("provenance", {}).get(key, "unknown") for col, key in
+               (("measured_utc", "written_utc"), ("yade_version", "yade_version"), ("git_revision", "git_revision"))}}
+
+
+def compare(df):
+    """Every row against its case's reference, the finest setting of REFERENCE_ORDER among
+    the case's runs: diff = x - x_ref, rel = diff / x_ref and |diff| / sqrt(se^2 + se_ref^2)
+    (granshear_analysis.frontier.errors) for tau/sigma and tau d/kn, the combined SEs, and the
+    error a user of the setting makes in one run, its bias and its noise: sqrt(diff^2 + se^2).
+    One setting at a time: a run is compared only if it differs from the reference in at most
+    one of N and dt (a cut-short study may lack 'fin'), a quick candidate (compared as a
+    whole) only with 'fin'.  Rows without tau_dkn (committed before 2026-12-15) keep their
+    tau d/kn differences.  A case without a reference run keeps its rows, uncompared
+    (reference NaN), until one is measured.  Pareto front per compared case."""
+    out = df.copy()
+    for c in CSV_COLS:
+        if c not in out.columns:
+            out[c] = math.nan
+    out["reference"], out["pareto"] = out["reference"].astype(object), False
+    for case, g in out.groupby("case"):
+        runs = set(g.setting[g.kind == "run"])
+        ref_name = next((n for n in REFERENCE_ORDER if n in runs), None)
+        if ref_name is None:
+            out.loc[g.index, "reference"] = math.nan
+            continue
+        ref = g[g.setting == ref_name].iloc[0]
+        for i, r in g.iterrows():
+            if r.kind == "quick":
+                ok = ref_name == "fin"
+            else:
+                ok = (r.N != ref.N) + (r.dt_frac != ref.dt_frac) <= 1
+            dm, rel, nse = fr.errors(r.mu_app, r.mu_app_se, ref.mu_app, ref.mu_app_se) if ok else (math.nan,) * 3
+            new = {"reference": ref_name, "diff_mu_app": dm, "rel_diff_mu_app": rel, "diff_mu_app_in_se": nse,
+                   "combined_se_mu_app": math.hypot(r.mu_app_se, ref.mu_app_se), "ref_se_mu_app": ref.mu_app_se,
+                   "rms_error_mu_app": math.hypot(dm, r.mu_app_se)}
+            if math.isfinite(r.tau_dkn) and math.isfinite(ref.tau_dkn):
+                _, relt, nset = fr.errors(r.tau_dkn, r.tau_dkn_se, ref.tau_dkn, ref.tau_dkn_se) if ok \
+                    else (math.nan,) * 3
+                new.update(rel_diff_tau_dkn=relt, diff_tau_dkn_in_se=nset,
+                           combined_rel_se_tau_dkn=math.hypot(r.tau_dkn_se, ref.tau_dkn_se) / ref.tau_dkn,
+                           rms_rel_error_tau_dkn=math.hypot(relt, r.tau_dkn_se / ref.tau_dkn))
+            for c, v in new.items():
+                out.at[i, c] = v
+        out.loc[g.index, "pareto"] = fr.pareto_front(out.loc[g.index, "wall_s"], out.loc[g.index, "rms_error_mu_app"])
+    return out
+
+
 def analyse(folder, ref_dir=COMMITTED):
-    """(frontier table, selected series, committed cases): one row per (case, setting) that
-    exists; {case: (reference name, {setting: selected series})} for the internal-friction
-    table; and the cases taken from the committed tables in ref_dir (committed()) because
-    `folder` has none of their reference runs (ref_dir None: none taken)."""
+    """(frontier table, selected series, committed cases): one row per (case, setting) measured
+    in `folder` (measured_row) or, failing that, held by the committed tables in ref_dir
+    (committed(); ref_dir None: none), each compared with its case's reference (compare(); a
+    case without a reference run comes uncompared); {case: (reference name, {setting: selected
+    series})} of the cases whose reference run is in `folder`, for the internal-friction table;
+    and the cases some of whose rows come from the committed tables."""
+    import pandas as pd
     res = _results(folder)
+    old = committed(ref_dir)[0] if ref_dir else fr.as_frame([])
     rows, selected = [], {}
     for case in CASES:
         have = {k.split("_", 1)[1]: r for k, r in res.items() if k.startswith(case + "_")}
-        ref_name = next((n for n in REFERENCE_ORDER if n in have), None)
-        if ref_name is None:
-            continue
-        ref = have[ref_name]
-        var = list(variants(have, ref_name))
-        selected[case] = (ref_name, {v[0]: v[3] for v in var})
-        d = ref["derived"]
-        ref_vals = _values(selected[case][1][ref_name], d["d_m"], d["kn_target_N_m"])
-
-        def comparable(run, kind):
-            """One setting at a time: a run is compared with the reference only if it
-            differs from it in at most one of N and dt (a cut-short study may lack 'fin');
-            a quick candidate is compared as a whole, with the finest reference only."""
-            if kind == "quick":
-                return ref_name == "fin"
-            rp, qp = ref["params"], run["params"]
-            return (rp["N"] != qp["N"]) + (rp["dt_frac"] != qp["dt_frac"]) <= 1
-
-        for setting, kind, run, series, wall, psteps in var:
-            (mu, mu_se), (t, t_se) = _values(series, run["derived"]["d_m"], run["derived"]["kn_target_N_m"])
-            dm, rel, nse = fr.errors(mu, mu_se, ref_vals[0][0], ref_vals[0][1])
-            _, relt, nset = fr.errors(t, t_se, ref_vals[1][0], ref_vals[1][1])
-            if not comparable(run, kind):
-                dm = rel = nse = relt = nset = math.nan
-            est = estimated_wall_s(run["params"]) * (wall / run["cost"]["wall_s"])
-            rows.append({"case": case, **CASES[case], "setting": setting, "kind": kind, "reference": ref_name,
-                         "N": run["params"]["N"], "dt_frac": run["params"]["dt_frac"],
-                         "mu_app": mu, "mu_app_se": mu_se, "diff_mu_app": dm, "rel_diff_mu_app": rel,
-                         "diff_mu_app_in_se": nse, "combined_se_mu_app": math.hypot(mu_se, ref_vals[0][1]),
-                         "tau_dkn": t, "tau_dkn_se": t_se, "rel_diff_tau_dkn": relt, "diff_tau_dkn_in_se": nset,
-                         "wall_s": wall, "particle_steps": psteps, "estimated_wall_s": est,
-                         "ref_se_mu_app": ref_vals[0][1],
-                         "combined_rel_se_tau_dkn": math.hypot(t_se, ref_vals[1][1]) / ref_vals[1][0],
-                         # the error a user of the setting makes in one run: its bias and its noise
-                         "rms_error_mu_app": math.hypot(dm, mu_se),
-                         "rms_rel_error_tau_dkn": math.hypot(relt, t_se / ref_vals[1][0]),
-                         "source": _shown(folder),
-                         **{col: run.get("provenance", {}).get(key, "unknown") for col, key in
-                            (("measured_utc", "written_utc"), ("yade_version", "yade_version"),
-                             ("git_revision", "git_revision"))}})
+        held = set() if old.empty else set(old[(old.case == case) & (old.kind == "run")].setting)
+        ref_name = next((n for n in REFERENCE_ORDER if n in have or n in held), None)
+        var = list(variants(have, ref_name if ref_name in have else None))
+        if ref_name in have:
+            selected[case] = (ref_name, {v[0]: v[3] for v in var})
+        rows += [measured_row(case, *v, folder) for v in var]
     df = fr.as_frame(rows)
-    old, _ = committed(ref_dir) if ref_dir else (fr.as_frame([]), None)
-    taken = [c for c in CASES if c not in selected and not old.empty and c in set(old.case)]
-    if taken:
-        import pandas as pd
-        df = pd.concat([d for d in (df, old[old.case.isin(taken)]) if not d.empty], ignore_index=True)
-    if not df.empty:
-        df["pareto"] = False
-        for case, g in df.groupby("case"):
-            df.loc[g.index, "pareto"] = fr.pareto_front(g["wall_s"], g["rms_error_mu_app"])
-        df = df.sort_values("case", kind="stable").reset_index(drop=True)
-    return df, selected, taken
+    if not old.empty:
+        fresh = set(zip(df.case, df.setting)) if not df.empty else set()
+        old = old[[cs not in fresh for cs in zip(old.case, old.setting)]]
+        df = pd.concat([d for d in (df, old) if not d.empty], ignore_index=True)
+    if df.empty:
+        return df, selected, []
+    taken = [c for c in CASES if c in set(old.case)] if not old.empty else []
+    return compare(df).sort_values("case", kind="stable").reset_index(drop=True), selected, taken
 
 
 def mu_i_table(df, selected):
@@ -586,29 +626,36 @@ def main(argv=None):
         return 0
     out = a.out or os.path.join(a.results, "report")
     os.makedirs(out, exist_ok=True)
-    df, selected, taken = analyse(a.results, a.committed)
-    if df.empty:
+    every, selected, taken = analyse(a.results, a.committed)
+    if every.empty:
         print("granshear: no complete frontier runs in %s yet" % a.results)
         return 1
+    df, pending = every[every.reference.notna()], every[every.reference.isna()]
     qt = quick_table(df)
     best, current = recommend_quick(qt), profile_candidate()
     rec = recommend(df, quick=current)
     if not qt.empty:
         qt = qt.assign(recommended=qt.candidate == best, profile=qt.candidate == current)
     mu_i = mu_i_table(df, selected)
-    if mu_i.empty and set(MU_I_PAIR) <= set(taken):
+    if mu_i.empty and set(MU_I_PAIR) <= set(taken) and not set(MU_I_PAIR) & set(selected):
         mu_i = committed(a.committed)[1]          # both cases committed: their mu_i table with them
     stamp = datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M UTC")
-    fresh = df[~df.case.isin(taken)]
+    runs = every[every.kind.isin(["run", "quick"])]
+    old = runs[runs.source != _shown(a.results)]
     prov = ("Measured by studies/frontier.py on this machine (2 vCPU, YADE 2023.02a, two runs at a time), %s,"
             " from %d complete runs in %s%s.  Reference per case: the finest setting that exists (column"
             " reference).  estimated_wall_s: what studies/profiles.py estimates from its default throughput;"
             " frontier.csv also gives each row's source, measured_utc and git_revision." %
-            (stamp, int(fresh.kind.isin(["run", "quick"]).sum()), a.results,
-             "" if not taken else "; cases %s from the committed tables (%s, rows measured %s), not rerun" % (
-                 ", ".join(taken), _shown(a.committed),
-                 _when(df[df.case.isin(taken)].measured_utc))))
-    md = ["# Error against run time", "", prov, "", "## Progress of the study", ""] + progress_lines(a.results, taken) + [
+            (stamp, len(runs) - len(old), a.results,
+             "" if old.empty else "; %d runs of cases %s from the committed tables (%s, measured %s), not rerun" % (
+                 len(old), ", ".join(taken), _shown(a.committed), _when(old.measured_utc))))
+    held = held_runs(a.committed) if a.committed else set()
+    md = ["# Error against run time", "", prov, "", "## Progress of the study", ""] + progress_lines(a.results, held)
+    if not pending.empty:
+        md += ["", "Measured, awaiting their case's reference run (not compared yet; frontier.csv keeps them):", "",
+               fr.table_markdown(pending, ["case", "setting", "kind", "N", "dt_frac", "mu_app", "mu_app_se",
+                                           "tau_dkn", "tau_dkn_se", "wall_s", "measured_utc"])]
+    md += [
           "", "A case enters the tables below once one of its reference runs (%s, the finest first) is"
           " complete." % ", ".join(REFERENCE_ORDER), "",
           "## Measured settings", "", fr.table_markdown(df, TABLE_COLS), "", "## Recommended settings", "",
@@ -630,17 +677,18 @@ def main(argv=None):
            ["Not measured yet: needs the same reference setting in both cases %s." % " and ".join(MU_I_PAIR)])
     md += ["", "## What the profiles cost on this machine (make cost)", ""]
     md += ["- %s: %s; %s" % (prof, profiles.format_cost(
-        profiles.cost([P.validate(r) for r in profiles.lines(prof)], 2), profiles.measured_cost_ratio(prof, df)),
+        profiles.cost([P.validate(r) for r in profiles.lines(prof)], 2), profiles.measured_cost_ratio(prof, every)),
         fr.expected_error_text(prof, rec)) for prof in ("paper", "paper_equivalent", "quick")] + [""]
     for folder in [out] + ([a.reference_out] if a.reference_out else []):
         os.makedirs(folder, exist_ok=True)
-        df[CSV_COLS].to_csv(os.path.join(folder, "frontier.csv"), index=False)
+        every[CSV_COLS].to_csv(os.path.join(folder, "frontier.csv"), index=False)
         rec.to_csv(os.path.join(folder, "frontier_recommended.csv"), index=False)
         mu_i.to_csv(os.path.join(folder, "frontier_mu_i.csv"), index=False)
         qt.to_csv(os.path.join(folder, "frontier_quick.csv"), index=False)
         with open(os.path.join(folder, "frontier.md"), "w") as f:
             f.write("\n".join(md))
-    plot(df, rec, os.path.join(out, "frontier.png"))
+    if not df.empty:
+        plot(df, rec, os.path.join(out, "frontier.png"))
     print("\n".join(md))
     return 0
 

@@ -262,36 +262,61 @@ def _committed_dir(tmp_path):
 
 def test_committed_rows_recompute_what_old_tables_did_not_keep(tmp_path):
     import frontier
-    df, mu_i = frontier.committed(_committed_dir(tmp_path))
+    ref = _committed_dir(tmp_path)
+    df, mu_i = frontier.committed(ref)
     assert mu_i.empty and list(df.columns[:len(frontier.TABLE_COLS)]) == frontier.TABLE_COLS
     r = df[(df.case == "c1") & (df.setting == "dt10")].iloc[0]
-    assert r.ref_se_mu_app == pytest.approx(0.01)
-    assert r.combined_se_mu_app == pytest.approx(math.hypot(0.02, 0.01))
-    assert r.rel_diff_mu_app == pytest.approx(0.02 / 0.40)
     assert r.combined_rel_se_tau_dkn == pytest.approx(0.05)          # 0.1 off at 2 SEs
     assert math.isnan(df[(df.case == "c1") & (df.setting == "fin")].combined_rel_se_tau_dkn.iloc[0])
     assert r.source.endswith("reference") and r.measured_utc == "by 2026-12-13 13:42 UTC"
+    # compare() recomputes the tau/sigma comparison from the rows; rows without tau_dkn keep theirs
+    empty = tmp_path / "results"
+    empty.mkdir()
+    r = frontier.analyse(str(empty), ref)[0].set_index(["case", "setting"]).loc[("c1", "dt10")]
+    assert r.ref_se_mu_app == pytest.approx(0.01) and r.diff_mu_app == pytest.approx(0.02)
+    assert r.combined_se_mu_app == pytest.approx(math.hypot(0.02, 0.01))
+    assert r.rel_diff_mu_app == pytest.approx(0.02 / 0.40)
+    assert r.diff_mu_app_in_se == pytest.approx(0.02 / math.hypot(0.02, 0.01))
+    assert r.rel_diff_tau_dkn == -0.1 and r.diff_tau_dkn_in_se == 2.0
     assert frontier.committed(str(tmp_path / "nowhere"))[0].empty
     assert frontier._when(["2026-12-15T10:00:00Z", "by X", "2026-12-14T09:00:00Z", "unknown"]) == \
         "2026-12-14T09:00:00Z to 2026-12-15T10:00:00Z, by X"
 
 
-def test_a_case_the_committed_tables_hold_whole_is_not_rerun(tmp_path):
+def test_a_run_the_committed_tables_hold_is_not_rerun(tmp_path):
     import frontier
     ref = _committed_dir(tmp_path)
     assert frontier.measured_cases(ref) == ["c1"]                 # c2 has only its reference
+    assert "c2_fin" in frontier.held_runs(ref) and "c2_dt10" not in frontier.held_runs(ref)
     path = tmp_path / "study.table"
     frontier.write_table(str(path), ref_dir=ref)
     descs = [ln.split()[0] for ln in path.read_text().splitlines()[2:]]
-    assert descs and not any(d.startswith("c1_") for d in descs) and "c2_fin" in descs
+    assert descs and not any(d.startswith("c1_") for d in descs) and "c2_fin" not in descs
+    assert "c2_dt10" in descs and len(descs) == len(frontier.table_lines()) - len(frontier.RUN_VARIANTS) - 1
     frontier.write_table(str(path), remeasure=True, ref_dir=ref)
     assert len(path.read_text().splitlines()[2:]) == len(frontier.table_lines())
+    text = "\n".join(frontier.progress_lines(str(tmp_path), frontier.held_runs(ref)))
+    assert "- c2 (mu_s 0.5, mu_r 0.1, phi 0.58, gamma 100): 1 of %d runs complete (1 in the committed" % len(
+        frontier.RUN_VARIANTS) in text and "(all in the committed tables" in text
 
 
-def test_analyse_takes_committed_cases_and_prefers_fresh_runs(tmp_path):
-    """Without results the committed cases come back as they were (Pareto recomputed); a
-    case with a fresh reference run comes from the results, not from the committed rows."""
+def _fresh_run(res, desc, mu, wall_s=50.0):
+    """A complete result file of table line `desc` whose tau/sigma is mu (to 1e-3)."""
     import json
+    import frontier
+    p = P.validate(dict(frontier.table_lines())[desc])
+    n = int(round(p["strain_end"] / p["sample_strain"])) + 1
+    series = {"strain": list(np.linspace(0.0, p["strain_end"], n)), "s_zz": [1000.0] * n,
+              "s_yz": [-1000.0 * mu + (i % 2) for i in range(n)]}
+    r = {"status": "complete", "params": p, "series": series, "cost": {"wall_s": wall_s, "particle_steps": 1e9},
+         "derived": {"d_m": 1e-3, "kn_target_N_m": 1e3}, "provenance": {"written_utc": "2026-12-15T10:00:00"}}
+    (res / (desc + ".json")).write_text(json.dumps(r))
+
+
+def test_analyse_takes_committed_rows_and_prefers_fresh_runs(tmp_path):
+    """Without results the committed rows come back as they were (Pareto recomputed); a
+    fresh run replaces the committed row of its setting, and the case's other committed
+    rows are compared with the fresh reference."""
     import frontier
     ref = _committed_dir(tmp_path)
     res = tmp_path / "results"
@@ -300,16 +325,43 @@ def test_analyse_takes_committed_cases_and_prefers_fresh_runs(tmp_path):
     assert taken == ["c1", "c2"] and selected == {}
     assert len(df[df.case == "c1"]) == len(frontier.RUN_VARIANTS) and df.pareto.any()
     assert frontier.analyse(str(res), None)[0].empty
-    # a fresh c2_fin: tau/sigma 0.5 exactly
-    p = P.validate(dict(frontier.table_lines())["c2_fin"])
-    n = 601
-    strain = list(np.linspace(0.0, 12.0, n))
-    series = {"strain": strain, "s_zz": [1000.0] * n, "s_yz": [-500.0 + (i % 2) for i in range(n)]}
-    r = {"status": "complete", "params": p, "series": series, "cost": {"wall_s": 50.0, "particle_steps": 1e9},
-         "derived": {"d_m": 1e-3, "kn_target_N_m": 1e3}, "provenance": {"written_utc": "2026-12-15T10:00:00"}}
-    (res / "c2_fin.json").write_text(json.dumps(r))
+    _fresh_run(res, "c1_fin", 0.5)
     df, selected, taken = frontier.analyse(str(res), ref)
-    assert taken == ["c1"] and list(selected) == ["c2"]
-    c2 = df[df.case == "c2"]
-    assert set(c2.source) == {str(res)} and (c2.measured_utc == "2026-12-15T10:00:00").all()
-    assert c2[c2.setting == "fin"].mu_app.iloc[0] == pytest.approx(0.5, abs=1e-3)
+    assert taken == ["c1", "c2"] and list(selected) == ["c1"]
+    c1 = df[df.case == "c1"].set_index("setting")
+    assert c1.at["fin", "source"] == str(res) and c1.at["fin", "measured_utc"] == "2026-12-15T10:00:00"
+    assert c1.at["fin", "mu_app"] == pytest.approx(0.5, abs=1e-3)
+    assert c1.at["dt10", "source"].endswith("reference")                         # committed, compared afresh
+    assert c1.at["dt10", "diff_mu_app"] == pytest.approx(0.42 - c1.at["fin", "mu_app"])
+    assert c1.at["fin_win3-6", "kind"] == "window" and c1.at["fin_win3-6", "source"] == str(res)
+    assert len(c1) == len(frontier.RUN_VARIANTS) + len(frontier.WINDOWS) + len(frontier.SAMPLINGS)
+
+
+def test_runs_of_a_case_without_its_reference_are_kept_until_it_comes(tmp_path):
+    """A case whose reference run is not complete: its complete runs are rows without a
+    reference (kept in frontier.csv, so a new machine does not rerun them); once the
+    reference is in, they are compared with it, also when they come from the committed
+    tables."""
+    import frontier
+    res = tmp_path / "results"
+    res.mkdir()
+    for seed, desc in enumerate(["c4_q-n500", "c4_q-n500_seed2"]):
+        _fresh_run(res, desc, 0.45 + 0.01 * seed)
+    df, selected, taken = frontier.analyse(str(res), None)
+    assert len(df) == 2 and df.reference.isna().all() and df.diff_mu_app.isna().all() and selected == {}
+    assert df.mu_app.tolist() == pytest.approx([0.45, 0.46], abs=1e-3) and not df.pareto.any()
+    ref = tmp_path / "reference"                      # commit them, as --reference-out does
+    ref.mkdir()
+    df[frontier.CSV_COLS].to_csv(ref / "frontier.csv", index=False)
+    assert frontier.held_runs(str(ref)) == {"c4_q-n500", "c4_q-n500_seed2"}
+    assert frontier.measured_cases(str(ref)) == []
+    later = tmp_path / "later"                        # a new machine: only the reference run
+    later.mkdir()
+    _fresh_run(later, "c4_fin", 0.40)
+    df, selected, taken = frontier.analyse(str(later), str(ref))
+    assert taken == ["c4"] and list(selected) == ["c4"]
+    q = df[df.kind == "quick"].set_index("setting")
+    assert (q.reference == "fin").all()
+    assert q.diff_mu_app.tolist() == pytest.approx([0.05, 0.06], abs=2e-3)
+    qt = frontier.quick_table(df)
+    assert qt.seeds.tolist() == [2] and qt.bias.iloc[0] == pytest.approx(0.055, abs=2e-3)
