@@ -39,6 +39,7 @@ sys.path[:0] = [ROOT, HERE, os.path.join(ROOT, "yade_scripts")]
 
 import numpy as np  # noqa: E402
 
+import harness  # noqa: E402
 import parameters as P  # noqa: E402
 import profiles  # noqa: E402
 from granshear_analysis import frontier as fr  # noqa: E402
@@ -260,8 +261,9 @@ def measured_cases(ref_dir=COMMITTED):
 def progress(folder, held=()):
     """Per case of the table: (case, complete, total, [(run, status, gamma*t reached,
     strain_end)] of the runs begun and not complete), from the result files (partial ones
-    are rewritten every minute, interrupted ones at the stop); a run in `held` (held_runs:
-    the committed tables hold it) counts as complete."""
+    are rewritten every minute, interrupted ones at the stop; 'running' if its process lives,
+    'stopped' if it died without a word); a run in `held` (held_runs: the committed tables
+    hold it) counts as complete."""
     out = []
     for case in CASES:
         descs = [(d, p) for d, p in table_lines() if d.startswith(case + "_")]
@@ -282,6 +284,10 @@ def progress(folder, held=()):
                     done += 1
                     continue
                 status = "stale"        # made with other parameters: runs again
+            elif harness.run_is_live(path):
+                status = "running"
+            elif status == "running":
+                status = "stopped"      # its process died without a word (a kill -9, a lost machine)
             strain = ((r.get("series") or {}).get("strain") or [0.0])[-1]
             begun.append((d, status, strain, p["strain_end"]))
         out.append((case, done, len(descs), begun))

@@ -18,6 +18,7 @@
 """
 import argparse
 import json
+import math
 import os
 import subprocess
 import sys
@@ -26,6 +27,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path[:0] = [HERE, os.path.join(ROOT, "yade_scripts")]
 
+import harness           # noqa: E402
 import parameters as P   # noqa: E402
 import profiles          # noqa: E402
 
@@ -34,16 +36,23 @@ def line_status(results_dir, desc, params=None):
     """('complete'|'stale'|'incomplete'|'interrupted'|'failed'|'running'|'missing'|'unreadable',
     reason).
     'stale': complete, but made with other parameters than the line's `params` (the table
-    changed since), so it is run again (yade_scripts/parameters.py param_diff)."""
+    changed since), so it is run again (yade_scripts/parameters.py param_diff).
+    'running': a live process holds the run's lock (harness.run_is_live); a result file that
+    says 'running' without one is a run that died: 'incomplete'."""
     path = os.path.join(results_dir, desc + ".json")
+    live = harness.run_is_live(path)
     if not os.path.exists(path):
-        return "missing", "no result file"
+        return ("running", "live: no partial result written yet") if live else ("missing", "no result file")
     try:
         with open(path) as f:
             r = json.load(f)
     except (OSError, ValueError) as exc:
         return "unreadable", str(exc)
     status = r.get("status", "unreadable")
+    if status != "complete" and live:
+        strain = ((r.get("series") or {}).get("strain") or [0.0])[-1]
+        return "running", "live: gamma*t %.2f of %g at its last partial write (%s)" % (
+            strain, r.get("params", {}).get("strain_end", math.nan), r.get("provenance", {}).get("written_utc", "?"))
     if status == "complete" and params is not None:
         diff = P.param_diff(r.get("params", {}), params)
         if diff:
@@ -53,6 +62,20 @@ def line_status(results_dir, desc, params=None):
         return "incomplete", "the run stopped without finishing (last partial write %s)" % \
             r.get("provenance", {}).get("written_utc", "?")
     return status, r.get("reason") or ""
+
+
+def plan(rows, results_dir, table, verb):
+    """The lines (lineno, description, params) still to run: neither complete nor running
+    in another process (those are named, not started again).  Prints the count."""
+    status = {ln: line_status(results_dir, d, p)[0] for ln, d, p in rows}
+    todo = [r for r in rows if status[r[0]] not in ("complete", "running")]
+    live = [(ln, d) for ln, d, _ in rows if status[ln] == "running"]
+    print("granshear: %s: %d lines, %d complete, %s%d %s" % (
+        table, len(rows), sum(st == "complete" for st in status.values()),
+        "%d running in another process, " % len(live) if live else "", len(todo), verb))
+    for ln, d in live:
+        print("granshear: line %d %s is running in another process: not started again" % (ln, d))
+    return todo
 
 
 def summary(rows, results_dir):
@@ -91,8 +114,7 @@ def main(argv=None):
     if a.summary_only:
         return 1 if summary(rows, a.results) else 0
 
-    todo = [(ln, d, p) for ln, d, p in rows if line_status(a.results, d, p)[0] != "complete"]
-    print("granshear: %s: %d lines, %d complete, %d to run" % (a.table, len(rows), len(rows) - len(todo), len(todo)))
+    todo = plan(rows, a.results, a.table, "to run")
     if todo:
         c = profiles.cost([p for _, _, p in todo], a.jobs, a.bench, a.scene_kind)
         print("granshear: estimated cost: " + profiles.format_cost(c))

@@ -96,8 +96,7 @@ def submit(a):
     except P.ParameterError as exc:
         print("granshear: the table is refused, nothing was submitted:\n%s" % exc)
         return 2, None
-    todo = [r for r in rows if run_batch.line_status(a.results, r[1], r[2])[0] != "complete"]
-    print("granshear: %s: %d lines, %d complete, %d to submit" % (a.table, len(rows), len(rows) - len(todo), len(todo)))
+    todo = run_batch.plan(rows, a.results, a.table, "to submit")
     if not todo:
         return 0, None
     c = profiles.cost([p for _, _, p in todo], a.cores or len(todo), a.bench, a.scene_kind)

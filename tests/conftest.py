@@ -1,4 +1,5 @@
-"""Shared helpers: YADE is driven as a subprocess (`yade -n -x script`), one thread."""
+"""Shared helpers: YADE is driven as a subprocess (`yade -n -x script`), one thread; the
+scenes' modules (yade_scripts) and the study drivers (studies) import directly."""
 import json
 import os
 import subprocess
@@ -9,7 +10,7 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PROBES = os.path.join(ROOT, "tests", "probes")
 SCRIPTS = os.path.join(ROOT, "yade_scripts")
-sys.path[:0] = [ROOT, SCRIPTS]
+sys.path[:0] = [ROOT, SCRIPTS, os.path.join(ROOT, "studies")]
 
 
 def run_yade(script, args=(), env=None, timeout=300, check=True):

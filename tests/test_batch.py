@@ -46,8 +46,6 @@ def test_changed_line_is_stale_and_runs_again(tmp_path):
     """A complete result made with other parameters than its line's (a profile changed) is
     not reused: it is reported stale, naming what differs, and runs again."""
     import json
-    import sys
-    sys.path.insert(0, os.path.join(ROOT, "studies"))
     import parameters as P
     import run_batch
     res = tmp_path / "res"

@@ -31,7 +31,7 @@ def test_kill_and_resume_is_bitwise_identical(tmp_path, scene):
     ref_dir, cut_dir = tmp_path / "ref", tmp_path / "cut"
     run_yade(SCENE, ARGS, env={"GRANSHEAR_RESULTS": str(ref_dir)})
     ref = only_result(ref_dir)
-    assert not [f for f in os.listdir(ref_dir) if ".ckpt" in f]          # removed after success
+    assert not [f for f in os.listdir(ref_dir) if ".ckpt" in f or f.endswith(".lock")]     # removed after success
 
     env = dict(os.environ, GRANSHEAR_RESULTS=str(cut_dir), OMP_NUM_THREADS="1")
     env.pop("DISPLAY", None)
@@ -170,3 +170,42 @@ def test_second_sigterm_stops_at_once(tmp_path):
     r = only_result(tmp_path)
     assert r["status"] == "interrupted"
     assert "SIGTERM, then SIGTERM: stopped at once" in r["reason"] and r["reason"].startswith("interrupted in pack")
+
+
+def test_a_run_already_running_is_refused(tmp_path):
+    """The same run started again while it runs (a second batch on the same table): refused
+    at once, exit 6, nothing written; the batch driver calls the live one 'running'.  Once its
+    process dies (kill -9) the kernel drops its lock: it is no longer live, and the run starts
+    again."""
+    import harness
+    import run_batch
+    env = dict(os.environ, GRANSHEAR_RESULTS=str(tmp_path), OMP_NUM_THREADS="1")
+    env.pop("DISPLAY", None)
+    args = ARGS[:4] + ["strain_end=50", "window_start=25", "window_end=50"]
+
+    def start():
+        proc = subprocess.Popen(["yade", "-n", "-j1", "-x", SCENE] + args, env=env, stdin=subprocess.DEVNULL,
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        for line in proc.stdout:
+            if "phase pack" in line:
+                return proc
+        raise AssertionError("the run ended before packing: exit %s" % proc.wait())
+    first = start()
+    try:
+        (lock,) = [f for f in os.listdir(tmp_path) if f.endswith(".lock")]
+        desc = lock[:-5]
+        assert run_batch.line_status(str(tmp_path), desc)[0] == "running"
+        before = sorted(os.listdir(tmp_path))
+        second = subprocess.run(["yade", "-n", "-j1", "-x", SCENE] + args, env=env, stdin=subprocess.DEVNULL,
+                                capture_output=True, text=True, timeout=120)
+        assert second.returncode == harness.EXIT_BUSY, second.stdout[-2000:]
+        assert "REFUSED: this run is already running (pid %d" % first.pid in second.stdout
+        assert sorted(os.listdir(tmp_path)) == before and first.poll() is None
+    finally:
+        first.kill()
+        first.wait(timeout=30)
+    path = os.path.join(str(tmp_path), desc + ".json")
+    assert not harness.run_is_live(path) and run_batch.line_status(str(tmp_path), desc)[0] != "running"
+    again = start()
+    again.kill()
+    again.wait(timeout=30)

@@ -1,7 +1,6 @@
 """The frontier and profile-selection code, on synthetic numbers with a known answer."""
 import math
 import os
-import sys
 
 import numpy as np
 import pandas as pd
@@ -11,7 +10,6 @@ import parameters as P
 from granshear_analysis import frontier as fr
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "studies"))
 
 
 def test_pareto_known_front():
@@ -136,7 +134,8 @@ def test_table_runs_the_reference_then_the_profiles_in_use():
 
 def test_progress_counts_complete_and_begun_runs(tmp_path):
     """Complete with the table's parameters counts; stale (other parameters), interrupted
-    and running ones are listed as begun with the gamma*t their series reached."""
+    and stopped ones (the file says running, no process holds its lock) are listed as begun
+    with the gamma*t their series reached."""
     import json
     import frontier
     lines = dict(frontier.table_lines())
@@ -153,7 +152,7 @@ def test_progress_counts_complete_and_begun_runs(tmp_path):
     n = len(frontier.RUN_VARIANTS)
     assert prog["c1"] == (1, n, [("c1_dt10", "stale", 12.0, 12.0)])
     assert prog["c2"] == (0, n, [])
-    assert prog["c4"] == (0, n, [("c4_fin", "interrupted", 0.5, 12.0), ("c4_q-n500", "running", 1.0, 3.0)])
+    assert prog["c4"] == (0, n, [("c4_fin", "interrupted", 0.5, 12.0), ("c4_q-n500", "stopped", 1.0, 3.0)])
     text = "\n".join(frontier.progress_lines(str(tmp_path)))
     assert "c4_fin interrupted at gamma*t 0.50 of 12" in text and "- c2 (" in text
 

@@ -1,15 +1,12 @@
 """The contact-law comparison's code on synthetic inputs with known answers (issue 3)."""
 import math
 import os
-import sys
 
 import numpy as np
 import pandas as pd
 import pytest
 
 from granshear_analysis import lawcompare as lc
-
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "studies"))
 
 
 def synthetic(rng, shifts, se=0.01, cases=((0.3, 0.0, 0.6), (0.5, 0.0, 0.6), (0.9, 0.0, 0.6), (0.5, 0.1, 0.6))):

@@ -17,10 +17,17 @@ and one result file out.
   again with the same parameters the run resumes there (at round-off from an
   uninterrupted run: the extra checkpoint is off the regular ones).  A second signal
   stops at once, from the last regular checkpoint.
+* One process per run: a run holds a lock on <description>.lock beside its result file
+  while it lives (released by the kernel however it ends; the file is removed when the run
+  ends by itself); the same run started again meanwhile (a second batch on the same table)
+  is refused, writes nothing and exits 6.
+  run_is_live() tells a live run from one that died.
 
-Exit statuses: 0 complete, 2 bad parameters, 3 stopped by a guard, 4 failed, 5 interrupted.
+Exit statuses: 0 complete, 2 bad parameters, 3 stopped by a guard, 4 failed, 5 interrupted,
+6 already running in another process.
 """
 import datetime
+import fcntl
 import json
 import math
 import os
@@ -37,7 +44,7 @@ import parameters
 
 FORMAT = "granshear-result/1"
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-EXIT_BAD_PARAMS, EXIT_GUARD, EXIT_FAILED, EXIT_INTERRUPTED = 2, 3, 4, 5
+EXIT_BAD_PARAMS, EXIT_GUARD, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_BUSY = 2, 3, 4, 5, 6
 STOP_SIGNALS = (signal.SIGTERM, signal.SIGINT)
 
 
@@ -97,6 +104,27 @@ def provenance(description):
             "threads": O.numThreads, "description": description,
             "batch_line": os.environ.get("YADE_BATCH", ""), "argv": sys.argv[1:],
             "started_utc": datetime.datetime.utcnow().strftime("%Y-%m-%dT%H:%M:%SZ")}
+
+
+def lock_path(result_path):
+    """The lock file of a run: <description>.lock beside its result file <description>.json."""
+    return os.path.splitext(result_path)[0] + ".lock"
+
+
+def run_is_live(result_path):
+    """True if a process holds the lock of the run whose result file is result_path.  The
+    probe takes a shared lock for an instant; a run starting in that instant retries."""
+    try:
+        fd = os.open(lock_path(result_path), os.O_RDONLY)
+    except OSError:
+        return False
+    try:
+        fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return True
+    finally:
+        os.close(fd)          # also releases a shared lock taken
+    return False
 
 
 def write_json_atomic(path, data):
@@ -169,6 +197,7 @@ class Run:
         self.where = "start"          # the scene says where it is: phase, gamma*t
         self.stop_signal = None       # the name of a stop signal received (SIGTERM, SIGINT)
         self._old_handlers = {}
+        self._lock_fd = None
 
     # --- progress and partial output -------------------------------------------------
     def phase(self, name, steps_done=0):
@@ -229,13 +258,48 @@ class Run:
         _say("%s: %s received: stopping at the next sample, after a checkpoint (send it again"
              " to stop at once)" % (self.description, name))
 
+    def _lock(self, tries=10, wait_s=0.1):
+        """Hold the run's lock (lock_path) for as long as the process lives; exit 6 without
+        writing anything if another process holds it."""
+        path = lock_path(self.path)
+        os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        for _ in range(tries):        # a run_is_live() probe holds a shared lock for an instant
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
+            except BlockingIOError:
+                time.sleep(wait_s)
+        else:
+            holder = os.pread(fd, 200, 0).decode(errors="replace").strip() or "another process"
+            os.close(fd)
+            _say("%s: REFUSED: this run is already running (%s holds %s); its result file is left"
+                 " alone" % (self.description, holder, path))
+            sys.exit(EXIT_BUSY)
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, ("pid %d on %s since %s\n" % (os.getpid(), socket.gethostname(), datetime.datetime.utcnow()
+                                                   .strftime("%Y-%m-%dT%H:%M:%SZ"))).encode(), 0)
+        self._lock_fd = fd
+
     def __enter__(self):
+        self._lock()
         _say("%s: result file %s" % (self.description, self.path))
         for sig in STOP_SIGNALS:
             self._old_handlers[sig] = signal.signal(sig, self._on_signal)
         return self
 
     def __exit__(self, typ, exc, tb):
+        try:
+            return self._finish(typ, exc, tb)
+        finally:          # after the last write: the lock file goes, the lock with the process
+            try:
+                os.unlink(lock_path(self.path))
+            except OSError:           # the folder went meanwhile: nothing to tidy
+                pass
+            os.close(self._lock_fd)
+
+    def _finish(self, typ, exc, tb):
+        """The final result file of each way a run ends, and its exit status."""
         from yade import O
         for sig, old in self._old_handlers.items():
             signal.signal(sig, old)
