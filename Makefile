@@ -23,6 +23,10 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 # SLURM_PREAMBLE (shell lines before yade, e.g. module load), SLURM_MARGIN (time-limit factor)
 BACKEND ?= yade-batch
 SLURM_MARGIN ?= 1.5
+# TIME_LIMIT=2.5h (or 90m, 5400): `make runs`/`study` and `make error-vs-runtime` stop their runs
+# after that much wall time, each at its next sample after a checkpoint; the next make resumes
+TIME_LIMIT ?=
+LIMIT := $(if $(TIME_LIMIT),--time-limit $(TIME_LIMIT))
 
 .PHONY: setup setup-slurm setup-lammps crosscheck law-comparison test-slurm study runs report test bench cost ft4 params stability error-vs-runtime clean
 
@@ -59,7 +63,7 @@ runs: $(STUDY)/study.table | setup
 ifeq ($(BACKEND),slurm)
 	$(PYTHON) studies/slurm.py submit $< $(STUDY) --scene-kind $(SCENE) --margin $(SLURM_MARGIN) --wait
 else
-	$(PYTHON) studies/run_batch.py $< $(STUDY) --jobs $(JOBS) --scene $(SCRIPT) --scene-kind $(SCENE)
+	$(PYTHON) studies/run_batch.py $< $(STUDY) --jobs $(JOBS) --scene $(SCRIPT) --scene-kind $(SCENE) $(LIMIT)
 endif
 
 ## report: figures and tables from whatever results exist (Lees-Edwards, and the baffled
@@ -100,7 +104,7 @@ stability: | setup
 ##                   tables and plot; the summary tables are also written to studies/reference,
 ##                   and the runs they hold are taken from there, not rerun (REMEASURE=1)
 error-vs-runtime: $(RESULTS)/frontier/study.table | setup
-	-$(PYTHON) studies/run_batch.py $< $(RESULTS)/frontier --jobs $(JOBS)
+	-$(PYTHON) studies/run_batch.py $< $(RESULTS)/frontier --jobs $(JOBS) $(LIMIT)
 	$(PYTHON) studies/frontier.py analyse $(RESULTS)/frontier --reference-out studies/reference
 
 # the runs the committed tables hold are not run again (REMEASURE=1 runs them too)

@@ -1,7 +1,7 @@
 """Run a study table through yade-batch, and say honestly what came of every line.
 
     /usr/bin/python3 studies/run_batch.py TABLE RESULTS_DIR [--jobs 2] [--scene SCRIPT]
-                                          [--summary-only] [--dry-run]
+                                          [--time-limit 2.5h] [--summary-only] [--dry-run]
 
 1. Every line of TABLE is validated (yade_scripts/parameters.py); one bad line refuses the
    whole batch before the first job starts.
@@ -12,7 +12,12 @@
 3. The estimated cost of what will run is printed (steps x N over the measured throughput).
 4. yade-batch runs the remaining lines (--lines), one thread per job, logs in
    RESULTS_DIR/logs (created first: a missing log folder makes yade-batch hang).
-5. yade-batch exits 0 even when jobs fail, so the outcome comes from the result files: a
+5. With --time-limit, once that much wall time has passed: yade-batch is stopped (it starts
+   nothing more) and every run it started gets SIGTERM, so it stops at its next sample
+   after a checkpoint (status interrupted; the next batch resumes it there).  A run still
+   going --grace seconds later gets a second SIGTERM (it stops at once; its last regular
+   checkpoint resumes it).  The driver waits for them all before it reports.
+6. yade-batch exits 0 even when jobs fail, so the outcome comes from the result files: a
    summary of done, failed (with the reason) and missing lines; the exit status is 1 if
    any line is not complete.
 """
@@ -20,8 +25,11 @@ import argparse
 import json
 import math
 import os
+import re
+import signal
 import subprocess
 import sys
+import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -64,6 +72,79 @@ def line_status(results_dir, desc, params=None):
     return status, r.get("reason") or ""
 
 
+def duration_s(text):
+    """Seconds of a duration: '5400', '90s', '90m', '2.5h'.  ValueError otherwise."""
+    m = re.fullmatch(r"\s*([0-9]*\.?[0-9]+)\s*([smh]?)\s*", str(text))
+    if not m or float(m.group(1)) <= 0:
+        raise ValueError("--time-limit %r: expected a positive duration such as 5400, 90m or 2.5h" % text)
+    return float(m.group(1)) * {"": 1, "s": 1, "m": 60, "h": 3600}[m.group(2)]
+
+
+def _processes():
+    """{pid: (parent pid, state)} of the processes now (Linux /proc)."""
+    out = {}
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                with open("/proc/%s/stat" % d) as f:
+                    fields = f.read().rsplit(")", 1)[1].split()       # after '(comm)'
+                out[int(d)] = (int(fields[1]), fields[0])
+            except (OSError, IndexError, ValueError):
+                continue          # it ended meanwhile
+    return out
+
+
+def descendants(pid):
+    """The processes below pid (its children, theirs, ...)."""
+    procs, found, todo = _processes(), [], [pid]
+    while todo:
+        parent = todo.pop()
+        kids = [c for c, (pp, _) in procs.items() if pp == parent]
+        found += kids
+        todo += kids
+    return found
+
+
+def living(pids):
+    """Those of pids that still run (a zombie has ended)."""
+    procs = _processes()
+    return [p for p in pids if p in procs and procs[p][1] != "Z"]
+
+
+def _signal(pids, sig):
+    for pid in pids:
+        try:
+            os.kill(pid, sig)
+        except ProcessLookupError:
+            pass
+
+
+def stop_batch(proc, grace_s, poll_s=0.5):
+    """Stop a yade-batch process and the runs it started, each at its next sample after a
+    checkpoint: freeze yade-batch (so it starts no new job), SIGTERM every process below it,
+    end it; a run still going after grace_s gets a second SIGTERM (it stops at once).  Returns
+    when they have all ended (or, if some never do, after a second grace_s, naming them)."""
+    os.kill(proc.pid, signal.SIGSTOP)
+    runs = descendants(proc.pid)
+    _signal(runs, signal.SIGTERM)
+    proc.kill()
+    proc.wait()
+    print("granshear: SIGTERM to the %d processes of the batch; each run stops at its next sample,"
+          " after a checkpoint" % len(runs), flush=True)
+    t0, second = time.time(), False
+    while living(runs):
+        if not second and time.time() - t0 > grace_s:
+            print("granshear: %d still going after %.0f s: second SIGTERM (they stop at once)" % (
+                len(living(runs)), grace_s), flush=True)
+            _signal(living(runs), signal.SIGTERM)
+            second = True
+        if time.time() - t0 > 2 * grace_s:
+            print("granshear: processes %s did not end" % living(runs), flush=True)
+            return
+        time.sleep(poll_s)
+    print("granshear: every run of the batch stopped, %.0f s after the signal" % (time.time() - t0), flush=True)
+
+
 def plan(rows, results_dir, table, verb):
     """The lines (lineno, description, params) still to run: neither complete nor running
     in another process (those are named, not started again).  Prints the count."""
@@ -102,9 +183,19 @@ def main(argv=None):
                     help="lammps: the Lees-Edwards parameters, sheared in LAMMPS (lammps_shear.py)")
     ap.add_argument("--bench", default=os.path.join(ROOT, "results", "bench.json"),
                     help="benchmark file with this machine's throughput (make bench)")
+    ap.add_argument("--time-limit", default=None, help="stop the runs (each at its next sample, after a checkpoint)"
+                    " once this much wall time has passed: seconds, or 90m, 2.5h")
+    ap.add_argument("--grace", type=float, default=300.0, help="seconds a run has, after the time limit, to reach"
+                    " its next sample before a second SIGTERM stops it at once (default %(default)s)")
     ap.add_argument("--summary-only", action="store_true", help="only report the outcome of each line")
     ap.add_argument("--dry-run", action="store_true", help="validate and estimate, run nothing")
     a = ap.parse_args(argv)
+    t_start = time.time()
+    try:
+        limit_s = None if a.time_limit is None else duration_s(a.time_limit)
+    except ValueError as exc:
+        print("granshear: %s; nothing was run" % exc)
+        return 2
 
     try:
         rows = P.check_table(a.table, "lebc" if a.scene_kind == "lammps" else a.scene_kind)
@@ -127,7 +218,12 @@ def main(argv=None):
         env = dict(os.environ, GRANSHEAR_RESULTS=os.path.abspath(a.results), OMP_NUM_THREADS="1")
         env.pop("DISPLAY", None)
         print("granshear: " + " ".join(cmd), flush=True)
-        subprocess.run(cmd, env=env, stdin=subprocess.DEVNULL)
+        proc = subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL)
+        try:
+            proc.wait(timeout=None if limit_s is None else max(0.0, limit_s - (time.time() - t_start)))
+        except subprocess.TimeoutExpired:
+            print("granshear: time limit %s reached" % a.time_limit, flush=True)
+            stop_batch(proc, a.grace)
     if a.dry_run:
         return 0
     return 1 if summary(rows, a.results) else 0

@@ -65,3 +65,27 @@ def test_changed_line_is_stale_and_runs_again(tmp_path):
     s = drive(t, res, "--summary-only")
     assert s.returncode == 1 and "STALE" in s.stdout
     assert run_batch.line_status(str(res), "one")[0] == "complete"    # without the line's params: as before
+
+
+def test_time_limit_stops_every_run_at_a_sample_with_a_checkpoint(tmp_path):
+    """--time-limit: when it is reached, both runs (each far from its end) stop at their next
+    sample after a checkpoint (status interrupted), yade-batch starts no third, and the
+    driver reports only once they have all ended."""
+    import json
+    import time
+    t = tmp_path / "t.table"
+    t.write_text(COLS + "".join("long%d 150 0.58 200 100 200 0.01 0.5 0.4\n" % k for k in range(3)))
+    res = tmp_path / "res"
+    t0 = time.time()
+    p = drive(t, res, "--time-limit", "20s", "--grace", "60")
+    took = time.time() - t0
+    assert p.returncode == 1, p.stdout
+    assert "time limit 20s reached" in p.stdout and "every run of the batch stopped" in p.stdout
+    assert 20 <= took < 20 + 60, took
+    assert "batch summary (%s): 2 interrupted, 1 missing" % res in p.stdout
+    for k in range(2):
+        r = json.loads((res / ("long%d.json" % k)).read_text())
+        assert r["status"] == "interrupted" and "SIGTERM; checkpoint at shear step" in r["reason"]
+        assert (res / ("long%d.ckpt.json" % k)).exists() and not (res / ("long%d.lock" % k)).exists()
+    assert not (res / "long2.json").exists()
+    assert "--time-limit '0': expected a positive duration" in drive(t, res, "--time-limit", "0").stdout
