@@ -146,14 +146,19 @@ def throughput(bench_path=None):
     return tp, source
 
 
-def cost(rows, jobs, bench_path=None, scene="lebc"):
+def cost(rows, jobs, bench_path=None, scene="lebc", done=None):
     """Estimated cost of a list of validated parameter dicts: core-hours and wall time at
     `jobs` parallel single-thread jobs (steps x N / throughput per run; the longest runs are
-    not packed optimally, so the wall time is total/jobs bounded below by the longest run)."""
+    not packed optimally, so the wall time is total/jobs bounded below by the longest run).
+    done: per run, the share of its shear phase a checkpoint holds (its packing done too), so
+    that a resumed run costs what is left of it."""
     tp, source = throughput(bench_path)
     law = (lambda p: "lammps") if scene == "lammps" else (lambda p: p["contact_law"])
     kind = "lebc" if scene == "lammps" else scene
-    work = [steps(p, kind) * p["N"] for p in rows]
+
+    def left(p, f):
+        return steps(p, kind) if not f else P.shear_schedule(p, P.contact_values(p)["dt_s"])[0] * (1.0 - f)
+    work = [left(p, f) * p["N"] for p, f in zip(rows, done or [0.0] * len(rows))]
 
     def seconds(throughput_of):
         return [w / throughput_of[law(p)] for w, p in zip(work, rows)]

@@ -145,6 +145,29 @@ def stop_batch(proc, grace_s, poll_s=0.5):
     print("granshear: every run of the batch stopped, %.0f s after the signal" % (time.time() - t0), flush=True)
 
 
+def checkpoint_share(results_dir, desc, params):
+    """The share of a line's shear phase that its checkpoint holds (shear steps done over
+    the run's shear steps), 0 without a checkpoint made with the line's parameters."""
+    try:
+        with open(os.path.join(results_dir, desc + ".ckpt.json")) as f:
+            state = json.load(f)
+        if P.param_diff(state["params"], params):
+            return 0.0
+        return min(1.0, state["done"] / P.shear_schedule(params, P.contact_values(params)["dt_s"])[0])
+    except (OSError, ValueError, KeyError, TypeError):
+        return 0.0
+
+
+def estimate(todo, results_dir, jobs, bench, kind):
+    """The estimated cost of the lines to run (profiles.cost), a resumed one's what is left
+    of it, in one line that names those."""
+    done = [checkpoint_share(results_dir, d, p) for _, d, p in todo]
+    c = profiles.cost([p for _, _, p in todo], jobs, bench, kind, done)
+    resumed = ["%s %.0f %%" % (d, 100 * f) for (_, d, _), f in zip(todo, done) if f > 0]
+    return profiles.format_cost(c) + ("; what is left of %d resumed from their checkpoints (%s)" % (
+        len(resumed), ", ".join(resumed)) if resumed else "")
+
+
 def plan(rows, results_dir, table, verb):
     """The lines (lineno, description, params) still to run: neither complete nor running
     in another process (those are named, not started again).  Prints the count."""
@@ -207,8 +230,7 @@ def main(argv=None):
 
     todo = plan(rows, a.results, a.table, "to run")
     if todo:
-        c = profiles.cost([p for _, _, p in todo], a.jobs, a.bench, a.scene_kind)
-        print("granshear: estimated cost: " + profiles.format_cost(c))
+        print("granshear: estimated cost: " + estimate(todo, a.results, a.jobs, a.bench, a.scene_kind))
     if todo and not a.dry_run:
         logs = os.path.join(a.results, "logs")
         os.makedirs(logs, exist_ok=True)

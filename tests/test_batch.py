@@ -88,4 +88,17 @@ def test_time_limit_stops_every_run_at_a_sample_with_a_checkpoint(tmp_path):
         assert r["status"] == "interrupted" and "SIGTERM; checkpoint at shear step" in r["reason"]
         assert (res / ("long%d.ckpt.json" % k)).exists() and not (res / ("long%d.lock" % k)).exists()
     assert not (res / "long2.json").exists()
+    again = drive(t, res, "--dry-run").stdout              # the estimate counts what is left of them
+    assert "3 to run" in again and "what is left of 2 resumed from their checkpoints (long0 0 %, long1 0 %)" in again
     assert "--time-limit '0': expected a positive duration" in drive(t, res, "--time-limit", "0").stdout
+
+
+def test_a_resumed_run_costs_what_is_left_of_its_shear():
+    import pytest
+    import parameters as P
+    import profiles
+    p = P.validate({"N": 500, "strain_end": 4.0, "window_start": 2.0, "window_end": 4.0})
+    shear = P.shear_schedule(p, P.contact_values(p)["dt_s"])[0]
+    full, part = (profiles.cost([p], 1, done=d)["core_hours"] for d in (None, [0.75]))
+    assert profiles.cost([p], 1, done=[0.0])["core_hours"] == full
+    assert part == pytest.approx(full * 0.25 * shear / profiles.steps(p))
