@@ -216,6 +216,8 @@ def main(argv=None):
     t_start = time.time()
     try:
         limit_s = None if a.time_limit is None else duration_s(a.time_limit)
+        if not a.grace > 0:
+            raise ValueError("--grace %r: expected a positive number of seconds" % a.grace)
     except ValueError as exc:
         print("granshear: %s; nothing was run" % exc)
         return 2

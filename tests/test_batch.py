@@ -91,6 +91,7 @@ def test_time_limit_stops_every_run_at_a_sample_with_a_checkpoint(tmp_path):
     again = drive(t, res, "--dry-run").stdout              # the estimate counts what is left of them
     assert "3 to run" in again and "what is left of 2 resumed from their checkpoints (long0 0 %, long1 0 %)" in again
     assert "--time-limit '0': expected a positive duration" in drive(t, res, "--time-limit", "0").stdout
+    assert "--grace -1.0: expected a positive number" in drive(t, res, "--grace", "-1").stdout
 
 
 def test_a_resumed_run_costs_what_is_left_of_its_shear():
