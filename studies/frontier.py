@@ -153,7 +153,8 @@ def write_table(path, remeasure=False, ref_dir=COMMITTED):
     if skip:
         whole = measured_cases(ref_dir)
         part = {c: n for c in CASES if c not in whole and (n := sum(d.startswith(c + "_") for d in skip))}
-        said = ["cases %s whole" % ", ".join(whole)] * bool(whole) + ["%d runs of %s" % kv[::-1] for kv in part.items()]
+        said = ["cases %s whole" % ", ".join(whole)] * bool(whole) + [
+            "%s: %d of %d runs" % (c, n, len(RUN_VARIANTS)) for c, n in part.items()]
         print("granshear: measured in %s, not run again (--remeasure runs them): %s" % (
             _shown(ref_dir), "; ".join(said)))
     rows = table_lines(skip)
