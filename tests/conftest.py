@@ -26,6 +26,17 @@ def run_yade(script, args=(), env=None, timeout=300, check=True):
     return p
 
 
+def spawn_yade(script, args, results, quiet=False):
+    """Start `yade -n -x script args...` headless at one thread, writing its results to the
+    folder `results`; its output (stdout and stderr) comes line by line from proc.stdout
+    (quiet: discarded, for a caller that does not read it)."""
+    e = dict(os.environ, GRANSHEAR_RESULTS=str(results), OMP_NUM_THREADS="1")
+    e.pop("DISPLAY", None)
+    out = subprocess.DEVNULL if quiet else subprocess.PIPE
+    return subprocess.Popen(["yade", "-n", "-j1", "-x", script] + list(args), env=e, stdin=subprocess.DEVNULL,
+                            stdout=out, stderr=subprocess.STDOUT, text=True)
+
+
 def run_probe(tmp_path, name, **env):
     """Run tests/probes/<name>.py with the given environment; return its JSON output."""
     out = tmp_path / ("%s-%s.json" % (name, "-".join("%s" % v for v in env.values())))

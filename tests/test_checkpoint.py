@@ -3,12 +3,11 @@ final averages as an uninterrupted run (bitwise, at one thread: reload disciplin
 import json
 import os
 import signal
-import subprocess
 import time
 
 import pytest
 
-from conftest import SCRIPTS, run_yade
+from conftest import SCRIPTS, run_yade, spawn_yade
 
 SCENE = os.path.join(SCRIPTS, "lebc_shear.py")
 ARGS = ["N=150", "phi=0.6", "mu_s=0.5", "mu_r=0.1", "strain_end=0.4", "window_start=0.2",
@@ -33,10 +32,7 @@ def test_kill_and_resume_is_bitwise_identical(tmp_path, scene):
     ref = only_result(ref_dir)
     assert not [f for f in os.listdir(ref_dir) if ".ckpt" in f or f.endswith(".lock")]     # removed after success
 
-    env = dict(os.environ, GRANSHEAR_RESULTS=str(cut_dir), OMP_NUM_THREADS="1")
-    env.pop("DISPLAY", None)
-    proc = subprocess.Popen(["yade", "-n", "-j1", "-x", SCENE] + ARGS, env=env, stdin=subprocess.DEVNULL,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = spawn_yade(SCENE, ARGS, cut_dir, quiet=True)
     deadline = time.time() + 120
     ckpt = None
     while time.time() < deadline and proc.poll() is None:
@@ -108,10 +104,7 @@ def test_sigterm_checkpoints_at_the_next_sample_and_resumes(tmp_path):
     run_yade(SCENE, args, env={"GRANSHEAR_RESULTS": str(ref_dir)})
     ref = only_result(ref_dir)
 
-    env = dict(os.environ, GRANSHEAR_RESULTS=str(cut_dir), OMP_NUM_THREADS="1")
-    env.pop("DISPLAY", None)
-    proc = subprocess.Popen(["yade", "-n", "-j1", "-x", SCENE] + args, env=env, stdin=subprocess.DEVNULL,
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    proc = spawn_yade(SCENE, args, cut_dir)
     out = []
     for line in proc.stdout:             # wait for the shear phase, then a few samples more
         out.append(line)
@@ -148,11 +141,8 @@ def test_second_sigterm_stops_at_once(tmp_path):
     the first is acknowledged, stops the run there and then (after the chunk of steps under
     way), status 'interrupted', exit 5, without waiting for a sample."""
     import harness
-    env = dict(os.environ, GRANSHEAR_RESULTS=str(tmp_path), OMP_NUM_THREADS="1")
-    env.pop("DISPLAY", None)
     args = ["N=2000", "phi=0.6", "mu_s=0.5", "mu_r=0.0", "strain_end=0.2", "window_start=0.1", "window_end=0.2"]
-    proc = subprocess.Popen(["yade", "-n", "-j1", "-x", SCENE] + args, env=env, stdin=subprocess.DEVNULL,
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    proc = spawn_yade(SCENE, args, tmp_path)
     out, t0 = [], None
     for line in proc.stdout:
         # the second signal after the first is acknowledged: two that arrive while YADE is
@@ -179,13 +169,10 @@ def test_a_run_already_running_is_refused(tmp_path):
     again."""
     import harness
     import run_batch
-    env = dict(os.environ, GRANSHEAR_RESULTS=str(tmp_path), OMP_NUM_THREADS="1")
-    env.pop("DISPLAY", None)
     args = ARGS[:4] + ["strain_end=50", "window_start=25", "window_end=50"]
 
     def start():
-        proc = subprocess.Popen(["yade", "-n", "-j1", "-x", SCENE] + args, env=env, stdin=subprocess.DEVNULL,
-                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        proc = spawn_yade(SCENE, args, tmp_path)
         for line in proc.stdout:
             if "phase pack" in line:
                 return proc
@@ -196,8 +183,7 @@ def test_a_run_already_running_is_refused(tmp_path):
         desc = lock[:-5]
         assert run_batch.line_status(str(tmp_path), desc)[0] == "running"
         before = sorted(os.listdir(tmp_path))
-        second = subprocess.run(["yade", "-n", "-j1", "-x", SCENE] + args, env=env, stdin=subprocess.DEVNULL,
-                                capture_output=True, text=True, timeout=120)
+        second = run_yade(SCENE, args, env={"GRANSHEAR_RESULTS": str(tmp_path)}, timeout=120, check=False)
         assert second.returncode == harness.EXIT_BUSY, second.stdout[-2000:]
         assert "REFUSED: this run is already running (pid %d" % first.pid in second.stdout
         assert sorted(os.listdir(tmp_path)) == before and first.poll() is None
