@@ -402,8 +402,22 @@ def compare(df):
                            rms_rel_error_tau_dkn=math.hypot(relt, r.tau_dkn_se / ref.tau_dkn))
             for c, v in new.items():
                 out.at[i, c] = v
-        out.loc[g.index, "pareto"] = fr.pareto_front(out.loc[g.index, "wall_s"], out.loc[g.index, "rms_error_mu_app"])
+        out.loc[g.index, "pareto"] = pareto(out.loc[g.index])
     return out
+
+
+def pareto(rows):
+    """Per row of one case: on the Pareto front of error against wall time?  A run, window
+    or sampling is a point of its own (rms_error_mu_app); a quick candidate is one point, its
+    seeds' rms difference at their mean wall time (quick_table), and all its seeds share
+    its answer."""
+    plain, qt = rows[rows.kind != "quick"], quick_table(rows)
+    if qt.empty:
+        qt = fr.as_frame({"candidate": [], "wall_s": [], "rms_error": []})
+    on = fr.pareto_front(np.r_[plain.wall_s, qt.wall_s], np.r_[plain.rms_error_mu_app, qt.rms_error])
+    flag, by_candidate = dict(zip(plain.index, on[:len(plain)])), dict(zip(qt.candidate, on[len(plain):]))
+    return [bool(flag[i] if k != "quick" else by_candidate.get(candidate(st), False))
+            for i, k, st in zip(rows.index, rows.kind, rows.setting)]
 
 
 def analyse(folder, ref_dir=COMMITTED):
@@ -471,7 +485,8 @@ def quick_table(df):
     mean difference (bias) with its SE (seed scatter / sqrt(n) and the reference's SE; with one
     seed, the run's own block SE and the reference's, which understate the scatter), the
     seed-to-seed standard deviation, and the rms error of a single run, sqrt(mean (x_i - ref)^2),
-    which holds the bias, the scatter and the reference's own noise; cost per run.  Whether a
+    which holds the bias, the scatter and the reference's own noise (rms_rel_diff_tau_dkn: the
+    same of tau d/kn, relative); cost per run.  Whether a
     run's block SE tells its scatter: seed_sd_over_se (tau/sigma) and tau_dkn_sd_over_se
     (tau d/kn), the seeds' standard deviation over their mean block SE (NaN where the rows
     lack tau_dkn: committed before 2026-12-15)."""
@@ -489,6 +504,8 @@ def quick_table(df):
                      "tau_dkn_sd_over_se": (float(g["tau_dkn"].std(ddof=1)) / float(g["tau_dkn_se"].mean())
                                             if n > 1 and "tau_dkn" in g else math.nan),
                      "rms_error": math.sqrt(float((g["diff_mu_app"] ** 2).mean())),
+                     "rms_rel_diff_tau_dkn": (math.sqrt(float((g["rel_diff_tau_dkn"] ** 2).mean()))
+                                              if "rel_diff_tau_dkn" in g else math.nan),
                      "wall_s": float(g["wall_s"].mean()), "particle_steps": float(g["particle_steps"].mean())})
     return fr.as_frame(rows)
 
@@ -571,7 +588,9 @@ def plot(df, rec, path):
     """Two log-log panels, error against wall time per case: tau/sigma (the error of one run,
     sqrt(bias^2 + se^2), with the Pareto front and the paper-equivalent bound 2 se_ref) and
     tau d/kn (the relative difference from the reference with its combined SE as a bar: the
-    columns a committed row keeps).  The recommended paper-equivalent setting is ringed."""
+    columns a committed row keeps).  The recommended paper-equivalent setting is ringed.  A
+    quick candidate is one star at its seeds' rms difference from the reference and mean wall
+    time (the error of a single run, as the quick pick weighs it), its seeds faint beside it."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -582,20 +601,32 @@ def plot(df, rec, path):
         color = "C%d" % k
         label = "%s: phi %.2f, mu_r %g, %g 1/s" % (case, CASES[case]["phi"], CASES[case]["mu_r"], CASES[case]["gamma"])
         g = g.assign(abs_rel_diff_tau_dkn=g.rel_diff_tau_dkn.abs())
-        for ax, col in zip(axes, ("rms_error_mu_app", "abs_rel_diff_tau_dkn")):
+        cands = quick_table(g)
+        if cands.empty:
+            cands = fr.as_frame({"candidate": [], "wall_s": [], "rms_error": [], "rms_rel_diff_tau_dkn": []})
+        cands = cands.set_index("candidate").assign(pareto=lambda c: [
+            bool(g[g.setting.map(candidate) == name].pareto.any()) for name in c.index])
+        for ax, col, qcol in zip(axes, ("rms_error_mu_app", "abs_rel_diff_tau_dkn"), ("rms_error", "rms_rel_diff_tau_dkn")):
             for kind, sub in g.groupby("kind"):
-                ax.scatter(sub.wall_s, sub[col], marker=marks[kind], color=color, alpha=0.8, s=40 if kind == "quick"
-                           else 22, label=label if kind == "run" and ax is axes[0] else None)
-                if ax is axes[1]:
+                q = kind == "quick"
+                ax.scatter(sub.wall_s, sub[col], marker=marks[kind], color=color, alpha=0.25 if q else 0.8,
+                           s=14 if q else 22, label=label if kind == "run" and ax is axes[0] else None)
+                if ax is axes[1] and not q:
                     ax.errorbar(sub.wall_s, sub[col], yerr=[np.minimum(sub.combined_rel_se_tau_dkn, 0.9 * sub[col]),
                                 sub.combined_rel_se_tau_dkn], fmt="none", ecolor=color, alpha=0.35, lw=0.8)
+            ax.scatter(cands.wall_s, cands[qcol], marker="*", s=90, color=color, edgecolors="k", lw=0.5)
+            for cand, r in cands.iterrows():
+                ax.annotate(cand, (r.wall_s, r[qcol]), fontsize=6, alpha=0.8, xytext=(-4, 4),
+                            textcoords="offset points", ha="right")
             ring = g[g.setting == pe.get(case)]
             ax.scatter(ring.wall_s, ring[col], s=160, facecolors="none", edgecolors=color, lw=1.5)
-            for _, r in g[(g.kind == "run") | ((g.kind == "quick") & ~g.setting.str.contains("_seed"))].iterrows():
+            for _, r in g[g.kind == "run"].iterrows():
                 ax.annotate(r.setting, (r.wall_s, r[col]), fontsize=7, alpha=0.7, xytext=(3, 2),
                             textcoords="offset points")
-        front = g[g.pareto].sort_values("wall_s")
-        axes[0].plot(front.wall_s, front.rms_error_mu_app, "-", color=color, lw=1)
+        plain, qc = g[g.pareto & (g.kind != "quick")], cands[cands.pareto]
+        front = sorted(zip(np.r_[plain.wall_s, qc.wall_s], np.r_[plain.rms_error_mu_app, qc.rms_error]))
+        axes[0].plot([w for w, _ in front], [e for _, e in front], "-", color=color, lw=1,
+                     marker=".", ms=5, mfc="k", mec="k")          # a front of one point shows too
         axes[0].axhline(2 * g["ref_se_mu_app"].iloc[0], color=color, ls=":", lw=0.9)
     for ax, lab in zip(axes, ("error of tau/sigma, sqrt(bias$^2$ + se$^2$)",
                               "|difference| of tau d/kn from the reference, relative")):
@@ -604,9 +635,10 @@ def plot(df, rec, path):
         ax.set_xlabel("wall time of the run (s, one core, two runs at a time)")
         ax.set_ylabel(lab)
         ax.grid(alpha=0.3, which="both")
-    axes[0].set_title("tau/sigma: Pareto front (line), 2 se of the paper's setting (dotted)", fontsize=10)
+    axes[0].set_title("tau/sigma: Pareto front (line, black dots), 2 se of the paper's setting (dotted)", fontsize=10)
     axes[1].set_title("tau d/kn, bars: combined SE; ringed: the paper-equivalent setting", fontsize=10)
     handles = [plt.Line2D([], [], marker=m, ls="", color="0.4", label=k) for k, m in marks.items()]
+    handles[-1].set_label("quick: a seed (faint), the rms of its seeds")
     leg = axes[0].legend(fontsize=7, loc="lower left")
     axes[0].add_artist(leg)
     axes[1].legend(handles=handles, fontsize=7, loc="lower left", title="setting kind", title_fontsize=7)

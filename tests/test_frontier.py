@@ -89,6 +89,22 @@ def test_quick_table_and_recommendation():
     assert frontier.recommend_quick(frontier.quick_table(pd.DataFrame(rows + _quick_rows("c2", biased, [0.9])))) == good
 
 
+def test_a_quick_candidate_is_one_point_of_the_front():
+    """The Pareto front weighs a quick candidate by its seeds' rms difference at their mean
+    wall time: a lucky seed does not put it on the front, and all its seeds share its flag."""
+    import frontier
+    cands = list(frontier.QUICK_CANDIDATES)
+    lucky, steady = (pd.DataFrame(_quick_rows("c1", c, v)) for c, v in ((cands[0], [0.401, 0.45]), (cands[1], [0.402, 0.403])))
+    lucky["wall_s"], steady["wall_s"] = [5.0, 13.0], [8.0, 8.0]          # (9 s, rms 0.035) and (8 s, rms 0.0025)
+    rows = pd.concat([pd.DataFrame([{"case": "c1", "setting": "fin", "kind": "run", "wall_s": 100.0, "rms_error_mu_app": 0.001},
+                                    {"case": "c1", "setting": "N250", "kind": "run", "wall_s": 50.0, "rms_error_mu_app": 0.02}]),
+                      lucky.assign(rms_error_mu_app=[0.0014, 0.05]), steady.assign(rms_error_mu_app=0.01)],
+                     ignore_index=True)
+    assert frontier.pareto(rows) == [True, False, False, False, True, True]
+    # each seed on its own, the lucky one (5 s, 0.0014) would have dominated all but fin
+    assert list(fr.pareto_front(rows.wall_s, rows.rms_error_mu_app)) == [True, False, True, False, False, False]
+
+
 def test_quick_profile_is_the_recommended_candidate():
     """The quick profile runs the candidate the committed measurement recommends (the first
     quick profile's until one is recommended)."""
