@@ -245,12 +245,21 @@ def committed(ref_dir=COMMITTED):
 
 def held_runs(ref_dir=COMMITTED):
     """The descriptions ('c4_q-n500_seed2') of the runs whose rows the committed tables hold:
-    they are not run again, so that a new machine repeats none of the hours measured."""
+    they are not run again, so that a new machine repeats none of the hours measured.  A row
+    whose N or dt_frac is not its setting's any more (RUN_VARIANTS changed) holds nothing."""
     df, _ = committed(ref_dir)
     if df.empty:
         return set()
     runs = df[df.kind.isin(["run", "quick"])]
-    return {"%s_%s" % cs for cs in zip(runs.case, runs.setting)}
+
+    def current(setting, n, dt_frac):
+        try:
+            now = dict(FINEST, **setting_overrides(setting))
+        except ValueError:                 # a setting no longer defined
+            return False
+        return now["N"] == n and now["dt_frac"] == dt_frac
+    return {"%s_%s" % (c, st) for c, st, n, dt in zip(runs.case, runs.setting, runs.N, runs.dt_frac)
+            if current(st, n, dt)}
 
 
 def measured_cases(ref_dir=COMMITTED):

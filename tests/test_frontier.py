@@ -261,7 +261,8 @@ def _committed_dir(tmp_path):
         for n in names:
             ref = n == "fin"
             rows.append({"case": case, "setting": n, "kind": "quick" if frontier.candidate(n) else "run",
-                         "reference": "fin", "N": 2000, "dt_frac": 0.02, "mu_app": 0.40 if ref else 0.42,
+                         "reference": "fin", **{k: dict(frontier.FINEST, **frontier.setting_overrides(n))[k]
+                                                for k in ("N", "dt_frac")}, "mu_app": 0.40 if ref else 0.42,
                          "mu_app_se": 0.01 if ref else 0.02, "diff_mu_app": 0.0 if ref else 0.02,
                          "diff_mu_app_in_se": 0.0 if ref else 0.02 / math.hypot(0.01, 0.02),
                          "rms_error_mu_app": 0.01 if ref else math.hypot(0.02, 0.02),
@@ -303,6 +304,13 @@ def test_a_run_the_committed_tables_hold_is_not_rerun(tmp_path):
     ref = _committed_dir(tmp_path)
     assert frontier.measured_cases(ref) == ["c1"]                 # c2 has only its reference
     assert "c2_fin" in frontier.held_runs(ref) and "c2_dt10" not in frontier.held_runs(ref)
+    old = pd.read_csv(os.path.join(ref, "frontier.csv"), float_precision="round_trip")
+    old.loc[old.setting == "dt10", "dt_frac"] = 0.02       # a row that is not its setting's any more
+    old.to_csv(os.path.join(ref, "frontier.csv"), index=False)
+    assert "c1_dt10" not in frontier.held_runs(ref) and "c1_dt15" in frontier.held_runs(ref)
+    assert frontier.measured_cases(ref) == []
+    old.loc[old.setting == "dt10", "dt_frac"] = 0.1
+    old.to_csv(os.path.join(ref, "frontier.csv"), index=False)
     path = tmp_path / "study.table"
     frontier.write_table(str(path), ref_dir=ref)
     descs = [ln.split()[0] for ln in path.read_text().splitlines()[2:]]
