@@ -270,18 +270,22 @@ def measured_cases(ref_dir=COMMITTED):
 
 def progress(folder, held=()):
     """Per case of the table: (case, complete, total, [(run, status, gamma*t reached,
-    strain_end)] of the runs begun and not complete), from the result files (partial ones
-    are rewritten every minute, interrupted ones at the stop; 'running' if its process lives,
-    'stopped' if it died without a word); a run in `held` (held_runs: the committed tables
-    hold it) counts as complete."""
+    strain_end)] of the runs begun and not complete, core-hours left by the estimate), from
+    the result files (partial ones are rewritten every minute, interrupted ones at the stop;
+    'running' if its process lives, 'stopped' if it died without a word); a run in `held`
+    (held_runs: the committed tables hold it) counts as complete.  The core-hours left are
+    profiles.cost's default-throughput estimate of the runs not complete, each resumed one
+    counting what its checkpoint leaves (run_batch.checkpoint_share)."""
+    import run_batch
     out = []
     for case in CASES:
         descs = [(d, p) for d, p in table_lines() if d.startswith(case + "_")]
-        done, begun = 0, []
+        done, begun, left = 0, [], []
         for d, p in descs:
             if d in held:
                 done += 1
                 continue
+            left.append((d, p))
             path = os.path.join(folder, d + ".json")
             try:
                 with open(path) as f:
@@ -292,6 +296,7 @@ def progress(folder, held=()):
             if status == "complete":
                 if not P.param_diff(r.get("params", {}), P.validate(p)):
                     done += 1
+                    left.pop()
                     continue
                 status = "stale"        # made with other parameters: runs again
             elif harness.run_is_live(path):
@@ -300,7 +305,9 @@ def progress(folder, held=()):
                 status = "stopped"      # its process died without a word (a kill -9, a lost machine)
             strain = ((r.get("series") or {}).get("strain") or [0.0])[-1]
             begun.append((d, status, strain, p["strain_end"]))
-        out.append((case, done, len(descs), begun))
+        shares = [run_batch.checkpoint_share(folder, d, p) for d, p in left]
+        core_h = profiles.cost([P.validate(p) for _, p in left], 1, None, "lebc", shares)["core_hours"] if left else 0.0
+        out.append((case, done, len(descs), begun, core_h))
     return out
 
 
@@ -308,14 +315,15 @@ def progress_lines(folder, held=()):
     """The Markdown lines of progress(): one bullet per case, saying how many of its
     complete runs the committed tables hold (`held`)."""
     lines = []
-    for case, done, total, begun in progress(folder, held):
+    for case, done, total, begun, core_h in progress(folder, held):
         n_held = sum(d.startswith(case + "_") for d in held)
         what = ", ".join("%s %s at gamma*t %.2f of %g" % b for b in begun)
         state = "%d of %d runs complete" % (done, total) + (
             " (%s in the committed tables, not run again)" % ("all" if n_held == total else n_held) if n_held else "")
-        lines.append("- %s (%s): %s%s" % (
+        lines.append("- %s (%s): %s%s%s" % (
             case, ", ".join("%s %g" % kv for kv in CASES[case].items()), state,
-            "; begun: " + what if what else ""))
+            "; begun: " + what if what else "",
+            "; about %.3g core-hours left by the estimate" % core_h if done < total else ""))
     return lines
 
 

@@ -164,7 +164,13 @@ def test_progress_counts_complete_and_begun_runs(tmp_path):
     put("c4_fin", "interrupted", [0.0, 0.25, 0.5])
     put("c4_q-n500", "running", [0.0, 1.0])
     (tmp_path / "c4_dt10.json").write_text("{not json")          # unreadable: not begun
-    prog = {c: (done, total, begun) for c, done, total, begun in frontier.progress(str(tmp_path))}
+    prog = {c: (done, total, begun) for c, done, total, begun, _ in frontier.progress(str(tmp_path))}
+    left = {c: core_h for c, *_, core_h in frontier.progress(str(tmp_path))}
+    import profiles
+    runs = [(d, P.validate(p)) for d, p in frontier.table_lines()]
+    assert left["c2"] == pytest.approx(profiles.cost([p for d, p in runs if d.startswith("c2_")], 1)["core_hours"])
+    assert left["c1"] == pytest.approx(profiles.cost([p for d, p in runs if d.startswith("c1_") and d != "c1_fin"],
+                                                     1)["core_hours"])       # c1_fin is complete
     n = len(frontier.RUN_VARIANTS)
     assert prog["c1"] == (1, n, [("c1_dt10", "stale", 12.0, 12.0)])
     assert prog["c2"] == (0, n, [])
