@@ -305,8 +305,9 @@ def progress(folder, held=()):
                 status = "stopped"      # its process died without a word (a kill -9, a lost machine)
             strain = ((r.get("series") or {}).get("strain") or [0.0])[-1]
             begun.append((d, status, strain, p["strain_end"]))
+        left = [(d, P.validate(p)) for d, p in left]
         shares = [run_batch.checkpoint_share(folder, d, p) for d, p in left]
-        core_h = profiles.cost([P.validate(p) for _, p in left], 1, None, "lebc", shares)["core_hours"] if left else 0.0
+        core_h = profiles.cost([p for _, p in left], 1, None, "lebc", shares)["core_hours"] if left else 0.0
         out.append((case, done, len(descs), begun, core_h))
     return out
 

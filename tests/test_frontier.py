@@ -171,6 +171,13 @@ def test_progress_counts_complete_and_begun_runs(tmp_path):
     assert left["c2"] == pytest.approx(profiles.cost([p for d, p in runs if d.startswith("c2_")], 1)["core_hours"])
     assert left["c1"] == pytest.approx(profiles.cost([p for d, p in runs if d.startswith("c1_") and d != "c1_fin"],
                                                      1)["core_hours"])       # c1_fin is complete
+    # c4_fin's checkpoint holds half its shear: c4 has that much less left
+    fin = dict(runs)["c4_fin"]
+    shear = P.shear_schedule(fin, P.contact_values(fin)["dt_s"])[0]
+    (tmp_path / "c4_fin.ckpt.json").write_text(json.dumps({"params": fin, "done": shear // 2}))
+    after = {c: core_h for c, *_, core_h in frontier.progress(str(tmp_path))}
+    assert left["c4"] - after["c4"] == pytest.approx(
+        profiles.cost([fin], 1)["core_hours"] - profiles.cost([fin], 1, done=[(shear // 2) / shear])["core_hours"])
     n = len(frontier.RUN_VARIANTS)
     assert prog["c1"] == (1, n, [("c1_dt10", "stale", 12.0, 12.0)])
     assert prog["c2"] == (0, n, [])
