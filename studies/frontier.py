@@ -39,9 +39,9 @@ sys.path[:0] = [ROOT, HERE, os.path.join(ROOT, "yade_scripts")]
 
 import numpy as np  # noqa: E402
 
-import harness  # noqa: E402
 import parameters as P  # noqa: E402
 import profiles  # noqa: E402
+import run_batch  # noqa: E402
 from granshear_analysis import frontier as fr  # noqa: E402
 from granshear_analysis.stats import mean_se, ratio_se, slope_two_series  # noqa: E402
 
@@ -233,10 +233,9 @@ def committed(ref_dir=COMMITTED):
     stamp = _committed_stamp(ref_dir)
     df["source"] = df["source"].astype(object).fillna(_shown(ref_dir))
     df["measured_utc"] = df["measured_utc"].astype(object).fillna("by " + stamp if stamp else "unknown")
-    for c in ("reference", "yade_version", "git_revision"):
-        df[c] = df[c].astype(object)
+    df["reference"] = df["reference"].astype(object)
     for c in ("yade_version", "git_revision"):
-        df[c] = df[c].fillna("unknown")
+        df[c] = df[c].astype(object).fillna("unknown")
     mu_path = os.path.join(ref_dir, "frontier_mu_i.csv")
     has_mu_i = os.path.exists(mu_path) and os.path.getsize(mu_path) > 1        # an empty table is a bare newline
     mu_i = pd.read_csv(mu_path, float_precision="round_trip") if has_mu_i else fr.as_frame([])
@@ -276,36 +275,27 @@ def progress(folder, held=()):
     (held_runs: the committed tables hold it) counts as complete.  The core-hours left are
     profiles.cost's default-throughput estimate of the runs not complete, each resumed one
     counting what its checkpoint leaves (run_batch.checkpoint_share)."""
-    import run_batch
     out = []
     for case in CASES:
-        descs = [(d, p) for d, p in table_lines() if d.startswith(case + "_")]
+        descs = [(d, P.validate(p)) for d, p in table_lines() if d.startswith(case + "_")]
         done, begun, left = 0, [], []
         for d, p in descs:
-            if d in held:
+            status = "complete" if d in held else run_batch.line_status(folder, d, p)[0]
+            if status == "complete":
                 done += 1
                 continue
             left.append((d, p))
-            path = os.path.join(folder, d + ".json")
+            if status in ("missing", "unreadable"):
+                continue
             try:
-                with open(path) as f:
+                with open(os.path.join(folder, d + ".json")) as f:
                     r = json.load(f)
             except (OSError, ValueError):
-                continue
-            status = r.get("status", "?")
-            if status == "complete":
-                if not P.param_diff(r.get("params", {}), P.validate(p)):
-                    done += 1
-                    left.pop()
-                    continue
-                status = "stale"        # made with other parameters: runs again
-            elif harness.run_is_live(path):
-                status = "running"
-            elif status == "running":
-                status = "stopped"      # its process died without a word (a kill -9, a lost machine)
+                r = {}                    # a live run that has written nothing yet
+            if status == "incomplete" and r.get("status") == "running":
+                status = "stopped"        # its process died without a word (a kill -9, a lost machine)
             strain = ((r.get("series") or {}).get("strain") or [0.0])[-1]
             begun.append((d, status, strain, p["strain_end"]))
-        left = [(d, P.validate(p)) for d, p in left]
         shares = [run_batch.checkpoint_share(folder, d, p) for d, p in left]
         core_h = profiles.cost([p for _, p in left], 1, None, "lebc", shares)["core_hours"] if left else 0.0
         out.append((case, done, len(descs), begun, core_h))
@@ -367,6 +357,11 @@ def estimated_wall_s(params):
     return profiles.cost([params], 1, bench_path=None)["core_hours"] * 3600.0
 
 
+def finest(names):
+    """The reference a case's runs allow: the first of REFERENCE_ORDER among `names`, or None."""
+    return next((n for n in REFERENCE_ORDER if n in names), None)
+
+
 def measured_row(case, setting, kind, run, series, wall, psteps, folder):
     """A setting's measurement, before any comparison: tau/sigma and tau d/kn with their
     block SEs over the selected series, its cost (wall time, particle-steps, and the
@@ -397,8 +392,7 @@ def compare(df):
             out[c] = math.nan
     out["reference"], out["pareto"] = out["reference"].astype(object), False
     for case, g in out.groupby("case"):
-        runs = set(g.setting[g.kind == "run"])
-        ref_name = next((n for n in REFERENCE_ORDER if n in runs), None)
+        ref_name = finest(set(g.setting[g.kind == "run"]))
         if ref_name is None:
             out.loc[g.index, "reference"] = math.nan
             continue
@@ -429,9 +423,7 @@ def pareto(rows):
     or sampling is a point of its own (rms_error_mu_app); a quick candidate is one point, its
     seeds' rms difference at their mean wall time (quick_table), and all its seeds share
     its answer."""
-    plain, qt = rows[rows.kind != "quick"], quick_table(rows)
-    if qt.empty:
-        qt = fr.as_frame({"candidate": [], "wall_s": [], "rms_error": []})
+    plain, qt = rows[rows.kind != "quick"], quick_points(rows)
     on = fr.pareto_front(np.r_[plain.wall_s, qt.wall_s], np.r_[plain.rms_error_mu_app, qt.rms_error])
     flag, by_candidate = dict(zip(plain.index, on[:len(plain)])), dict(zip(qt.candidate, on[len(plain):]))
     return [bool(flag[i] if k != "quick" else by_candidate.get(candidate(st), False))
@@ -452,7 +444,7 @@ def analyse(folder, ref_dir=COMMITTED):
     for case in CASES:
         have = {k.split("_", 1)[1]: r for k, r in res.items() if k.startswith(case + "_")}
         held = set() if old.empty else set(old[(old.case == case) & (old.kind == "run")].setting)
-        ref_name = next((n for n in REFERENCE_ORDER if n in have or n in held), None)
+        ref_name = finest(set(have) | held)
         var = list(variants(have, ref_name if ref_name in have else None))
         if ref_name in have:
             selected[case] = (ref_name, {v[0]: v[3] for v in var})
@@ -496,6 +488,14 @@ def mu_i_table(df, selected):
                      "rel_diff_mu_i": rel, "diff_mu_i_in_se": nse,
                      "wall_s": ga.at[setting, "wall_s"] + gb.at[setting, "wall_s"]})
     return fr.as_frame(rows).sort_values("wall_s").reset_index(drop=True) if rows else fr.as_frame([])
+
+
+def quick_points(rows):
+    """quick_table(rows), with its candidate, wall_s, rms_error and rms_rel_diff_tau_dkn
+    columns also when no candidate is compared: one point per candidate."""
+    qt = quick_table(rows)
+    return qt if not qt.empty else fr.as_frame(
+        {"candidate": [], "wall_s": [], "rms_error": [], "rms_rel_diff_tau_dkn": []})
 
 
 def quick_table(df):
@@ -619,10 +619,7 @@ def plot(df, rec, path):
         color = "C%d" % k
         label = "%s: phi %.2f, mu_r %g, %g 1/s" % (case, CASES[case]["phi"], CASES[case]["mu_r"], CASES[case]["gamma"])
         g = g.assign(abs_rel_diff_tau_dkn=g.rel_diff_tau_dkn.abs())
-        cands = quick_table(g)
-        if cands.empty:
-            cands = fr.as_frame({"candidate": [], "wall_s": [], "rms_error": [], "rms_rel_diff_tau_dkn": []})
-        cands = cands.set_index("candidate").assign(pareto=lambda c: [
+        cands = quick_points(g).set_index("candidate").assign(pareto=lambda c: [
             bool(g[g.setting.map(candidate) == name].pareto.any()) for name in c.index])
         for ax, col, qcol in zip(axes, ("rms_error_mu_app", "abs_rel_diff_tau_dkn"), ("rms_error", "rms_rel_diff_tau_dkn")):
             for kind, sub in g.groupby("kind"):

@@ -132,14 +132,17 @@ def stop_batch(proc, grace_s, poll_s=0.5):
     print("granshear: SIGTERM to the %d processes of the batch; each run stops at its next sample,"
           " after a checkpoint" % len(runs), flush=True)
     t0, second = time.time(), False
-    while living(runs):
+    while True:
+        alive = living(runs)
+        if not alive:
+            break
         if not second and time.time() - t0 > grace_s:
             print("granshear: %d still going after %.0f s: second SIGTERM (they stop at once)" % (
-                len(living(runs)), grace_s), flush=True)
-            _signal(living(runs), signal.SIGTERM)
+                len(alive), grace_s), flush=True)
+            _signal(alive, signal.SIGTERM)
             second = True
         if time.time() - t0 > 2 * grace_s:
-            print("granshear: processes %s did not end" % living(runs), flush=True)
+            print("granshear: processes %s did not end" % alive, flush=True)
             return
         time.sleep(poll_s)
     print("granshear: every run of the batch stopped, %.0f s after the signal" % (time.time() - t0), flush=True)
