@@ -51,8 +51,14 @@ setup-lammps:
 	$(call install_missing,$(LAMMPS_PACKAGES))
 
 ## study: the study of PROFILE (quick | paper | paper_equivalent) end to end: table, runs, report;
-##        SCENE=sbc runs the baffled box's study of that profile instead
-study: runs report
+##        SCENE=sbc runs the baffled box's study of that profile instead.  The report is written
+##        from what is complete even when runs did not all complete (a failed line, TIME_LIMIT);
+##        make then exits with the runs' status, and `make study` again runs only the rest
+study: | setup
+	@$(MAKE) --no-print-directory runs; rc=$$?; \
+	$(MAKE) --no-print-directory report || exit $$?; \
+	if [ $$rc -ne 0 ]; then echo "granshear: not every run is complete (above); $(REPORT) holds those that are;" \
+	    "make study again runs the rest"; fi; exit $$rc
 
 $(STUDY)/study.table: studies/profiles.py yade_scripts/parameters.py | setup
 	$(PYTHON) studies/profiles.py table $(STUDY_NAME) $@

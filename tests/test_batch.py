@@ -1,6 +1,7 @@
 """The batch driver: yade-batch exits 0 even when jobs fail, so the outcome is read from
 the result files; a bad table is refused before any job; reruns run only what is missing."""
 import os
+import re
 import subprocess
 
 from conftest import ROOT
@@ -103,3 +104,22 @@ def test_a_resumed_run_costs_what_is_left_of_its_shear():
     full, part = (profiles.cost([p], 1, done=d)["core_hours"] for d in (None, [0.75]))
     assert profiles.cost([p], 1, done=[0.0])["core_hours"] == full
     assert part == pytest.approx(full * 0.25 * shear / profiles.steps(p))
+
+
+def test_make_study_cut_by_its_time_limit_still_writes_the_report(tmp_path):
+    """`make study TIME_LIMIT=...`: the runs stop at the limit (interrupted, not complete),
+    the report is written from what is complete all the same, and make exits non-zero
+    naming what is left; before, the failed `runs` prerequisite skipped the report."""
+    res, rep = tmp_path / "res", tmp_path / "rep"
+    p = subprocess.run(["make", "--no-print-directory", "-C", ROOT, "study", "RESULTS=%s" % res,
+                        "REPORT=%s" % rep, "TIME_LIMIT=3s", "JOBS=2"],
+                       capture_output=True, text=True, timeout=600, stdin=subprocess.DEVNULL)
+    assert p.returncode != 0, p.stdout
+    # a run still starting YADE when the signal comes dies with nothing written (missing)
+    assert "time limit 3s reached" in p.stdout, p.stdout
+    m = re.search(r"batch summary \(%s/quick\): (\d interrupted, )?1\d missing\n" % re.escape(str(res)), p.stdout)
+    assert m, p.stdout
+    assert "not every run is complete" in p.stdout and "make study again runs the rest" in p.stdout
+    index = (rep / "index.md").read_text()
+    assert "No complete runs yet" in index
+    assert ("Skipped (not complete" in index) == bool(m.group(1))     # the interrupted runs are named
