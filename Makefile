@@ -111,7 +111,7 @@ stability: | setup
 ##                   and the runs they hold are taken from there, not rerun (REMEASURE=1)
 error-vs-runtime: $(RESULTS)/frontier/study.table | setup
 	-$(PYTHON) studies/run_batch.py $< $(RESULTS)/frontier --jobs $(JOBS) $(LIMIT)
-	$(PYTHON) studies/frontier.py analyse $(RESULTS)/frontier --reference-out studies/reference
+	$(PYTHON) studies/frontier.py analyse $(RESULTS)/frontier --reference-out studies/reference --jobs $(JOBS)
 
 # the runs the committed tables hold are not run again (REMEASURE=1 runs them too)
 $(RESULTS)/frontier/study.table: studies/frontier.py studies/profiles.py yade_scripts/parameters.py studies/reference/frontier.csv \

@@ -267,14 +267,15 @@ def measured_cases(ref_dir=COMMITTED):
     return [c for c in CASES if all("%s_%s" % (c, name) in held for name, _ in RUN_VARIANTS)]
 
 
-def progress(folder, held=()):
+def progress(folder, held=(), jobs=2):
     """Per case of the table: (case, complete, total, [(run, status, gamma*t reached,
-    strain_end)] of the runs begun and not complete, core-hours left by the estimate), from
+    strain_end)] of the runs begun and not complete, the estimate of what is left), from
     the result files (partial ones are rewritten every minute, interrupted ones at the stop;
     'running' if its process lives, 'stopped' if it died without a word); a run in `held`
-    (held_runs: the committed tables hold it) counts as complete.  The core-hours left are
-    profiles.cost's default-throughput estimate of the runs not complete, each resumed one
-    counting what its checkpoint leaves (run_batch.checkpoint_share)."""
+    (held_runs: the committed tables hold it) counts as complete.  What is left is
+    profiles.cost's default-throughput estimate of the runs not complete on `jobs` parallel
+    jobs (core_hours, wall_hours, longest_run_hours), each resumed run counting what its
+    checkpoint leaves (run_batch.checkpoint_share); None when every run is complete."""
     out = []
     for case in CASES:
         descs = [(d, P.validate(p)) for d, p in table_lines() if d.startswith(case + "_")]
@@ -297,16 +298,16 @@ def progress(folder, held=()):
             strain = ((r.get("series") or {}).get("strain") or [0.0])[-1]
             begun.append((d, status, strain, p["strain_end"]))
         shares = [run_batch.checkpoint_share(folder, d, p) for d, p in left]
-        core_h = profiles.cost([p for _, p in left], 1, None, "lebc", shares)["core_hours"] if left else 0.0
-        out.append((case, done, len(descs), begun, core_h))
+        cost = profiles.cost([p for _, p in left], jobs, None, "lebc", shares) if left else None
+        out.append((case, done, len(descs), begun, cost))
     return out
 
 
-def progress_lines(folder, held=()):
+def progress_lines(folder, held=(), jobs=2):
     """The Markdown lines of progress(): one bullet per case, saying how many of its
-    complete runs the committed tables hold (`held`)."""
+    complete runs the committed tables hold (`held`) and what is left."""
     lines = []
-    for case, done, total, begun, core_h in progress(folder, held):
+    for case, done, total, begun, cost in progress(folder, held, jobs):
         n_held = sum(d.startswith(case + "_") for d in held)
         what = ", ".join("%s %s at gamma*t %.2f of %g" % b for b in begun)
         state = "%d of %d runs complete" % (done, total) + (
@@ -314,7 +315,9 @@ def progress_lines(folder, held=()):
         lines.append("- %s (%s): %s%s%s" % (
             case, ", ".join("%s %g" % kv for kv in CASES[case].items()), state,
             "; begun: " + what if what else "",
-            "; about %.3g core-hours left by the estimate" % core_h if done < total else ""))
+            "; about %.3g core-hours left by the estimate, %s of wall time on %d parallel jobs (its longest run %s)" % (
+                cost["core_hours"], profiles.duration(cost["wall_hours"]), jobs,
+                profiles.duration(cost["longest_run_hours"])) if cost else ""))
     return lines
 
 
@@ -672,6 +675,7 @@ def main(argv=None):
     a_.add_argument("results")
     a_.add_argument("--out", default=None)
     a_.add_argument("--reference-out", default=None, help="also write the summary tables here (to commit)")
+    a_.add_argument("--jobs", type=int, default=2, help="parallel jobs the progress's wall-time estimate assumes")
     a_.add_argument("--committed", default=COMMITTED,
                     help="take the cases without a reference run in RESULTS from the tables here (default %(default)s)")
     a = ap.parse_args(argv)
@@ -704,7 +708,7 @@ def main(argv=None):
              "" if old.empty else "; %d runs of cases %s from the committed tables (%s, measured %s), not rerun" % (
                  len(old), ", ".join(taken), _shown(a.committed), _when(old.measured_utc))))
     held = held_runs(a.committed) if a.committed else set()
-    md = ["# Error against run time", "", prov, "", "## Progress of the study", ""] + progress_lines(a.results, held)
+    md = ["# Error against run time", "", prov, "", "## Progress of the study", ""] + progress_lines(a.results, held, a.jobs)
     if not pending.empty:
         md += ["", "Measured, awaiting their case's reference run (not compared yet; frontier.csv keeps them):", "",
                fr.table_markdown(pending, ["case", "setting", "kind", "N", "dt_frac", "mu_app", "mu_app_se",

@@ -201,13 +201,13 @@ def format_cost(c, measured=None):
     """One line on a cost estimate; with measured = (ratio, n) from measured_cost_ratio, also
     the estimate corrected by the ratio measured on n runs of the same setting."""
     line = ("%d runs, %.2f core-hours; about %s wall time on %d parallel jobs (longest run %s);"
-            " throughput from %s" % (c["runs"], c["core_hours"], _dur(c["wall_hours"]), c["jobs"],
-                                    _dur(c["longest_run_hours"]), c["throughput_source"]))
+            " throughput from %s" % (c["runs"], c["core_hours"], duration(c["wall_hours"]), c["jobs"],
+                                    duration(c["longest_run_hours"]), c["throughput_source"]))
     if measured:
         ratio, n = measured
         line += ("; runs of this setting measured in the frontier study took %.2f x the default-throughput"
                  " estimate (median of %d), i.e. about %s core-hours, %s on %d jobs" % (
-                     ratio, n, _num(c["default_core_hours"] * ratio), _dur(c["default_wall_hours"] * ratio), c["jobs"]))
+                     ratio, n, _num(c["default_core_hours"] * ratio), duration(c["default_wall_hours"] * ratio), c["jobs"]))
     return line
 
 
@@ -215,7 +215,8 @@ def _num(x):
     return "%.0f" % x if x >= 10 else "%.2g" % x
 
 
-def _dur(hours):
+def duration(hours):
+    """A number of hours as days (from 48 h), hours (from 1 h) or minutes."""
     if hours >= 48:
         return "%.1f days" % (hours / 24.0)
     if hours >= 1:

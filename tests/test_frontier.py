@@ -165,25 +165,28 @@ def test_progress_counts_complete_and_begun_runs(tmp_path):
     put("c4_q-n500", "running", [0.0, 1.0])
     (tmp_path / "c4_dt10.json").write_text("{not json")          # unreadable: not begun
     prog = {c: (done, total, begun) for c, done, total, begun, _ in frontier.progress(str(tmp_path))}
-    left = {c: core_h for c, *_, core_h in frontier.progress(str(tmp_path))}
+    left = {c: cost for c, *_, cost in frontier.progress(str(tmp_path), jobs=3)}
     import profiles
     runs = [(d, P.validate(p)) for d, p in frontier.table_lines()]
-    assert left["c2"] == pytest.approx(profiles.cost([p for d, p in runs if d.startswith("c2_")], 1)["core_hours"])
+    assert left["c2"] == pytest.approx(profiles.cost([p for d, p in runs if d.startswith("c2_")], 3))
     assert left["c1"] == pytest.approx(profiles.cost([p for d, p in runs if d.startswith("c1_") and d != "c1_fin"],
-                                                     1)["core_hours"])       # c1_fin is complete
+                                                     3))       # c1_fin is complete
     # c4_fin's checkpoint holds half its shear: c4 has that much less left
     fin = dict(runs)["c4_fin"]
     shear = P.shear_schedule(fin, P.contact_values(fin)["dt_s"])[0]
     (tmp_path / "c4_fin.ckpt.json").write_text(json.dumps({"params": fin, "done": shear // 2}))
-    after = {c: core_h for c, *_, core_h in frontier.progress(str(tmp_path))}
-    assert left["c4"] - after["c4"] == pytest.approx(
+    after = {c: cost["core_hours"] for c, *_, cost in frontier.progress(str(tmp_path))}
+    assert left["c4"]["core_hours"] - after["c4"] == pytest.approx(
         profiles.cost([fin], 1)["core_hours"] - profiles.cost([fin], 1, done=[(shear // 2) / shear])["core_hours"])
     n = len(frontier.RUN_VARIANTS)
     assert prog["c1"] == (1, n, [("c1_dt10", "stale", 12.0, 12.0)])
     assert prog["c2"] == (0, n, [])
     assert prog["c4"] == (0, n, [("c4_fin", "interrupted", 0.5, 12.0), ("c4_q-n500", "stopped", 1.0, 3.0)])
-    text = "\n".join(frontier.progress_lines(str(tmp_path)))
+    text = "\n".join(frontier.progress_lines(str(tmp_path), jobs=3))
     assert "c4_fin interrupted at gamma*t 0.50 of 12" in text and "- c2 (" in text
+    c2 = profiles.cost([p for d, p in runs if d.startswith("c2_")], 3)
+    assert "about %.3g core-hours left by the estimate, %s of wall time on 3 parallel jobs (its longest run %s)" % (
+        c2["core_hours"], profiles.duration(c2["wall_hours"]), profiles.duration(c2["longest_run_hours"])) in text
 
 
 def test_paper_equivalent_profile_is_the_measured_one():
