@@ -609,7 +609,8 @@ def plot(df, rec, path):
     """Two log-log panels, error against wall time per case: tau/sigma (the error of one run,
     sqrt(bias^2 + se^2), with the Pareto front and the paper-equivalent bound 2 se_ref) and
     tau d/kn (the relative difference from the reference with its combined SE as a bar: the
-    columns a committed row keeps).  The recommended paper-equivalent setting is ringed.  A
+    columns a committed row keeps).  Ringed: the paper_equivalent profile's setting (solid),
+    and the case's own cheapest setting within the bound where that is another (dashed).  A
     quick candidate is one star at its seeds' rms difference from the reference and mean wall
     time (the error of a single run, as the quick pick weighs it), its seeds faint beside it."""
     import matplotlib
@@ -617,7 +618,8 @@ def plot(df, rec, path):
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharex=True)
     marks = {"run": "o", "window": "s", "sampling": "^", "quick": "*"}
-    pe = dict(zip(rec["case"], rec["paper_equivalent"]))
+    own = dict(zip(rec["case"], rec["paper_equivalent"]))
+    profile = dict(zip(rec["case"], rec["profile_paper_equivalent"]))
     for k, (case, g) in enumerate(df.groupby("case")):
         color = "C%d" % k
         label = "%s: phi %.2f, mu_r %g, %g 1/s" % (case, CASES[case]["phi"], CASES[case]["mu_r"], CASES[case]["gamma"])
@@ -636,8 +638,10 @@ def plot(df, rec, path):
             for cand, r in cands.iterrows():
                 ax.annotate(cand, (r.wall_s, r[qcol]), fontsize=6, alpha=0.8, xytext=(-4, 4),
                             textcoords="offset points", ha="right")
-            ring = g[g.setting == pe.get(case)]
-            ax.scatter(ring.wall_s, ring[col], s=160, facecolors="none", edgecolors=color, lw=1.5)
+            for setting, ls in ((profile.get(case), "-"), (own.get(case), "--")):
+                ring = g[g.setting == setting]
+                ax.scatter(ring.wall_s, ring[col], s=160 if ls == "-" else 260, facecolors="none",
+                           edgecolors=color, lw=1.5 if ls == "-" else 1.0, linestyles=ls)
             for _, r in g[g.kind == "run"].iterrows():
                 ax.annotate(r.setting, (r.wall_s, r[col]), fontsize=7, alpha=0.7, xytext=(3, 2),
                             textcoords="offset points")
@@ -654,9 +658,12 @@ def plot(df, rec, path):
         ax.set_ylabel(lab)
         ax.grid(alpha=0.3, which="both")
     axes[0].set_title("tau/sigma: Pareto front (line, black dots), 2 se of the paper's setting (dotted)", fontsize=10)
-    axes[1].set_title("tau d/kn, bars: combined SE; ringed: the paper-equivalent setting", fontsize=10)
+    axes[1].set_title("tau d/kn, bars: combined SE", fontsize=10)
     handles = [plt.Line2D([], [], marker=m, ls="", color="0.4", label=k) for k, m in marks.items()]
     handles[-1].set_label("quick: a seed (faint), the rms of its seeds")
+    handles += [axes[1].scatter([], [], s=s_, facecolors="none", edgecolors="0.4", lw=lw, linestyles=ls, label=lab)
+                for s_, lw, ls, lab in ((160, 1.5, "-", "ringed: the paper_equivalent profile"),
+                                        (260, 1.0, "--", "dashed ring: the case's own cheapest within the bound"))]
     leg = axes[0].legend(fontsize=7, loc="lower left")
     axes[0].add_artist(leg)
     axes[1].legend(handles=handles, fontsize=7, loc="lower left", title="setting kind", title_fontsize=7)
