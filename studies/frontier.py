@@ -638,7 +638,8 @@ def plot(df, rec, path):
             for cand, r in cands.iterrows():
                 ax.annotate(cand, (r.wall_s, r[qcol]), fontsize=6, alpha=0.8, xytext=(-4, 4),
                             textcoords="offset points", ha="right")
-            for setting, ls in ((profile.get(case), "-"), (own.get(case), "--")):
+            rings = [(profile.get(case), "-")] + ([(own.get(case), "--")] if own.get(case) != profile.get(case) else [])
+            for setting, ls in rings:
                 ring = g[g.setting == setting]
                 ax.scatter(ring.wall_s, ring[col], s=160 if ls == "-" else 260, facecolors="none",
                            edgecolors=color, lw=1.5 if ls == "-" else 1.0, linestyles=ls)
