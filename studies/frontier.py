@@ -620,6 +620,8 @@ def plot(df, rec, path):
     marks = {"run": "o", "window": "s", "sampling": "^", "quick": "*"}
     own = dict(zip(rec["case"], rec["paper_equivalent"]))
     profile = dict(zip(rec["case"], rec["profile_paper_equivalent"]))
+    rings = {"-": dict(s=160, lw=1.5, label="ringed: the paper_equivalent profile"),      # marker size, edge width
+             "--": dict(s=260, lw=1.0, label="dashed ring: the case's own cheapest within the bound")}
     for k, (case, g) in enumerate(df.groupby("case")):
         color = "C%d" % k
         label = "%s: phi %.2f, mu_r %g, %g 1/s" % (case, CASES[case]["phi"], CASES[case]["mu_r"], CASES[case]["gamma"])
@@ -638,11 +640,11 @@ def plot(df, rec, path):
             for cand, r in cands.iterrows():
                 ax.annotate(cand, (r.wall_s, r[qcol]), fontsize=6, alpha=0.8, xytext=(-4, 4),
                             textcoords="offset points", ha="right")
-            rings = [(profile.get(case), "-")] + ([(own.get(case), "--")] if own.get(case) != profile.get(case) else [])
-            for setting, ls in rings:
+            shown = [(profile.get(case), "-")] + ([(own.get(case), "--")] if own.get(case) != profile.get(case) else [])
+            for setting, ls in shown:
                 ring = g[g.setting == setting]
-                ax.scatter(ring.wall_s, ring[col], s=160 if ls == "-" else 260, facecolors="none",
-                           edgecolors=color, lw=1.5 if ls == "-" else 1.0, linestyles=ls)
+                ax.scatter(ring.wall_s, ring[col], s=rings[ls]["s"], lw=rings[ls]["lw"], facecolors="none",
+                           edgecolors=color, linestyles=ls)
             for _, r in g[g.kind == "run"].iterrows():
                 ax.annotate(r.setting, (r.wall_s, r[col]), fontsize=7, alpha=0.7, xytext=(3, 2),
                             textcoords="offset points")
@@ -662,9 +664,8 @@ def plot(df, rec, path):
     axes[1].set_title("tau d/kn, bars: combined SE", fontsize=10)
     handles = [plt.Line2D([], [], marker=m, ls="", color="0.4", label=k) for k, m in marks.items()]
     handles[-1].set_label("quick: a seed (faint), the rms of its seeds")
-    handles += [axes[1].scatter([], [], s=s_, facecolors="none", edgecolors="0.4", lw=lw, linestyles=ls, label=lab)
-                for s_, lw, ls, lab in ((160, 1.5, "-", "ringed: the paper_equivalent profile"),
-                                        (260, 1.0, "--", "dashed ring: the case's own cheapest within the bound"))]
+    handles += [axes[1].scatter([], [], facecolors="none", edgecolors="0.4", linestyles=ls, **style)
+                for ls, style in rings.items()]
     leg = axes[0].legend(fontsize=7, loc="lower left")
     axes[0].add_artist(leg)
     axes[1].legend(handles=handles, fontsize=7, loc="lower left", title="setting kind", title_fontsize=7)

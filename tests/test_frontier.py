@@ -184,7 +184,7 @@ def test_progress_counts_complete_and_begun_runs(tmp_path):
     assert prog["c4"] == (0, n, [("c4_fin", "interrupted", 0.5, 12.0), ("c4_q-n500", "stopped", 1.0, 3.0)])
     text = "\n".join(frontier.progress_lines(str(tmp_path), jobs=3))
     assert "c4_fin interrupted at gamma*t 0.50 of 12" in text and "- c2 (" in text
-    c2 = profiles.cost([p for d, p in runs if d.startswith("c2_")], 3)
+    c2 = left["c2"]
     assert "about %.3g core-hours left by the estimate, %s of wall time on 3 parallel jobs (its longest run %s)" % (
         c2["core_hours"], profiles.duration(c2["wall_hours"]), profiles.duration(c2["longest_run_hours"])) in text
 
