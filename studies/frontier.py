@@ -79,6 +79,7 @@ WINDOWS = [(3.0, 6.0), (4.0, 8.0), (6.0, 9.0), (9.0, 12.0)]
 SAMPLINGS = [2, 5, 10]
 REFERENCE_ORDER = ["fin", "N1000", "dt25", "N500"]     # the finest first
 MU_I_PAIR = ("c2", "c1")     # phi 0.58 and 0.60, same mu_s, mu_r, gamma: a two-point yield locus
+RATE_PAIR = ("c4", "c1")     # gamma 10 and 100 1/s, same mu_s, mu_r, phi: the shear rate's effect
 # The committed summary tables (make error-vs-runtime writes them; README there).  A run whose
 # row they hold is not run again (table --remeasure does), and the analysis takes its row from
 # them when results/ lacks it, so a new machine neither repeats nor loses the hours measured.
@@ -493,6 +494,61 @@ def mu_i_table(df, selected):
     return fr.as_frame(rows).sort_values("wall_s").reset_index(drop=True) if rows else fr.as_frame([])
 
 
+def _mean_se_over_runs(values, ses):
+    """(mean, SE) of one setting's runs: a single run's own block SE; over seeds, their
+    standard deviation / sqrt(n), since a run's block SE understates the scatter from seed
+    to seed (quick_table, seed_sd_over_se)."""
+    v = np.asarray(values, dtype=float)
+    if v.size == 1:
+        return float(v[0]), float(np.asarray(ses, dtype=float)[0])
+    return float(v.mean()), float(v.std(ddof=1) / math.sqrt(v.size))
+
+
+def rate_table(every):
+    """The shear rate's effect, setting by setting, whether compared with a reference or not:
+    for each setting that both cases of RATE_PAIR (the slow case first) have, a quick
+    candidate taken over its seeds, tau/sigma of the slow case minus the fast one's,
+    diff = x_slow - x_fast with SE sqrt(se_slow^2 + se_fast^2) (each from
+    _mean_se_over_runs), and tau d/kn's ratio r - 1 = t_slow/t_fast - 1 with SE
+    r sqrt((se_slow/t_slow)^2 + (se_fast/t_fast)^2) (NaN where a case's rows lack tau d/kn)."""
+    slow, fast = RATE_PAIR
+    if every.empty:
+        return fr.as_frame([])
+    pair = every[every.case.isin(RATE_PAIR)]
+    rows = []
+    for setting, g in pair.groupby(pair.setting.map(lambda s: candidate(s) or s), sort=False):
+        gs, gf = g[g.case == slow], g[g.case == fast]
+        if gs.empty or gf.empty:
+            continue
+        (ms, ss), (mf, sf) = (_mean_se_over_runs(x["mu_app"], x["mu_app_se"]) for x in (gs, gf))
+        (ts, tss), (tf, tsf) = (_mean_se_over_runs(x["tau_dkn"], x["tau_dkn_se"]) if "tau_dkn" in x else
+                                (math.nan, math.nan) for x in (gs, gf))
+        diff, _, nse = fr.errors(ms, ss, mf, sf)
+        r = ts / tf if tf else math.nan
+        rows.append({"setting": setting, "kind": gs.kind.iloc[0], "runs_slow": len(gs), "runs_fast": len(gf),
+                     "mu_app_slow": ms, "mu_app_fast": mf, "diff_mu_app": diff, "diff_mu_app_se": math.hypot(ss, sf),
+                     "diff_mu_app_in_se": nse, "tau_dkn_slow": ts, "tau_dkn_fast": tf, "rel_diff_tau_dkn": r - 1,
+                     "rel_diff_tau_dkn_se": r * math.hypot(tss / ts, tsf / tf) if ts else math.nan})
+    return fr.as_frame(rows)
+
+
+def rate_lines(rt):
+    """The Markdown section of rate_table(rt)."""
+    slow, fast = (CASES[c] for c in RATE_PAIR)
+    head = ["## The shear rate (%s against %s)" % RATE_PAIR, "",
+            "%s (gamma %g 1/s) minus %s (gamma %g 1/s), both mu_s %g, mu_r %g, phi %.2f, per setting both have"
+            " (rate_table: over the seeds of a quick candidate, their SE from the seed scatter)."
+            % (RATE_PAIR[0], slow["gamma"], RATE_PAIR[1], fast["gamma"], slow["mu_s"], slow["mu_r"], slow["phi"]), ""]
+    if rt.empty:
+        return head + ["No setting measured in both yet."]
+    out = int((rt.diff_mu_app_in_se > 2).sum())
+    shown = [c for c in rt.columns if rt[c].notna().any()]
+    return head + ["tau/sigma: %d of %d settings differ by more than 2 SE (settings share runs: the window and"
+                   " sampling variants are the reference run's).%s" % (out, len(rt), "" if "rel_diff_tau_dkn" in shown else
+                   "  tau d/kn: not comparable yet, the rows of one case lack it (committed 2026-12-13 and before).")
+                   , "", fr.table_markdown(rt, shown)]
+
+
 def quick_points(rows):
     """quick_table(rows), with its candidate, wall_s, rms_error and rms_rel_diff_tau_dkn
     columns also when no candidate is compared: one point per candidate."""
@@ -742,6 +798,8 @@ def main(argv=None):
              % (" and ".join(MU_I_PAIR), " and ".join("%.2f" % CASES[c]["phi"] for c in MU_I_PAIR))), "",
             fr.table_markdown(mu_i, list(mu_i.columns))] if not mu_i.empty else
            ["Not measured yet: needs the same reference setting in both cases %s." % " and ".join(MU_I_PAIR)])
+    rate = rate_table(every)
+    md += [""] + rate_lines(rate)
     md += ["", "## What the profiles cost on this machine (make cost)", ""]
     md += ["- %s: %s; %s" % (prof, profiles.format_cost(
         profiles.cost([P.validate(r) for r in profiles.lines(prof)], 2), profiles.measured_cost_ratio(prof, every)),
@@ -752,6 +810,7 @@ def main(argv=None):
         rec.to_csv(os.path.join(folder, "frontier_recommended.csv"), index=False)
         mu_i.to_csv(os.path.join(folder, "frontier_mu_i.csv"), index=False)
         qt.to_csv(os.path.join(folder, "frontier_quick.csv"), index=False)
+        rate.to_csv(os.path.join(folder, "frontier_rate.csv"), index=False)
         with open(os.path.join(folder, "frontier.md"), "w") as f:
             f.write("\n".join(md))
     if not df.empty:

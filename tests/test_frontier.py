@@ -404,3 +404,37 @@ def test_runs_of_a_case_without_its_reference_are_kept_until_it_comes(tmp_path):
     assert q.diff_mu_app.tolist() == pytest.approx([0.05, 0.06], abs=2e-3)
     qt = frontier.quick_table(df)
     assert qt.seeds.tolist() == [2] and qt.bias.iloc[0] == pytest.approx(0.055, abs=2e-3)
+
+
+def test_rate_table_pairs_settings_across_the_rate():
+    """The slow case minus the fast one per setting both have: a run's block SEs combined,
+    a quick candidate's seed mean with the seed scatter / sqrt(n); tau d/kn as a ratio."""
+    import frontier
+    slow, fast = frontier.RATE_PAIR
+    cand = next(iter(frontier.QUICK_CANDIDATES))
+
+    def row(case, setting, kind, mu, se, t, tse):
+        return {"case": case, "setting": setting, "kind": kind, "mu_app": mu, "mu_app_se": se, "tau_dkn": t, "tau_dkn_se": tse}
+    every = pd.DataFrame([row(slow, "dt15", "run", 0.43, 0.01, 0.012, 0.0003), row(fast, "dt15", "run", 0.40, 0.02, 0.010, 0.0004),
+                          row(slow, "N250", "run", 0.5, 0.01, 0.01, 0.001),                 # only in the slow case
+                          row("c3", "dt15", "run", 0.3, 0.01, 0.01, 0.001)] +             # not of the pair
+                         [row(slow, n, "quick", v, 0.001, 0.02, 0.001) for n, v in ((cand, 0.44), (cand + "_seed2", 0.46))] +
+                         [row(fast, n, "quick", v, 0.001, 0.01, 0.001) for n, v in ((cand, 0.41), (cand + "_seed2", 0.45),
+                                                                                   (cand + "_seed3", 0.43))])
+    rt = frontier.rate_table(every).set_index("setting")
+    assert sorted(rt.index) == sorted(["dt15", cand])
+    assert rt.at["dt15", "diff_mu_app"] == pytest.approx(0.03)
+    assert rt.at["dt15", "diff_mu_app_se"] == pytest.approx(math.hypot(0.01, 0.02))
+    assert rt.at["dt15", "diff_mu_app_in_se"] == pytest.approx(0.03 / math.hypot(0.01, 0.02))
+    assert rt.at["dt15", "rel_diff_tau_dkn"] == pytest.approx(0.2)
+    assert rt.at["dt15", "rel_diff_tau_dkn_se"] == pytest.approx(1.2 * math.hypot(0.0003 / 0.012, 0.0004 / 0.010))
+    se = math.hypot(np.std([0.44, 0.46], ddof=1) / math.sqrt(2), np.std([0.41, 0.45, 0.43], ddof=1) / math.sqrt(3))
+    assert (rt.at[cand, "runs_slow"], rt.at[cand, "runs_fast"]) == (2, 3)
+    assert rt.at[cand, "diff_mu_app"] == pytest.approx(0.45 - 0.43) and rt.at[cand, "diff_mu_app_se"] == pytest.approx(se)
+    assert rt.at[cand, "rel_diff_tau_dkn"] == pytest.approx(1.0)
+    # a case without tau d/kn: NaN there, and the Markdown leaves those columns out and says so
+    rt = frontier.rate_table(every.assign(tau_dkn=np.where(every.case == fast, np.nan, every.tau_dkn)))
+    assert rt.rel_diff_tau_dkn.isna().all() and rt.diff_mu_app.notna().all()
+    text = "\n".join(frontier.rate_lines(rt))
+    assert "rel_diff_tau_dkn" not in text and "not comparable yet" in text and "0 of 2 settings" in text
+    assert "No setting measured in both" in "\n".join(frontier.rate_lines(frontier.rate_table(every[every.case != fast])))
