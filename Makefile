@@ -108,15 +108,16 @@ stability: | setup
 
 ## error-vs-runtime: the accuracy-cost frontier (long: resumes from checkpoints), then its
 ##                   tables and plot; the summary tables are also written to studies/reference,
-##                   and the runs they hold are taken from there, not rerun (REMEASURE=1)
+##                   and the runs they hold are taken from there, not rerun (REMEASURE=1 reruns
+##                   them all, REMEASURE=c1_fin,c1_dt15 those named)
 error-vs-runtime: $(RESULTS)/frontier/study.table | setup
 	-$(PYTHON) studies/run_batch.py $< $(RESULTS)/frontier --jobs $(JOBS) $(LIMIT)
 	$(PYTHON) studies/frontier.py analyse $(RESULTS)/frontier --reference-out studies/reference --jobs $(JOBS)
 
-# the runs the committed tables hold are not run again (REMEASURE=1 runs them too)
+# the runs the committed tables hold are not run again (REMEASURE=1 runs them too, REMEASURE=c1_fin,... those)
 $(RESULTS)/frontier/study.table: studies/frontier.py studies/profiles.py yade_scripts/parameters.py studies/reference/frontier.csv \
                                  $(if $(REMEASURE),FORCE) | setup
-	$(PYTHON) studies/frontier.py table $@ $(if $(REMEASURE),--remeasure)
+	$(PYTHON) studies/frontier.py table $@ $(if $(REMEASURE),--remeasure=$(REMEASURE))
 
 FORCE:
 

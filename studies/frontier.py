@@ -1,6 +1,6 @@
 """The accuracy-cost frontier: what a cheaper setting costs in accuracy, measured.
 
-    /usr/bin/python3 studies/frontier.py table results/frontier/study.table [--remeasure]
+    /usr/bin/python3 studies/frontier.py table results/frontier/study.table [--remeasure [c1_fin,...]]
     /usr/bin/python3 studies/frontier.py analyse results/frontier [--out results/frontier/report]
                                                 [--reference-out studies/reference]
                                                 [--committed studies/reference]
@@ -147,17 +147,39 @@ def table_lines(skip=()):
     return out
 
 
-def write_table(path, remeasure=False, ref_dir=COMMITTED):
-    """The study table: every run the committed tables do not hold (all of them with
-    remeasure)."""
-    skip = set() if remeasure else held_runs(ref_dir)
+def remeasured(spec):
+    """The runs that REMEASURE names to run again though the committed tables hold them:
+    none for '' or None, every one for '1' or 'all', else the comma-separated descriptions
+    ('c1_fin,c1_dt15'), each a run of the study (ValueError naming the unknown ones)."""
+    known = [d for d, _ in table_lines()]
+    if not spec:
+        return set()
+    if str(spec).strip().lower() in ("1", "all", "true"):
+        return set(known)
+    names = {s.strip() for s in str(spec).split(",") if s.strip()}
+    bad = sorted(names - set(known))
+    if bad:
+        raise ValueError("REMEASURE=%s: %s not a run of the study; allowed: 1 (every run) or a comma-separated"
+                         " list of runs, such as %s, %s (the study lists %d: case_setting)"
+                         % (spec, ", ".join(bad), known[0], known[1], len(known)))
+    return names
+
+
+def write_table(path, remeasure=None, ref_dir=COMMITTED):
+    """The study table: every run the committed tables do not hold, and those of them that
+    `remeasure` names (remeasured())."""
+    again = remeasured(remeasure)
+    held = held_runs(ref_dir)
+    skip = held - again
     if skip:
-        whole = measured_cases(ref_dir)
+        whole = [c for c in measured_cases(ref_dir) if not any(d.startswith(c + "_") for d in again)]
         part = {c: n for c in CASES if c not in whole and (n := sum(d.startswith(c + "_") for d in skip))}
         said = ["cases %s whole" % ", ".join(whole)] * bool(whole) + [
             "%s: %d of %d runs" % (c, n, len(RUN_VARIANTS)) for c, n in part.items()]
-        print("granshear: measured in %s, not run again (--remeasure runs them): %s" % (
-            _shown(ref_dir), "; ".join(said)))
+        print("granshear: measured in %s, not run again (REMEASURE=1 runs them, REMEASURE=c1_fin,... the runs"
+              " named): %s" % (_shown(ref_dir), "; ".join(said)))
+    if again & held:
+        print("granshear: run again though measured (REMEASURE): %s" % ", ".join(sorted(again & held)))
     rows = table_lines(skip)
     if not rows:
         print("granshear: every case is measured; %s lists no run" % path)
@@ -494,6 +516,17 @@ def mu_i_table(df, selected):
     return fr.as_frame(rows).sort_values("wall_s").reset_index(drop=True) if rows else fr.as_frame([])
 
 
+def mu_i_or_committed(df, selected, taken, ref_dir=COMMITTED):
+    """mu_i_table(df, selected) when both cases of MU_I_PAIR have their reference run in
+    results/ (`selected`); otherwise, when the committed tables hold rows of both (`taken`),
+    their committed mu_i table, which a fresh reference of one case alone (a REMEASURE)
+    does not replace; else an empty table."""
+    mu_i = mu_i_table(df, selected)
+    if mu_i.empty and set(MU_I_PAIR) <= set(taken) and not set(MU_I_PAIR) <= set(selected):
+        mu_i = committed(ref_dir)[1]
+    return mu_i
+
+
 def _mean_se_over_runs(values, ses):
     """(mean, SE) of one setting's runs: a single run's own block SE; over seeds, their
     standard deviation / sqrt(n), since a run's block SE understates the scatter from seed
@@ -735,7 +768,9 @@ def main(argv=None):
     sub = ap.add_subparsers(dest="cmd", required=True)
     t = sub.add_parser("table")
     t.add_argument("path")
-    t.add_argument("--remeasure", action="store_true", help="list every case, also those the committed tables hold")
+    t.add_argument("--remeasure", nargs="?", const="1", default=None, metavar="RUNS",
+                   help="list also runs the committed tables hold: all of them (no value, or 1), or those named"
+                        " (c1_fin,c1_dt15)")
     a_ = sub.add_parser("analyse")
     a_.add_argument("results")
     a_.add_argument("--out", default=None)
@@ -745,7 +780,11 @@ def main(argv=None):
                     help="take the cases without a reference run in RESULTS from the tables here (default %(default)s)")
     a = ap.parse_args(argv)
     if a.cmd == "table":
-        write_table(a.path, a.remeasure)
+        try:
+            write_table(a.path, a.remeasure)
+        except ValueError as e:
+            print("granshear: %s" % e, file=sys.stderr)
+            return 2
         return 0
     out = a.out or os.path.join(a.results, "report")
     os.makedirs(out, exist_ok=True)
@@ -759,9 +798,7 @@ def main(argv=None):
     rec = recommend(df, quick=current)
     if not qt.empty:
         qt = qt.assign(recommended=qt.candidate == best, profile=qt.candidate == current)
-    mu_i = mu_i_table(df, selected)
-    if mu_i.empty and set(MU_I_PAIR) <= set(taken) and not set(MU_I_PAIR) & set(selected):
-        mu_i = committed(a.committed)[1]          # both cases committed: their mu_i table with them
+    mu_i = mu_i_or_committed(df, selected, taken, a.committed)
     stamp = datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M UTC")
     runs = every[every.kind.isin(["run", "quick"])]
     old = runs[runs.source != _shown(a.results)]

@@ -332,8 +332,16 @@ def test_a_run_the_committed_tables_hold_is_not_rerun(tmp_path):
     descs = [ln.split()[0] for ln in path.read_text().splitlines()[2:]]
     assert descs and not any(d.startswith("c1_") for d in descs) and "c2_fin" not in descs
     assert "c2_dt10" in descs and len(descs) == len(frontier.table_lines()) - len(frontier.RUN_VARIANTS) - 1
-    frontier.write_table(str(path), remeasure=True, ref_dir=ref)
+    frontier.write_table(str(path), remeasure="1", ref_dir=ref)
     assert len(path.read_text().splitlines()[2:]) == len(frontier.table_lines())
+    # REMEASURE=c1_fin,c2_fin: those two again, besides what is not held; a run that is not one refused
+    frontier.write_table(str(path), remeasure="c1_fin, c2_fin", ref_dir=ref)
+    again = [ln.split()[0] for ln in path.read_text().splitlines()[2:]]
+    assert sorted(set(again) - set(descs)) == ["c1_fin", "c2_fin"] and set(descs) <= set(again)
+    with pytest.raises(ValueError, match=r"REMEASURE=c1_fin,c9_fin: c9_fin not a run of the study; allowed: 1"):
+        frontier.write_table(str(path), remeasure="c1_fin,c9_fin", ref_dir=ref)
+    assert frontier.main(["table", str(tmp_path / "other.table"), "--remeasure=c1_bogus"]) == 2
+    assert not (tmp_path / "other.table").exists()
     text = "\n".join(frontier.progress_lines(str(tmp_path), frontier.held_runs(ref)))
     assert "- c2 (mu_s 0.5, mu_r 0.1, phi 0.58, gamma 100): 1 of %d runs complete (1 in the committed" % len(
         frontier.RUN_VARIANTS) in text and "(all in the committed tables" in text
@@ -438,3 +446,21 @@ def test_rate_table_pairs_settings_across_the_rate():
     text = "\n".join(frontier.rate_lines(rt))
     assert "rel_diff_tau_dkn" not in text and "not comparable yet" in text and "0 of 2 settings" in text
     assert "No setting measured in both" in "\n".join(frontier.rate_lines(frontier.rate_table(every[every.case != fast])))
+
+
+def test_a_fresh_reference_of_one_case_keeps_the_committed_mu_i(tmp_path):
+    """mu_i needs both references' series: with only c1's fresh (REMEASURE=c1_fin), the
+    committed mu_i table stands; with neither fresh too; with both fresh, it is recomputed."""
+    import frontier
+    ref = _committed_dir(tmp_path)
+    a, b = frontier.MU_I_PAIR
+    pd.DataFrame([{"cases": "%s+%s" % (a, b), "setting": "fin", "mu_i": 0.387}]).to_csv(
+        os.path.join(ref, "frontier_mu_i.csv"), index=False)
+    df = frontier.committed(ref)[0]
+    fresh = {"fin": {"s_yz": [-400.0, -420.0, -410.0, -390.0] * 8, "s_zz": [1000.0] * 32}}
+    for selected in ({}, {b: ("fin", fresh)}):
+        assert list(frontier.mu_i_or_committed(df, selected, [a, b], ref).mu_i) == [0.387]
+    assert frontier.mu_i_or_committed(df, {b: ("fin", fresh)}, [b], ref).empty       # a case not committed
+    other = {"fin": {"s_yz": [-500.0, -520.0, -510.0, -490.0] * 8, "s_zz": [1200.0] * 32}}
+    both = frontier.mu_i_or_committed(df, {a: ("fin", fresh), b: ("fin", other)}, [a, b], ref)
+    assert both.mu_i.iloc[0] == pytest.approx((505.0 - 405.0) / (1200.0 - 1000.0))
