@@ -109,7 +109,7 @@ stability: | setup
 ## error-vs-runtime: the accuracy-cost frontier (long: resumes from checkpoints), then its
 ##                   tables and plot; the summary tables are also written to studies/reference,
 ##                   and the runs they hold are taken from there, not rerun (REMEASURE=1 reruns
-##                   them all, REMEASURE=c1_fin,c1_dt15 those named)
+##                   them all, REMEASURE=c1_fin,c1_q-* those named or matched)
 error-vs-runtime: $(RESULTS)/frontier/study.table | setup
 	-$(PYTHON) studies/run_batch.py $< $(RESULTS)/frontier --jobs $(JOBS) $(LIMIT)
 	$(PYTHON) studies/frontier.py analyse $(RESULTS)/frontier --reference-out studies/reference --jobs $(JOBS)

@@ -150,17 +150,20 @@ def table_lines(skip=()):
 def remeasured(spec):
     """The runs that REMEASURE names to run again though the committed tables hold them:
     none for '' or None, every one for '1' or 'all', else the comma-separated descriptions
-    ('c1_fin,c1_dt15'), each a run of the study (ValueError naming the unknown ones)."""
+    ('c1_fin,c1_dt15') or shell patterns ('c1_q-*': every quick seed of c1), each naming a
+    run of the study (ValueError naming those that name none)."""
+    import fnmatch
     known = [d for d, _ in table_lines()]
     if not spec:
         return set()
     if str(spec).strip().lower() in ("1", "all", "true"):
         return set(known)
-    names = {s.strip() for s in str(spec).split(",") if s.strip()}
-    bad = sorted(names - set(known))
+    pats = [s.strip() for s in str(spec).split(",") if s.strip()]
+    bad = [p for p in pats if not fnmatch.filter(known, p)]
+    names = {d for p in pats for d in fnmatch.filter(known, p)}
     if bad:
         raise ValueError("REMEASURE=%s: %s not a run of the study; allowed: 1 (every run) or a comma-separated"
-                         " list of runs, such as %s, %s (the study lists %d: case_setting)"
+                         " list of runs or patterns, such as %s, %s or c1_q-* (the study lists %d: case_setting)"
                          % (spec, ", ".join(bad), known[0], known[1], len(known)))
     return names
 

@@ -340,6 +340,10 @@ def test_a_run_the_committed_tables_hold_is_not_rerun(tmp_path):
     assert sorted(set(again) - set(descs)) == ["c1_fin", "c2_fin"] and set(descs) <= set(again)
     with pytest.raises(ValueError, match=r"REMEASURE=c1_fin,c9_fin: c9_fin not a run of the study; allowed: 1"):
         frontier.write_table(str(path), remeasure="c1_fin,c9_fin", ref_dir=ref)
+    assert frontier.remeasured("c1_q-t6*, c2_fin") == {"c2_fin"} | {
+        "c1_q-t6" if k == 1 else "c1_q-t6_seed%d" % k for k in frontier.QUICK_SEEDS}
+    with pytest.raises(ValueError, match=r"c9_\*"):
+        frontier.remeasured("c1_fin,c9_*")
     assert frontier.main(["table", str(tmp_path / "other.table"), "--remeasure=c1_bogus"]) == 2
     assert not (tmp_path / "other.table").exists()
     text = "\n".join(frontier.progress_lines(str(tmp_path), frontier.held_runs(ref)))
