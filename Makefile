@@ -117,7 +117,7 @@ error-vs-runtime: $(RESULTS)/frontier/study.table | setup
 # the runs the committed tables hold are not run again (REMEASURE=1 runs them too, REMEASURE=c1_fin,... those)
 $(RESULTS)/frontier/study.table: studies/frontier.py studies/profiles.py yade_scripts/parameters.py studies/reference/frontier.csv \
                                  $(if $(REMEASURE),FORCE) | setup
-	$(PYTHON) studies/frontier.py table $@ $(if $(REMEASURE),--remeasure=$(REMEASURE))
+	$(PYTHON) studies/frontier.py table $@ $(if $(REMEASURE),--remeasure='$(REMEASURE)')
 
 FORCE:
 
