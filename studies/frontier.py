@@ -18,7 +18,8 @@ sample every 0.01), and one setting at a time is varied from it:
   run), each whole and with four seeds; the quick profile is the one whose single run is
   nearest the reference (least worst-case rms error), and tests/test_frontier.py holds it to it.
 Where both phi = 0.58 and 0.60 have a setting, the internal friction mu_i of the two-point
-yield locus is compared too (MU_I_PAIR).
+yield locus is compared too (MU_I_PAIR); where both 10 and 100 1/s have one, the shear rate's
+effect on tau/sigma and tau d/kn (RATE_PAIR, rate_table).
 Per case the table lists the reference first and then the variants from the cheapest up;
 the analysis uses, per case, the finest setting that exists and says which.  Runs checkpoint, so
 `make error-vs-runtime` resumes a cut-off study where it stopped; a run the committed tables
