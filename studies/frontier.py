@@ -774,7 +774,7 @@ def main(argv=None):
     t.add_argument("path")
     t.add_argument("--remeasure", nargs="?", const="1", default=None, metavar="RUNS",
                    help="list also runs the committed tables hold: all of them (no value, or 1), or those named"
-                        " (c1_fin,c1_dt15)")
+                        " or matched (c1_fin,c1_q-*)")
     a_ = sub.add_parser("analyse")
     a_.add_argument("results")
     a_.add_argument("--out", default=None)
