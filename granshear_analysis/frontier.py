@@ -8,6 +8,7 @@ combined statistical uncertainty sqrt(se^2 + se_ref^2).
 * errors(runs, reference)      differences against the reference, in absolute, relative
                                and combined-SE units
 * select_cheapest(table, ...)  the cheapest setting whose error stays within a bound
+* reference_value(values, ses) a reference measured in one run or in several realizations
 """
 import math
 import os
@@ -42,6 +43,23 @@ def errors(value, se, ref_value, ref_se):
     diff = value - ref_value
     comb = math.hypot(se, ref_se)
     return diff, diff / ref_value if ref_value else math.nan, abs(diff) / comb if comb > 0 else math.inf
+
+
+def reference_value(values, ses):
+    """(mean, se_mean, se_run) of a reference measured in n realizations of one setting (seeds,
+    or runs resumed off their regular checkpoints: each an independent trajectory).
+    n = 1: the run's own value and block SE, se_mean = se_run = se.  n >= 2: the mean; se_run,
+    the uncertainty of one run of the setting, = max(sd, mean block SE), where sd is the
+    realizations' standard deviation (ddof 1): the scatter a user of that setting meets, which
+    a block SE can understate, never taken below what the block SEs already say (a small n
+    can draw a small sd by chance); se_mean = se_run / sqrt(n)."""
+    v, s = np.asarray(values, dtype=float), np.asarray(ses, dtype=float)
+    if v.size == 0:
+        raise ValueError("reference_value: no realization")
+    if v.size == 1:
+        return float(v[0]), float(s[0]), float(s[0])
+    se_run = max(float(v.std(ddof=1)), float(s.mean()))
+    return float(v.mean()), se_run / math.sqrt(v.size), se_run
 
 
 def select_cheapest(table, bound, cost_col="wall_s", error_col="abs_diff"):

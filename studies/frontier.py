@@ -16,7 +16,10 @@ sample every 0.01), and one setting at a time is varied from it:
 * the sampling interval: every 0.02, 0.05, 0.1 (subsampled from the same series);
 * the quick profile's candidates (QUICK_CANDIDATES: at most the first quick profile's work per
   run), each whole and with four seeds; the quick profile is the one whose single run is
-  nearest the reference (least worst-case rms error), and tests/test_frontier.py holds it to it.
+  nearest the reference (least worst-case rms error), and tests/test_frontier.py holds it to it;
+* the reference itself again with other seeds (REFERENCE_SEEDS: fin_seed2, ...), measured last:
+  realizations of the paper's setting, whose scatter is the uncertainty of one run of it
+  (granshear_analysis.frontier.reference_value) where a block SE alone can understate it.
 Where both phi = 0.58 and 0.60 have a setting, the internal friction mu_i of the two-point
 yield locus is compared too (MU_I_PAIR); where both 10 and 100 1/s have one, the shear rate's
 effect on tau/sigma and tau d/kn (RATE_PAIR, rate_table).
@@ -67,6 +70,10 @@ QUICK_CANDIDATES = {
 }
 QUICK_SEEDS = (1, 2, 3, 4)
 QUICK_FIRST = "q-t3"         # the quick profile until the candidates are measured
+# More realizations of the reference (fin_seed2, ...): two c1_fin runs differing only at
+# round-off (one resumed off its regular checkpoints) gave tau/sigma 0.429 and 0.453, 2.6
+# combined block SEs apart, so the paper setting's uncertainty is measured from realizations
+REFERENCE_SEEDS = (2, 3)
 # per case: the reference first (the longest run, in one job slot), then (run_order) the
 # settings of the profiles in use, then the quick candidates and the variants from the
 # cheapest up (in the other slot), so a study cut short has a reference and the errors users
@@ -75,7 +82,8 @@ RUN_VARIANTS = ([("fin", {})] +
                 [(name if seed == 1 else "%s_seed%d" % (name, seed), dict(q) if seed == 1 else dict(q, seed=seed))
                  for name, q in QUICK_CANDIDATES.items() for seed in QUICK_SEEDS] +
                 [("N250", dict(N=250)), ("N500", dict(N=500)), ("dt10", dict(dt_frac=0.1)),
-                 ("dt15", dict(dt_frac=1.0 / 15.0)), ("N1000", dict(N=1000)), ("dt25", dict(dt_frac=0.04))])
+                 ("dt15", dict(dt_frac=1.0 / 15.0)), ("N1000", dict(N=1000)), ("dt25", dict(dt_frac=0.04))] +
+                [("fin_seed%d" % seed, dict(seed=seed)) for seed in REFERENCE_SEEDS])
 WINDOWS = [(3.0, 6.0), (4.0, 8.0), (6.0, 9.0), (9.0, 12.0)]
 SAMPLINGS = [2, 5, 10]
 REFERENCE_ORDER = ["fin", "N1000", "dt25", "N500"]     # the finest first
@@ -90,7 +98,8 @@ COMMITTED = os.path.join(HERE, "reference")
 TABLE_COLS = ["case", "setting", "kind", "reference", "N", "dt_frac", "mu_app", "mu_app_se", "diff_mu_app",
               "diff_mu_app_in_se", "rms_error_mu_app", "rel_diff_tau_dkn", "diff_tau_dkn_in_se", "wall_s",
               "estimated_wall_s", "particle_steps", "pareto"]
-CSV_COLS = TABLE_COLS + ["rel_diff_mu_app", "combined_se_mu_app", "ref_se_mu_app", "tau_dkn", "tau_dkn_se",
+CSV_COLS = TABLE_COLS + ["rel_diff_mu_app", "combined_se_mu_app", "ref_se_mu_app", "ref_mu_app",
+                         "ref_mean_se_mu_app", "ref_runs", "tau_dkn", "tau_dkn_se",
                          "combined_rel_se_tau_dkn", "rms_rel_error_tau_dkn", "source", "measured_utc",
                          "yade_version", "git_revision"]
 
@@ -99,6 +108,17 @@ def candidate(setting):
     """The quick candidate a setting is a seed of ('q-t6_seed3' -> 'q-t6'), or None."""
     base = setting.split("_seed")[0]
     return base if base in QUICK_CANDIDATES else None
+
+
+def is_realization(setting, ref_name):
+    """True for the reference run itself and its other seeds ('fin', 'fin_seed2' of 'fin')."""
+    return setting == ref_name or (isinstance(ref_name, str) and setting.startswith(ref_name + "_seed"))
+
+
+def setting_group(setting):
+    """The setting a run is a realization of: a quick candidate of its seeds, 'fin' of the
+    reference's seeds, else the setting itself."""
+    return candidate(setting) or ("fin" if is_realization(setting, "fin") else setting)
 
 
 def setting_overrides(name):
@@ -411,6 +431,10 @@ def compare(df):
     the case's runs: diff = x - x_ref, rel = diff / x_ref and |diff| / sqrt(se^2 + se_ref^2)
     (granshear_analysis.frontier.errors) for tau/sigma and tau d/kn, the combined SEs, and the
     error a user of the setting makes in one run, its bias and its noise: sqrt(diff^2 + se^2).
+    The reference's value is the mean of its realizations (the run and its REFERENCE_SEEDS
+    measured, fin_seed2, ...; ref_runs of them) with the SE of that mean (ref_mean_se_*), and
+    ref_se_mu_app, the bound's unit, is the uncertainty of one run of it
+    (granshear_analysis.frontier.reference_value: its block SE while it has one realization).
     One setting at a time: a run is compared only if it differs from the reference in at most
     one of N and dt (a cut-short study may lack 'fin'), a quick candidate (compared as a
     whole) only with 'fin'.  Rows without tau_dkn (committed before 2026-12-15) keep their
@@ -427,21 +451,26 @@ def compare(df):
             out.loc[g.index, "reference"] = math.nan
             continue
         ref = g[g.setting == ref_name].iloc[0]
+        reals = g[(g.kind == "run") & [is_realization(st, ref_name) for st in g.setting]]
+        mu_ref, mu_ref_se, mu_run_se = fr.reference_value(reals.mu_app, reals.mu_app_se)
+        t_reals = reals[np.isfinite(reals.tau_dkn.astype(float))]
+        t_ref, t_ref_se, _ = fr.reference_value(t_reals.tau_dkn, t_reals.tau_dkn_se) if len(t_reals) else \
+            (math.nan,) * 3
         for i, r in g.iterrows():
             if r.kind == "quick":
                 ok = ref_name == "fin"
             else:
                 ok = (r.N != ref.N) + (r.dt_frac != ref.dt_frac) <= 1
-            dm, rel, nse = fr.errors(r.mu_app, r.mu_app_se, ref.mu_app, ref.mu_app_se) if ok else (math.nan,) * 3
+            dm, rel, nse = fr.errors(r.mu_app, r.mu_app_se, mu_ref, mu_ref_se) if ok else (math.nan,) * 3
             new = {"reference": ref_name, "diff_mu_app": dm, "rel_diff_mu_app": rel, "diff_mu_app_in_se": nse,
-                   "combined_se_mu_app": math.hypot(r.mu_app_se, ref.mu_app_se), "ref_se_mu_app": ref.mu_app_se,
+                   "combined_se_mu_app": math.hypot(r.mu_app_se, mu_ref_se), "ref_se_mu_app": mu_run_se,
+                   "ref_mu_app": mu_ref, "ref_mean_se_mu_app": mu_ref_se, "ref_runs": len(reals),
                    "rms_error_mu_app": math.hypot(dm, r.mu_app_se)}
-            if math.isfinite(r.tau_dkn) and math.isfinite(ref.tau_dkn):
-                _, relt, nset = fr.errors(r.tau_dkn, r.tau_dkn_se, ref.tau_dkn, ref.tau_dkn_se) if ok \
-                    else (math.nan,) * 3
+            if math.isfinite(r.tau_dkn) and math.isfinite(t_ref):
+                _, relt, nset = fr.errors(r.tau_dkn, r.tau_dkn_se, t_ref, t_ref_se) if ok else (math.nan,) * 3
                 new.update(rel_diff_tau_dkn=relt, diff_tau_dkn_in_se=nset,
-                           combined_rel_se_tau_dkn=math.hypot(r.tau_dkn_se, ref.tau_dkn_se) / ref.tau_dkn,
-                           rms_rel_error_tau_dkn=math.hypot(relt, r.tau_dkn_se / ref.tau_dkn))
+                           combined_rel_se_tau_dkn=math.hypot(r.tau_dkn_se, t_ref_se) / t_ref,
+                           rms_rel_error_tau_dkn=math.hypot(relt, r.tau_dkn_se / t_ref))
             for c, v in new.items():
                 out.at[i, c] = v
         out.loc[g.index, "pareto"] = pareto(out.loc[g.index])
@@ -553,7 +582,7 @@ def rate_table(every):
         return fr.as_frame([])
     pair = every[every.case.isin(RATE_PAIR)]
     rows = []
-    for setting, g in pair.groupby(pair.setting.map(lambda s: candidate(s) or s), sort=False):
+    for setting, g in pair.groupby(pair.setting.map(setting_group), sort=False):
         gs, gf = g[g.case == slow], g[g.case == fast]
         if gs.empty or gf.empty:
             continue
@@ -609,7 +638,7 @@ def quick_table(df):
     for (case, cand), g in q.groupby([q.case, q.setting.map(candidate)]):
         n = len(g)
         sd = float(g["mu_app"].std(ddof=1)) if n > 1 else math.nan
-        ref_se, ref = g["ref_se_mu_app"].iloc[0], (g["mu_app"] - g["diff_mu_app"]).iloc[0]
+        ref_se, ref = g["ref_mean_se_mu_app"].iloc[0], (g["mu_app"] - g["diff_mu_app"]).iloc[0]
         bias = float(g["diff_mu_app"].mean())
         rows.append({"case": case, "candidate": cand, "seeds": n, "mu_app_mean": float(g["mu_app"].mean()),
                      "bias": bias, "bias_se": math.hypot(sd / math.sqrt(n), ref_se) if n > 1 else g["combined_se_mu_app"].iloc[0],
@@ -645,8 +674,9 @@ def recommend_quick(qt, min_seeds=2):
 
 def equivalence_candidates(df):
     """The rows that may be a paper-equivalent setting: runs, windows and samplings compared
-    with their case's reference, the reference itself and the quick candidates left out."""
-    return df[df.kind.isin(["run", "window", "sampling"]) & df["diff_mu_app"].notna() & (df.setting != df.reference)]
+    with their case's reference, the reference's realizations and the quick candidates left out."""
+    other = [not is_realization(st, ref) for st, ref in zip(df.setting, df.reference)]
+    return df[df.kind.isin(["run", "window", "sampling"]) & df["diff_mu_app"].notna() & other]
 
 
 def paper_equivalent_all_cases(df):
@@ -680,7 +710,8 @@ def recommend(df, quick=None):
         q = qt[(qt.case == case) & (qt.candidate == quick)] if not qt.empty else qt
         q = q.iloc[0] if len(q) else None
         ref_row = g[g.setting == g["reference"].iloc[0]]
-        out.append({"case": case, "reference": g["reference"].iloc[0], "reference_se": ref_se,
+        out.append({"case": case, "reference": g["reference"].iloc[0], "reference_runs": int(g["ref_runs"].iloc[0]),
+                    "reference_mu_app": g["ref_mu_app"].iloc[0], "reference_se": ref_se,
                     "reference_wall_s": ref_row["wall_s"].iloc[0] if len(ref_row) else math.nan,
                     "paper_equivalent": pe["setting"] if pe is not None else "none measured",
                     "paper_equivalent_error": pe["diff_mu_app"] if pe is not None else math.nan,
@@ -808,11 +839,14 @@ def main(argv=None):
     old = runs[runs.source != _shown(a.results)]
     prov = ("Measured by studies/frontier.py on this machine (2 vCPU, YADE 2023.02a, two runs at a time), %s,"
             " from %d complete runs in %s%s.  Reference per case: the finest setting that exists (column"
-            " reference).  estimated_wall_s: what studies/profiles.py estimates from its default throughput;"
+            " reference), the mean of its realizations (ref_runs: the run and its other seeds measured, %s);"
+            " ref_se_mu_app, the bound's unit, is the uncertainty of one run of it, the larger of the"
+            " realizations' sd and their mean block SE (the block SE while there is one).  estimated_wall_s: what studies/profiles.py estimates from its default throughput;"
             " frontier.csv also gives each row's source, measured_utc and git_revision." %
             (stamp, len(runs) - len(old), a.results,
              "" if old.empty else "; %d runs of cases %s from the committed tables (%s, measured %s), not rerun" % (
-                 len(old), ", ".join(taken), _shown(a.committed), _when(old.measured_utc))))
+                 len(old), ", ".join(taken), _shown(a.committed), _when(old.measured_utc)),
+             ", ".join("fin_seed%d" % k for k in REFERENCE_SEEDS)))
     held = held_runs(a.committed) if a.committed else set()
     md = ["# Error against run time", "", prov, "", "## Progress of the study", ""] + progress_lines(a.results, held, a.jobs)
     if not pending.empty:

@@ -7,7 +7,7 @@ import time
 
 import pytest
 
-from conftest import SCRIPTS, run_yade, spawn_yade
+from conftest import PROBES, SCRIPTS, run_yade, spawn_yade
 
 SCENE = os.path.join(SCRIPTS, "lebc_shear.py")
 ARGS = ["N=150", "phi=0.6", "mu_s=0.5", "mu_r=0.1", "strain_end=0.4", "window_start=0.2",
@@ -195,3 +195,34 @@ def test_a_run_already_running_is_refused(tmp_path):
     again = start()
     again.kill()
     again.wait(timeout=30)
+
+
+# what differs between a scene before O.save and after O.load: caches each step recomputes
+# before it uses them (the geometry's penetration depth and shear increment; the cell's size
+# before its last update, overwritten at the start of a step)
+RECOMPUTED = {"/cell/prevHSize/*//*/", "/interactions/*/geom/penetrationDepth", "/interactions/*/geom/shearInc/*/"}
+
+
+def test_a_checkpoint_keeps_the_whole_state(tmp_path):
+    """The save/load round trip of a sheared scene with rolling resistance (cohfrict,
+    elastic-plastic rolling, mu_r 0.1) loses nothing the dynamics carries: every body's state,
+    every interaction's geometry and physics (shear force, bending and twisting moments and
+    their history), the cell (velocity gradient, transformation) and every engine's attributes
+    are equal bit for bit before the save and after the load, but for caches recomputed before
+    use (RECOMPUTED).  The runs continued from the two then agree at round-off (the reload
+    reorders the collider's work once it has run since the last load), not bitwise: so a run
+    resumed off its regular checkpoints (SIGTERM) is the same setting, another realization."""
+    args = ARGS[:4] + ["strain_end=0.2", "window_start=0.1", "window_end=0.2", "sample_strain=0.01",
+                       "checkpoint_strain=0.1", "seed=5", "keep_checkpoint=1"]
+    run_yade(SCENE, args, env={"GRANSHEAR_RESULTS": str(tmp_path)})
+    (scene,) = [f for f in os.listdir(tmp_path) if f.endswith(".yade.bin.gz")]
+    out = tmp_path / "state.json"
+    run_yade(os.path.join(PROBES, "save_load_state.py"),
+             env={"SCENE": str(tmp_path / scene), "OUT": str(out), "STEPS": "3000", "MORE": "2000"})
+    with open(out) as f:
+        r = json.load(f)
+    assert r["n_bodies"] == 150 and r["n_interactions"] > 100
+    assert {"moment_bending", "moment_twist", "shearForce", "normalForce"} <= set(r["phys_attributes"])
+    assert r["compared"] > 50 * r["n_interactions"]
+    assert set(r["kinds"]) <= RECOMPUTED, r["differences"][:10]
+    assert r["rel_diff_motion"] < 1e-8 and r["rel_diff_forces"] < 1e-8 and r["interactions_only_one"] == 0

@@ -42,6 +42,44 @@ def test_errors_and_variants():
     assert fr.subsample(series, 5)["x"] == [0, 5, 10]
 
 
+def test_reference_value_of_realizations():
+    """One run: its value and block SE.  Several: the mean; one run's uncertainty is the
+    realizations' sd, or their mean block SE where that is larger; the mean's, that / sqrt(n)."""
+    assert fr.reference_value([0.43], [0.008]) == (0.43, 0.008, 0.008)
+    m, se_mean, se_run = fr.reference_value([0.40, 0.44, 0.42], [0.005, 0.005, 0.008])
+    assert m == pytest.approx(0.42) and se_run == pytest.approx(0.02) and se_mean == pytest.approx(0.02 / math.sqrt(3))
+    m, se_mean, se_run = fr.reference_value([0.420, 0.421], [0.01, 0.02])        # sd 7e-4 < block SEs
+    assert se_run == pytest.approx(0.015) and se_mean == pytest.approx(0.015 / math.sqrt(2))
+    with pytest.raises(ValueError, match="no realization"):
+        fr.reference_value([], [])
+
+
+def test_reference_realizations_set_the_bound():
+    """fin and its other seeds are the reference: their mean is what the settings are compared
+    with, their scatter the bound's unit; they are not candidates themselves.  dt10 is 0.01
+    from the mean with SE 0.005: within 2 x 0.02 (the realizations' sd), though outside twice
+    the block SE (0.005) that a single reference run would give."""
+    import frontier
+    base = dict(case="c1", kind="run", N=2000, tau_dkn=math.nan, tau_dkn_se=math.nan, particle_steps=1e9)
+    rows = [dict(base, setting=st, dt_frac=0.02, mu_app=v, mu_app_se=0.005, wall_s=w)
+            for st, v, w in (("fin", 0.40, 100.0), ("fin_seed2", 0.44, 90.0), ("fin_seed3", 0.42, 80.0))]
+    rows.append(dict(base, setting="dt10", dt_frac=0.1, mu_app=0.43, mu_app_se=0.005, wall_s=20.0))
+    df = frontier.compare(pd.DataFrame(rows)).set_index("setting")
+    assert (df.reference == "fin").all() and (df.ref_runs == 3).all()
+    assert df.at["dt10", "diff_mu_app"] == pytest.approx(0.01)
+    assert df.at["dt10", "ref_se_mu_app"] == pytest.approx(0.02)
+    assert df.at["dt10", "combined_se_mu_app"] == pytest.approx(math.hypot(0.005, 0.02 / math.sqrt(3)))
+    assert df.at["fin_seed2", "diff_mu_app"] == pytest.approx(0.02)
+    assert list(frontier.equivalence_candidates(df.reset_index()).setting) == ["dt10"]
+    rec = frontier.recommend(df.reset_index()).iloc[0]
+    assert rec.paper_equivalent == "dt10" and rec.reference_runs == 3 and rec.reference_mu_app == pytest.approx(0.42)
+    one = frontier.compare(pd.DataFrame(rows[:1] + rows[3:])).set_index("setting")      # fin alone
+    assert one.at["dt10", "ref_se_mu_app"] == 0.005 and one.at["dt10", "diff_mu_app"] == pytest.approx(0.03)
+    assert frontier.recommend(one.reset_index()).iloc[0].paper_equivalent == "none measured"
+    assert frontier.setting_group("fin_seed3") == "fin" and frontier.setting_group("q-t6_seed2") == "q-t6"
+    assert frontier.setting_group("dt10") == "dt10" and not frontier.is_realization("fin_win6-9", "fin")
+
+
 def test_expected_error_text():
     rec = pd.DataFrame({"case": ["c1"], "reference": ["fin"], "reference_se": [0.008], "quick_setting": ["q-t6"],
                         "quick_seeds": [4], "quick_error": [-0.03], "quick_error_se": [0.012],
@@ -62,6 +100,7 @@ def test_expected_error_text():
 def _quick_rows(case, cand, values, ref=0.40, ref_se=0.01):
     names = [cand if k == 0 else "%s_seed%d" % (cand, k + 1) for k in range(len(values))]
     return [{"case": case, "setting": n, "kind": "quick", "mu_app": v, "diff_mu_app": v - ref, "ref_se_mu_app": ref_se,
+             "ref_mean_se_mu_app": ref_se,
              "mu_app_se": 0.01, "tau_dkn": 1e-3 * (1 + v), "tau_dkn_se": 1e-5,
              "combined_se_mu_app": 0.02, "wall_s": 60.0, "particle_steps": 1e7} for n, v in zip(names, values)]
 
@@ -269,13 +308,13 @@ def test_measured_cost_ratio():
 
 def _committed_dir(tmp_path):
     """A committed frontier.csv in the format written before 2026-12-15 (TABLE_COLS only):
-    case c1 with every run of the table (reference fin: 0.40 +- 0.01, the others 0.42 +- 0.02,
-    tau d/kn 10 % off at 2 combined SEs), case c2 with its reference only."""
+    case c1 with every run of the table (reference fin and its other seeds: 0.40 +- 0.01, the
+    others 0.42 +- 0.02, tau d/kn 10 % off at 2 combined SEs), case c2 with its reference only."""
     import frontier
     rows = []
     for case, names in (("c1", [n for n, _ in frontier.RUN_VARIANTS]), ("c2", ["fin"])):
         for n in names:
-            ref = n == "fin"
+            ref = frontier.is_realization(n, "fin")
             rows.append({"case": case, "setting": n, "kind": "quick" if frontier.candidate(n) else "run",
                          "reference": "fin", **{k: dict(frontier.FINEST, **frontier.setting_overrides(n))[k]
                                                 for k in ("N", "dt_frac")}, "mu_app": 0.40 if ref else 0.42,
@@ -306,9 +345,11 @@ def test_committed_rows_recompute_what_old_tables_did_not_keep(tmp_path):
     empty.mkdir()
     r = frontier.analyse(str(empty), ref)[0].set_index(["case", "setting"]).loc[("c1", "dt10")]
     assert r.ref_se_mu_app == pytest.approx(0.01) and r.diff_mu_app == pytest.approx(0.02)
-    assert r.combined_se_mu_app == pytest.approx(math.hypot(0.02, 0.01))
+    n_ref = 1 + len(frontier.REFERENCE_SEEDS)             # equal realizations: the mean's SE is se / sqrt(n)
+    assert r.ref_runs == n_ref and r.ref_mean_se_mu_app == pytest.approx(0.01 / math.sqrt(n_ref))
+    assert r.combined_se_mu_app == pytest.approx(math.hypot(0.02, 0.01 / math.sqrt(n_ref)))
     assert r.rel_diff_mu_app == pytest.approx(0.02 / 0.40)
-    assert r.diff_mu_app_in_se == pytest.approx(0.02 / math.hypot(0.02, 0.01))
+    assert r.diff_mu_app_in_se == pytest.approx(0.02 / math.hypot(0.02, 0.01 / math.sqrt(n_ref)))
     assert r.rel_diff_tau_dkn == -0.1 and r.diff_tau_dkn_in_se == 2.0
     assert frontier.committed(str(tmp_path / "nowhere"))[0].empty
     assert frontier._when(["2026-12-15T10:00:00Z", "by X", "2026-12-14T09:00:00Z", "unknown"]) == \
@@ -383,7 +424,8 @@ def test_analyse_takes_committed_rows_and_prefers_fresh_runs(tmp_path):
     assert c1.at["fin", "source"] == str(res) and c1.at["fin", "measured_utc"] == "2026-12-15T10:00:00"
     assert c1.at["fin", "mu_app"] == pytest.approx(0.5, abs=1e-3)
     assert c1.at["dt10", "source"].endswith("reference")                         # committed, compared afresh
-    assert c1.at["dt10", "diff_mu_app"] == pytest.approx(0.42 - c1.at["fin", "mu_app"])
+    reals = ["fin"] + ["fin_seed%d" % k for k in frontier.REFERENCE_SEEDS]     # the fresh fin and the committed seeds
+    assert c1.at["dt10", "diff_mu_app"] == pytest.approx(0.42 - c1.loc[reals, "mu_app"].mean())
     assert c1.at["fin_win3-6", "kind"] == "window" and c1.at["fin_win3-6", "source"] == str(res)
     assert len(c1) == len(frontier.RUN_VARIANTS) + len(frontier.WINDOWS) + len(frontier.SAMPLINGS)
 
