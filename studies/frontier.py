@@ -155,26 +155,25 @@ def run_order():
     return RUN_VARIANTS[:1] + [v for v in rest if in_use(v[0])] + [v for v in rest if not in_use(v[0])]
 
 
-def table_lines(skip=()):
-    """(description, params) of every run, cheapest cases first, each case in run_order();
-    the runs (descriptions) in `skip` left out."""
+def table_lines():
+    """(description, params) of every run, cheapest cases first, each case in run_order()."""
     out = []
     for case in ("c1", "c2", "c3", "c4"):
         for name, over in run_order():
             p = {**FINEST, "seed": 1, **CASES[case], **over}
             P.validate(p)
-            if "%s_%s" % (case, name) not in skip:
-                out.append(("%s_%s" % (case, name), p))
+            out.append(("%s_%s" % (case, name), p))
     return out
 
 
-def remeasured(spec):
+def remeasured(spec, known=None):
     """The runs that REMEASURE names to run again though the committed tables hold them:
     none for '' or None, every one for '1' or 'all', else the comma-separated descriptions
     ('c1_fin,c1_dt15') or shell patterns ('c1_q-*': every quick seed of c1), each naming a
-    run of the study (ValueError naming those that name none)."""
+    run of the study (`known`: their descriptions, by default table_lines()'s; ValueError naming
+    those that name none)."""
     import fnmatch
-    known = [d for d, _ in table_lines()]
+    known = known or [d for d, _ in table_lines()]
     if not spec:
         return set()
     if str(spec).strip().lower() in ("1", "all", "true"):
@@ -192,11 +191,12 @@ def remeasured(spec):
 def write_table(path, remeasure=None, ref_dir=COMMITTED):
     """The study table: every run the committed tables do not hold, and those of them that
     `remeasure` names (remeasured())."""
-    again = remeasured(remeasure)
+    lines = table_lines()
+    again = remeasured(remeasure, [d for d, _ in lines])
     held = held_runs(ref_dir)
     skip = held - again
     if skip:
-        whole = [c for c in measured_cases(ref_dir) if not any(d.startswith(c + "_") for d in again)]
+        whole = [c for c in measured_cases(ref_dir, held) if not any(d.startswith(c + "_") for d in again)]
         part = {c: n for c in CASES if c not in whole and (n := sum(d.startswith(c + "_") for d in skip))}
         said = ["cases %s whole" % ", ".join(whole)] * bool(whole) + [
             "%s: %d of %d runs" % (c, n, len(RUN_VARIANTS)) for c, n in part.items()]
@@ -204,10 +204,10 @@ def write_table(path, remeasure=None, ref_dir=COMMITTED):
               " named): %s" % (_shown(ref_dir), "; ".join(said)))
     if again & held:
         print("granshear: run again though measured (REMEASURE): %s" % ", ".join(sorted(again & held)))
-    rows = table_lines(skip)
+    rows = [(d, p) for d, p in lines if d not in skip]
     if not rows:
         print("granshear: every case is measured; %s lists no run" % path)
-    cols = list(table_lines()[0][1])          # the header even when no case is left to run
+    cols = list(lines[0][1])          # the header even when no case is left to run
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     with open(path + ".tmp", "w") as f:
         f.write("# granshear error-against-run-time study (studies/frontier.py); one line per run\n")
@@ -308,9 +308,10 @@ def held_runs(ref_dir=COMMITTED):
             if current(st, n, dt)}
 
 
-def measured_cases(ref_dir=COMMITTED):
-    """The cases whose every run (RUN_VARIANTS, each seed) the committed tables hold."""
-    held = held_runs(ref_dir)
+def measured_cases(ref_dir=COMMITTED, held=None):
+    """The cases whose every run (RUN_VARIANTS, each seed) the committed tables hold (`held`:
+    held_runs(ref_dir), if the caller has it)."""
+    held = held_runs(ref_dir) if held is None else held
     return [c for c in CASES if all("%s_%s" % (c, name) in held for name, _ in RUN_VARIANTS)]
 
 
@@ -640,8 +641,9 @@ def quick_table(df):
         sd = float(g["mu_app"].std(ddof=1)) if n > 1 else math.nan
         ref_se, ref = g["ref_mean_se_mu_app"].iloc[0], (g["mu_app"] - g["diff_mu_app"]).iloc[0]
         bias = float(g["diff_mu_app"].mean())
+        bias_se = math.hypot(_mean_se_over_runs(g["mu_app"], g["mu_app_se"])[1], ref_se)
         rows.append({"case": case, "candidate": cand, "seeds": n, "mu_app_mean": float(g["mu_app"].mean()),
-                     "bias": bias, "bias_se": math.hypot(sd / math.sqrt(n), ref_se) if n > 1 else g["combined_se_mu_app"].iloc[0],
+                     "bias": bias, "bias_se": bias_se,
                      "rel_bias": bias / ref, "seed_sd": sd,
                      "seed_sd_over_se": sd / float(g["mu_app_se"].mean()) if n > 1 else math.nan,
                      "tau_dkn_sd_over_se": (float(g["tau_dkn"].std(ddof=1)) / float(g["tau_dkn_se"].mean())
