@@ -140,10 +140,20 @@ def setting_overrides(name):
     return over
 
 
+def _fixed(name):
+    """The settings a run variant fixes, its seed left out."""
+    return {k: v for k, v in dict(FINEST, **setting_overrides(name)).items() if k != "seed"}
+
+
 def in_use(name):
     """True for a run variant that the quick or the paper_equivalent profile runs (any seed)."""
-    s = {k: v for k, v in dict(FINEST, **setting_overrides(name)).items() if k != "seed"}
-    return any(s == profiles.PROFILES[prof]["fixed"] for prof in ("quick", "paper_equivalent"))
+    return any(_fixed(name) == profiles.PROFILES[prof]["fixed"] for prof in ("quick", "paper_equivalent"))
+
+
+def profile_setting(profile):
+    """The run variant (seed 1) whose settings are the profile's ('dt15' for paper_equivalent), or None."""
+    return next((n for n, _ in RUN_VARIANTS if "_seed" not in n and _fixed(n) == profiles.PROFILES[profile]["fixed"]),
+                None)
 
 
 def run_order():
@@ -493,10 +503,11 @@ def pareto(rows):
 def analyse(folder, ref_dir=COMMITTED):
     """(frontier table, selected series, committed cases): one row per (case, setting) measured
     in `folder` (measured_row) or, failing that, held by the committed tables in ref_dir
-    (committed(); ref_dir None: none), each compared with its case's reference (compare(); a
-    case without a reference run comes uncompared); {case: (reference name, {setting: selected
-    series})} of the cases whose reference run is in `folder`, for the internal-friction table;
-    and the cases some of whose rows come from the committed tables."""
+    (committed(); ref_dir None: none; column committed_row says which), each compared with its
+    case's reference (compare(); a case without a reference run comes uncompared); {case:
+    (reference name, {setting: selected series})} of the cases whose reference run is in
+    `folder`, for the internal-friction table; and the cases some of whose rows come from the
+    committed tables."""
     import pandas as pd
     res = _results(folder)
     old = committed(ref_dir)[0] if ref_dir else fr.as_frame([])
@@ -509,10 +520,10 @@ def analyse(folder, ref_dir=COMMITTED):
         if ref_name in have:
             selected[case] = (ref_name, {v[0]: v[3] for v in var})
         rows += [measured_row(case, *v, folder) for v in var]
-    df = fr.as_frame(rows)
+    df = fr.as_frame(rows).assign(committed_row=False)
     if not old.empty:
         fresh = set(zip(df.case, df.setting)) if not df.empty else set()
-        old = old[[cs not in fresh for cs in zip(old.case, old.setting)]]
+        old = old[[cs not in fresh for cs in zip(old.case, old.setting)]].assign(committed_row=True)
         df = pd.concat([d for d in (df, old) if not d.empty], ignore_index=True)
     if df.empty:
         return df, selected, []
@@ -614,6 +625,53 @@ def rate_lines(rt):
                    " sampling variants are the reference run's).%s" % (out, len(rt), "" if "rel_diff_tau_dkn" in shown else
                    "  tau d/kn: not comparable yet, the rows of one case lack it (committed 2026-12-13 and before).")
                    , "", fr.table_markdown(rt, shown)]
+
+
+def provisional_table(every):
+    """The cases without a reference run (every row uncompared), against their run of the
+    paper_equivalent profile's setting instead (the proxy, profile_setting): per setting
+    (a quick candidate over its seeds, _mean_se_over_runs), tau/sigma minus the proxy's with
+    the combined SE, a single run's rms difference sqrt(mean (x_i - x_proxy)^2) and tau d/kn's
+    ratio - 1.  Provisional: the proxy carries its own error from the reference (measured
+    in the other cases: proxy_check) and one realization's noise."""
+    proxy = profile_setting("paper_equivalent")
+    rows = []
+    for case, g in (every.groupby("case") if proxy and not every.empty else ()):
+        if g.reference.notna().any() or not (g.setting == proxy).any():
+            continue
+        p = g[g.setting == proxy].iloc[0]
+        rest = g[g.setting != proxy]
+        for setting, x in rest.groupby(rest.setting.map(setting_group), sort=False):
+            m, se = _mean_se_over_runs(x.mu_app, x.mu_app_se)
+            diff, _, nse = fr.errors(m, se, p.mu_app, p.mu_app_se)
+            t = _mean_se_over_runs(x.tau_dkn, x.tau_dkn_se)[0]
+            rows.append({"case": case, "setting": setting, "kind": x.kind.iloc[0], "runs": len(x), "proxy": proxy,
+                         "mu_app": m, "mu_app_proxy": p.mu_app, "diff_mu_app": diff,
+                         "diff_mu_app_se": math.hypot(se, p.mu_app_se), "diff_mu_app_in_se": nse,
+                         "rms_error_mu_app": math.sqrt(float(((x.mu_app - p.mu_app) ** 2).mean())),
+                         "rel_diff_tau_dkn": t / p.tau_dkn - 1.0, "wall_s": float(x.wall_s.mean())})
+    return fr.as_frame(rows)
+
+
+def proxy_check(df):
+    """How far the proxy of provisional_table is from the reference where both are measured:
+    (case, diff_mu_app, diff_mu_app_in_se) of its compared rows."""
+    proxy = profile_setting("paper_equivalent")
+    r = df[(df.setting == proxy) & df.diff_mu_app.notna()] if not df.empty else df
+    return list(zip(r.case, r.diff_mu_app, r.diff_mu_app_in_se)) if len(r) else []
+
+
+def provisional_lines(pt, df):
+    """The Markdown section of provisional_table(pt), with proxy_check(df)."""
+    if pt.empty:
+        return []
+    check = ", ".join("%s %+.4f (%.1f SE)" % c for c in proxy_check(df))
+    return ["## Cases without their reference run: against the paper-equivalent run (provisional)", "",
+            "Case %s has no reference run yet; its settings are set here against its run of the paper_equivalent"
+            " profile's setting (%s), which differs from the reference by %s where both are measured.  A quick"
+            " candidate is taken over its seeds (SE from their scatter); rms_error_mu_app: a single run's rms"
+            " difference from the proxy." % (", ".join(sorted(set(pt.case))), pt.proxy.iloc[0], check or "(not measured)"),
+            "", fr.table_markdown(pt, [c for c in pt.columns if c != "proxy"])]
 
 
 def quick_points(rows):
@@ -838,7 +896,7 @@ def main(argv=None):
     mu_i = mu_i_or_committed(df, selected, taken, a.committed)
     stamp = datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M UTC")
     runs = every[every.kind.isin(["run", "quick"])]
-    old = runs[runs.source != _shown(a.results)]
+    old = runs[runs.committed_row.astype(bool)]      # a committed row may name this very folder as its source
     prov = ("Measured by studies/frontier.py on this machine (2 vCPU, YADE 2023.02a, two runs at a time), %s,"
             " from %d complete runs in %s%s.  Reference per case: the finest setting that exists (column"
             " reference), the mean of its realizations (ref_runs: the run and its other seeds measured, %s);"
@@ -877,6 +935,8 @@ def main(argv=None):
            ["Not measured yet: needs the same reference setting in both cases %s." % " and ".join(MU_I_PAIR)])
     rate = rate_table(every)
     md += [""] + rate_lines(rate)
+    provisional = provisional_table(every)
+    md += ([""] + provisional_lines(provisional, df)) if not provisional.empty else []
     md += ["", "## What the profiles cost on this machine (make cost)", ""]
     md += ["- %s: %s; %s" % (prof, profiles.format_cost(
         profiles.cost([P.validate(r) for r in profiles.lines(prof)], 2), profiles.measured_cost_ratio(prof, every)),
@@ -888,6 +948,7 @@ def main(argv=None):
         mu_i.to_csv(os.path.join(folder, "frontier_mu_i.csv"), index=False)
         qt.to_csv(os.path.join(folder, "frontier_quick.csv"), index=False)
         rate.to_csv(os.path.join(folder, "frontier_rate.csv"), index=False)
+        provisional.to_csv(os.path.join(folder, "frontier_provisional.csv"), index=False)
         with open(os.path.join(folder, "frontier.md"), "w") as f:
             f.write("\n".join(md))
     if not df.empty:

@@ -494,6 +494,34 @@ def test_rate_table_pairs_settings_across_the_rate():
     assert "No setting measured in both" in "\n".join(frontier.rate_lines(frontier.rate_table(every[every.case != fast])))
 
 
+def test_a_case_without_its_reference_is_set_against_the_paper_equivalent_run():
+    """Only a case whose rows are all uncompared, and only if it has the paper_equivalent
+    profile's run (the proxy): each setting (a quick candidate over its seeds) minus the proxy,
+    the seed scatter / sqrt(n) and the proxy's SE combined, a single run's rms difference."""
+    import frontier
+    proxy = frontier.profile_setting("paper_equivalent")
+    assert proxy and frontier._fixed(proxy) == frontier.profiles.PROFILES["paper_equivalent"]["fixed"]
+    cand = next(iter(frontier.QUICK_CANDIDATES))
+
+    def row(case, setting, kind, mu, se, ref=math.nan, t=0.01):
+        return {"case": case, "setting": setting, "kind": kind, "mu_app": mu, "mu_app_se": se, "tau_dkn": t,
+                "tau_dkn_se": 1e-4, "reference": ref, "wall_s": 10.0}
+    every = pd.DataFrame([row("c4", proxy, "run", 0.40, 0.01), row("c4", "N250", "run", 0.43, 0.02, t=0.011),
+                          row("c4", cand, "quick", 0.44, 0.01), row("c4", cand + "_seed2", "quick", 0.42, 0.01),
+                          row("c2", proxy, "run", 0.40, 0.01), row("c2", "N250", "run", 0.5, 0.01),
+                          row("c1", proxy, "run", 0.40, 0.01, "fin"), row("c1", "N250", "run", 0.5, 0.01, "fin")])
+    every = every[~((every.case == "c2") & (every.setting == proxy))]          # c2 lacks the proxy run
+    pt = frontier.provisional_table(every).set_index("setting")
+    assert set(pt.case) == {"c4"} and sorted(pt.index) == sorted(["N250", cand])
+    assert pt.at["N250", "diff_mu_app"] == pytest.approx(0.03) and pt.at["N250", "diff_mu_app_se"] == pytest.approx(
+        math.hypot(0.02, 0.01))
+    assert pt.at["N250", "rel_diff_tau_dkn"] == pytest.approx(0.1)
+    assert pt.at[cand, "runs"] == 2 and pt.at[cand, "diff_mu_app"] == pytest.approx(0.03)
+    assert pt.at[cand, "diff_mu_app_se"] == pytest.approx(math.hypot(np.std([0.44, 0.42], ddof=1) / math.sqrt(2), 0.01))
+    assert pt.at[cand, "rms_error_mu_app"] == pytest.approx(math.sqrt((0.04 ** 2 + 0.02 ** 2) / 2))
+    assert frontier.provisional_table(every[every.case != "c4"]).empty
+
+
 def test_a_fresh_reference_of_one_case_keeps_the_committed_mu_i(tmp_path):
     """mu_i needs both references' series: with only c1's fresh (REMEASURE=c1_fin), the
     committed mu_i table stands; with neither fresh too; with both fresh, it is recomputed."""
