@@ -670,7 +670,8 @@ def provisional_lines(pt, df):
             "Case %s has no reference run yet; its settings are set here against its run of the paper_equivalent"
             " profile's setting (%s), which differs from the reference by %s where both are measured.  A quick"
             " candidate is taken over its seeds (SE from their scatter); rms_error_mu_app: a single run's rms"
-            " difference from the proxy." % (", ".join(sorted(set(pt.case))), pt.proxy.iloc[0], check or "(not measured)"),
+            " difference from the proxy." % (", ".join(sorted(set(pt.case))), pt.proxy.iloc[0],
+                                             check or "(not measured)"),
             "", fr.table_markdown(pt, [c for c in pt.columns if c != "proxy"])]
 
 
@@ -901,8 +902,9 @@ def main(argv=None):
             " from %d complete runs in %s%s.  Reference per case: the finest setting that exists (column"
             " reference), the mean of its realizations (ref_runs: the run and its other seeds measured, %s);"
             " ref_se_mu_app, the bound's unit, is the uncertainty of one run of it, the larger of the"
-            " realizations' sd and their mean block SE (the block SE while there is one).  estimated_wall_s: what studies/profiles.py estimates from its default throughput;"
-            " frontier.csv also gives each row's source, measured_utc and git_revision." %
+            " realizations' sd and their mean block SE (the block SE while there is one).  estimated_wall_s:"
+            " what studies/profiles.py estimates from its default throughput; frontier.csv also gives each"
+            " row's source, measured_utc and git_revision." %
             (stamp, len(runs) - len(old), a.results,
              "" if old.empty else "; %d runs of cases %s from the committed tables (%s, measured %s), not rerun" % (
                  len(old), ", ".join(taken), _shown(a.committed), _when(old.measured_utc)),

@@ -7,11 +7,15 @@ steps (so that every engine has acted on the loaded scene), then:
   load the new file: B = the state (compare with A); continue MORE steps: C2.
 The state: every body's State and every real interaction's geometry and physics (all their
 serialized attributes, by id pair), the cell, O.iter, O.time, O.dt and every engine's
-attributes.  Anything kept in memory and not saved (a rolling spring's history, the
-velocity gradient's previous value, a tangential force) shows as a difference of A and B.
+attributes.  An attribute YADE lists but does not save (Attr::noSave: a rolling spring's
+history, the velocity gradient's previous value, a tangential force, if they were) shows as
+a difference of A and B; state kept in C++ members YADE does not list at all shows in the
+continuations, which a lost history would part at once, not at round-off.
 Writes OUT (JSON): the attributes that differ between A and B (kinds: their paths with the
-ids starred; differences: the first 50 with values), the count of what was compared, and the largest relative difference of body positions and velocities
-and of interaction forces between C1 and C2 (round-off, if the state is complete).
+ids starred; differences: the first 50 with values), the count of what was compared, the
+physics attributes of an interaction, and the largest relative difference of body positions
+and velocities and of interaction forces between C1 and C2 (round-off, if the state is
+complete).
 """
 import json
 import math
