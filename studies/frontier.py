@@ -361,10 +361,46 @@ def progress(folder, held=(), jobs=2):
     return out
 
 
+def shear_throughput(r):
+    """Particle-steps/s of a run's shear phase, from its result file: a complete run's own
+    figure; a begun one's, its shear steps so far (gamma*t reached / (gamma dt)) over its wall
+    time less the build and the packing; None when there is too little to tell (a minute)."""
+    cost = r.get("cost") or {}
+    if r.get("status") == "complete":
+        return cost.get("shear_particle_steps_per_s")
+    try:
+        steps = r["series"]["strain"][-1] / (r["params"]["gamma"] * r["derived"]["dt_s"])
+        t = cost["wall_s"] - sum(cost.get("phases_s", {}).get(k, 0.0) for k in ("build", "pack"))
+    except (KeyError, IndexError, TypeError):
+        return None
+    return r["params"]["N"] * steps / t if t > 60.0 and steps > 0 else None
+
+
+def machine_speed(folder):
+    """(median, n) over the runs in `folder` of shear_throughput / the default throughput of
+    their contact law (profiles.DEFAULT_THROUGHPUT): how fast this machine runs them against
+    the estimate's assumption; None without a run to tell."""
+    ratios = []
+    for f in sorted(os.listdir(folder)) if os.path.isdir(folder) else []:
+        if not f.endswith(".json") or ".ckpt" in f:
+            continue
+        try:
+            with open(os.path.join(folder, f)) as fh:
+                r = json.load(fh)
+            rate, law = shear_throughput(r), r["params"]["contact_law"]
+        except (OSError, ValueError, KeyError):
+            continue
+        if rate and law in profiles.DEFAULT_THROUGHPUT:
+            ratios.append(rate / profiles.DEFAULT_THROUGHPUT[law])
+    return (float(np.median(ratios)), len(ratios)) if ratios else None
+
+
 def progress_lines(folder, held=(), jobs=2):
     """The Markdown lines of progress(): one bullet per case, saying how many of its
-    complete runs the committed tables hold (`held`) and what is left."""
+    complete runs the committed tables hold (`held`) and what is left, by the estimate and,
+    where runs in `folder` show this machine's speed (machine_speed), at that speed."""
     lines = []
+    speed = machine_speed(folder)
     for case, done, total, begun, cost in progress(folder, held, jobs):
         n_held = sum(d.startswith(case + "_") for d in held)
         what = ", ".join("%s %s at gamma*t %.2f of %g" % b for b in begun)
@@ -373,9 +409,15 @@ def progress_lines(folder, held=(), jobs=2):
         lines.append("- %s (%s): %s%s%s" % (
             case, ", ".join("%s %g" % kv for kv in CASES[case].items()), state,
             "; begun: " + what if what else "",
-            "; about %.3g core-hours left by the estimate, %s of wall time on %d parallel jobs (its longest run %s)" % (
+            "; about %.3g core-hours left by the estimate, %s of wall time on %d parallel jobs"
+            " (its longest run %s)%s" % (
                 cost["core_hours"], profiles.duration(cost["wall_hours"]), jobs,
-                profiles.duration(cost["longest_run_hours"])) if cost else ""))
+                profiles.duration(cost["longest_run_hours"]),
+                "" if not speed else "; at the speed runs show on this machine (%.2f x the estimate's, median of"
+                " %d), %.3g core-hours, %s (longest run %s)" % (
+                    speed[0], speed[1], cost["core_hours"] / speed[0],
+                    profiles.duration(cost["wall_hours"] / speed[0]),
+                    profiles.duration(cost["longest_run_hours"] / speed[0]))) if cost else ""))
     return lines
 
 

@@ -228,6 +228,37 @@ def test_progress_counts_complete_and_begun_runs(tmp_path):
         c2["core_hours"], profiles.duration(c2["wall_hours"]), profiles.duration(c2["longest_run_hours"])) in text
 
 
+def test_progress_at_the_speed_runs_show_on_this_machine(tmp_path):
+    """A complete run's shear throughput and a begun one's (shear steps so far over its wall
+    time less build and packing), each over its law's default throughput: their median scales
+    what is left.  Without a run to tell, the estimate alone."""
+    import json
+    import frontier
+    import profiles
+    assert frontier.machine_speed(str(tmp_path)) is None
+    assert "at the speed" not in "\n".join(frontier.progress_lines(str(tmp_path)))
+    lines = dict(frontier.table_lines())
+    p = P.validate(lines["c1_fin"])
+    default = profiles.DEFAULT_THROUGHPUT[p["contact_law"]]
+    (tmp_path / "c1_fin.json").write_text(json.dumps({"status": "complete", "params": p, "series": {"strain": [12.0]},
+                                                     "cost": {"shear_particle_steps_per_s": 0.5 * default}}))
+    dt = P.contact_values(p)["dt_s"]
+    steps = 1.0 / (p["gamma"] * dt)                          # gamma*t 1 reached
+    wall = p["N"] * steps / (0.25 * default)                  # at a quarter of the default
+    (tmp_path / "c1_dt10.json").write_text(json.dumps({
+        "status": "interrupted", "params": P.validate(lines["c1_dt10"]), "series": {"strain": [0.0, 1.0]},
+        "derived": {"dt_s": dt * 5}, "cost": {"wall_s": wall / 5 + 100.0, "phases_s": {"build": 40.0, "pack": 60.0}}}))
+    r = json.loads((tmp_path / "c1_dt10.json").read_text())
+    assert frontier.shear_throughput(r) == pytest.approx(0.25 * default)
+    assert frontier.shear_throughput(dict(r, cost={"wall_s": 30.0})) is None          # under a minute: no figure
+    speed, n = frontier.machine_speed(str(tmp_path))
+    assert (speed, n) == (pytest.approx(0.375), 2)
+    c2 = {c: cost for c, *_, cost in frontier.progress(str(tmp_path))}["c2"]
+    text = "\n".join(frontier.progress_lines(str(tmp_path)))
+    assert "at the speed runs show on this machine (0.38 x the estimate's, median of 2), %.3g core-hours" % (
+        c2["core_hours"] / 0.375) in text
+
+
 def test_paper_equivalent_profile_is_the_measured_one():
     """The paper_equivalent profile's settings are those of the committed measurement: the
     paper's setting with the overrides of the cheapest setting within the bound in every case."""
