@@ -15,8 +15,9 @@ and one result file out.
 * Interruption: SIGTERM or SIGINT (kill, Ctrl-C, the end of a session) stops the shear at
   the next sample, after a checkpoint, writes status 'interrupted' and exits 5; started
   again with the same parameters the run resumes there (at round-off from an
-  uninterrupted run: the extra checkpoint is off the regular ones).  A second signal
-  stops at once, from the last regular checkpoint.
+  uninterrupted run: the extra checkpoint is off the regular ones; the flow's chaos grows
+  that into another realization of the run, README).  A second signal stops at once, from
+  the last regular checkpoint.
 * One process per run: a run holds a lock on <description>.lock beside its result file
   while it lives (released by the kernel however it ends; the file is removed when the run
   ends by itself); the same run started again meanwhile (a second batch on the same table)
