@@ -228,20 +228,21 @@ def write_table(path, remeasure=None, ref_dir=COMMITTED):
     print("wrote %s (%d lines)" % (path, len(rows)))
 
 
-def _results(folder):
-    """{description: result dict} of the complete runs."""
-    out = {}
+def _result_files(folder):
+    """(description, result dict) of every readable result file in `folder`, any status."""
     for f in sorted(os.listdir(folder)) if os.path.isdir(folder) else []:
         if not f.endswith(".json") or ".ckpt" in f:
             continue
         with open(os.path.join(folder, f)) as fh:
             try:
-                r = json.load(fh)
+                yield f[:-5], json.load(fh)
             except ValueError:
                 continue
-        if r.get("status") == "complete":
-            out[f[:-5]] = r
-    return out
+
+
+def _results(folder):
+    """{description: result dict} of the complete runs."""
+    return {d: r for d, r in _result_files(folder) if r.get("status") == "complete"}
 
 
 def _shown(path):
@@ -381,15 +382,8 @@ def machine_speed(folder):
     their contact law (profiles.DEFAULT_THROUGHPUT): how fast this machine runs them against
     the estimate's assumption; None without a run to tell."""
     ratios = []
-    for f in sorted(os.listdir(folder)) if os.path.isdir(folder) else []:
-        if not f.endswith(".json") or ".ckpt" in f:
-            continue
-        try:
-            with open(os.path.join(folder, f)) as fh:
-                r = json.load(fh)
-            rate, law = shear_throughput(r), r["params"]["contact_law"]
-        except (OSError, ValueError, KeyError):
-            continue
+    for _, r in _result_files(folder):
+        rate, law = shear_throughput(r), (r.get("params") or {}).get("contact_law")
         if rate and law in profiles.DEFAULT_THROUGHPUT:
             ratios.append(rate / profiles.DEFAULT_THROUGHPUT[law])
     return (float(np.median(ratios)), len(ratios)) if ratios else None

@@ -18,6 +18,8 @@ import os
 import sys
 import tempfile
 
+import numpy as np
+
 sys.path[:0] = [os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0]))), "yade_scripts")]
 
 from yade import O, utils  # noqa: E402
@@ -52,12 +54,7 @@ for k, ((ta, xa), (tb, xb)) in enumerate(zip(a, b)):
     dx = max(max(abs(u - v) for u, v in zip(p, q)) for p, q in zip(xa, xb)) / d
     rows.append({"strain": (k + 1) * chunk * gamma * O.dt, "rel_diff_tau": abs(ta - tb) / abs(ta), "max_dx_d": dx})
 pos = [(r["strain"], math.log(r["max_dx_d"])) for r in rows if 0 < r["max_dx_d"] < 1e-3]
-slope = None
-if len(pos) >= 2:
-    sx = [s for s, _ in pos]
-    sy = [y for _, y in pos]
-    mx, my = sum(sx) / len(sx), sum(sy) / len(sy)
-    slope = sum((x - mx) * (y - my) for x, y in pos) / sum((x - mx) ** 2 for x in sx)
+slope = float(np.polyfit(*zip(*pos), 1)[0]) if len(pos) >= 2 else None      # d ln|dx| / d strain
 res = {"scene": os.environ["SCENE"], "N": len(O.bodies), "dt_s": O.dt, "gamma": gamma, "rows": rows,
        "growth_per_strain": slope, "efold_strain": 1.0 / slope if slope else None}
 with open(os.environ["OUT"], "w") as f:
