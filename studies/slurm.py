@@ -85,6 +85,9 @@ def array_script(table, results, lines, kind, mem, limit, a):
             "trap requeue USR1",
             "yade -n -j1 -x %s < /dev/null &" % SCENES[kind],
             "child=$!",
+            "# scancel signals every process of the task, yade too; the shell stays until yade has",
+            "# written its checkpoint and let go of the run's lock, so the task leaves the queue after it",
+            "trap 'wait \"$child\"; exit 143' TERM",
             "wait \"$child\"",
             "exit $?"]
     return "\n".join(head + [""] + body) + "\n"
