@@ -30,13 +30,13 @@ LIMIT := $(if $(TIME_LIMIT),--time-limit $(TIME_LIMIT))
 
 .PHONY: setup setup-slurm setup-lammps crosscheck law-comparison test-slurm study runs report test bench cost ft4 params stability error-vs-runtime clean
 
-# install the Debian packages of $(1) that are missing; nothing when all are there
+# install the Debian packages of $(1) that are missing (apt-get options $(2)); nothing when all are there
 define install_missing
 	@missing=$$(for p in $(1); do \
 	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	    echo "granshear: installing" $$missing; \
-	    $(SUDO) apt-get update -q && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -q $$missing; \
+	    $(SUDO) apt-get update -q && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -q $(2) $$missing; \
 	fi
 endef
 
@@ -44,8 +44,9 @@ endef
 setup:
 	$(call install_missing,$(DEB_PACKAGES))
 
+# slurm-wlm's recommends are 19 plugin and -dev packages the local cluster does not load
 setup-slurm:
-	$(call install_missing,$(SLURM_PACKAGES))
+	$(call install_missing,$(SLURM_PACKAGES),--no-install-recommends)
 
 setup-lammps:
 	$(call install_missing,$(LAMMPS_PACKAGES))
