@@ -136,7 +136,7 @@ def steps(p, scene="lebc"):
 def throughput(bench_path=None):
     """{law: particle-steps/s}: this machine's benchmark if there is one, else the defaults."""
     tp = dict(DEFAULT_THROUGHPUT)
-    source = "defaults measured on 2026-12-13 (studies/profiles.py)"
+    source = "another machine's defaults (2026-12-13, studies/profiles.py; `make bench` measures this one)"
     if bench_path and os.path.exists(bench_path):
         with open(bench_path) as f:
             b = json.load(f)
