@@ -4,7 +4,8 @@ contact forces against the forces YADE applied to the bodies (which include the 
     LAW=<law> ROLLING=<rolling> OUT=<file.json> yade -n -x stress_check.py
 
 A small lattice is shrunk to phi = 0.62 and sheared for a few thousand steps with the scene's
-own modules (packing, species, sampling).  Then, for the same state:
+own modules (packing, species, sampling; viscel_fixed's correction from the shear on,
+small_cell.add_correction).  Then, for the same state:
 * sigma_hand = -(1/V) sum_c F_c (x) l_c in numpy, F_c = normalForce + shearForce on body 2,
   l_c = x1 - x2 - hSize cellDist, against sampling.Sampler.contact_stress();
 * for every body, the sum of its contact forces against O.forces.f (what Newton integrated),
@@ -15,12 +16,13 @@ import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(sys.argv[0]))
-sys.path[:0] = [os.path.join(HERE, "..", "..", "yade_scripts"), os.path.join(HERE, "..", "..")]
+sys.path[:0] = [HERE, os.path.join(HERE, "..", "..", "yade_scripts"), os.path.join(HERE, "..", "..")]
 
 import numpy as np
 import packing
 import parameters as P
 import sampling
+import small_cell
 import species
 from yade import O
 from yade._minieigenHP import Vector3
@@ -38,9 +40,10 @@ packing.lattice(O, N, 0.25, R, mat, np.random.default_rng(3), 0.5)
 from yade.wrapper import PyRunner
 
 O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.1 * R),
-             species.interaction_loop(law)] + species.extra_engines(law, O, 0.5) + [NewtonIntegrator(damping=0.0)]
+             species.interaction_loop(law), NewtonIntegrator(damping=0.0)]
 O.dt = dt
 packing.shrink(O, 0.25, phi, 400.0, dt)
+small_cell.add_correction(O, law, 0.5)           # viscel_fixed's, for the shear (small_cell.py)
 packing.start_shear(O, gamma)
 O.run(3000, True)
 
