@@ -17,7 +17,7 @@ DOCUMENTED = {"format", "scene", "status", "reason", "params", "params_explicit"
 @pytest.fixture(scope="module")
 def result(tmp_path_factory):
     out = tmp_path_factory.mktemp("lebc")
-    p = run_yade(SCENE, ARGS, env={"GRANSHEAR_RESULTS": str(out)}, timeout=240)
+    p = run_yade(SCENE, ARGS, env={"GRANSHEAR_RESULTS": str(out)}, timeout=600)   # a hang guard: 181 s on a slow machine beside two runs
     files = [f for f in os.listdir(out) if f.endswith(".json")]
     assert len(files) == 1, files
     with open(out / files[0]) as f:
