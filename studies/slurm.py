@@ -16,7 +16,9 @@ with `yade -n -j1 -x`, exactly as yade-batch does, writing its own result file.
   (studies/profiles.py) times --margin (default 1.5) plus 10 minutes.
 * A task that nears its time limit gets SIGUSR1 two minutes before, stops its run and
   requeues itself; preempted or node-failed tasks requeue (--requeue).  The requeued task
-  resumes from the run's checkpoint.
+  resumes from the run's checkpoint.  A cancelled task (scancel: SIGTERM to every process)
+  stays in the queue until its run has stopped at a sample and let go of its lock, so a
+  resubmission once it has left finds the line stopped, not running.
 * Collecting uses the same batch summary as yade-batch (run_batch.summary): done, failed
   with reasons, missing; `wait` (or `submit --wait`) polls until the array has left the
   queue, prints it, and exits 1 if a line is not complete.
