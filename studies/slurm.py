@@ -17,7 +17,8 @@ with `yade -n -j1 -x`, exactly as yade-batch does, writing its own result file.
 * A task that nears its time limit gets SIGUSR1 two minutes before, stops its run and
   requeues itself; preempted or node-failed tasks requeue (--requeue).  The requeued task
   resumes from the run's checkpoint.  A cancelled task (scancel: SIGTERM to every process)
-  stays in the queue until its run has stopped at a sample and let go of its lock, so a
+  stays in the queue until its run has stopped at a sample and let go of its lock (or
+  SLURM's KillWait SIGKILL ended it: its last regular checkpoint resumes it), so a
   resubmission once it has left finds the line stopped, not running.
 * Collecting uses the same batch summary as yade-batch (run_batch.summary): done, failed
   with reasons, missing; `wait` (or `submit --wait`) polls until the array has left the
