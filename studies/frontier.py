@@ -229,15 +229,17 @@ def write_table(path, remeasure=None, ref_dir=COMMITTED):
 
 
 def _result_files(folder):
-    """(description, result dict) of every readable result file in `folder`, any status."""
+    """(description, result dict) of every readable result file in `folder`, any status: not
+    checkpoints, nor the temporary files a live run writes and renames over its result
+    (harness.write_json_atomic), which may be half written or gone by the time they are read."""
     for f in sorted(os.listdir(folder)) if os.path.isdir(folder) else []:
-        if not f.endswith(".json") or ".ckpt" in f:
+        if not f.endswith(".json") or ".ckpt" in f or f.startswith(".tmp-"):
             continue
-        with open(os.path.join(folder, f)) as fh:
-            try:
+        try:
+            with open(os.path.join(folder, f)) as fh:
                 yield f[:-5], json.load(fh)
-            except ValueError:
-                continue
+        except (OSError, ValueError):
+            continue
 
 
 def _results(folder):

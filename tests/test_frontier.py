@@ -251,6 +251,9 @@ def test_progress_at_the_speed_runs_show_on_this_machine(tmp_path):
     r = json.loads((tmp_path / "c1_dt10.json").read_text())
     assert frontier.shear_throughput(r) == pytest.approx(0.25 * default)
     assert frontier.shear_throughput(dict(r, cost={"wall_s": 30.0})) is None          # under a minute: no figure
+    # a live run's temporary file (harness.write_json_atomic), whole or half written, is no result
+    (tmp_path / ".tmp-abc.json").write_text((tmp_path / "c1_fin.json").read_text())
+    (tmp_path / ".tmp-def.json").write_text('{"status": "compl')
     speed, n = frontier.machine_speed(str(tmp_path))
     assert (speed, n) == (pytest.approx(0.375), 2)
     c2 = {c: cost for c, *_, cost in frontier.progress(str(tmp_path))}["c2"]
