@@ -77,7 +77,8 @@ def test_cancelled_task_reruns_alone_from_its_checkpoint(cluster, tmp_path):
     short_mtime = os.path.getmtime(rs / "short.json")
     assert run_batch.line_status(str(rs), "short")[0] == "complete"
     # the task leaves the queue only after its run has stopped and let go of its lock
-    assert run_batch.line_status(str(rs), "long")[0] == "interrupted", run_batch.line_status(str(rs), "long")
+    long_status = run_batch.line_status(str(rs), "long")
+    assert long_status[0] == "interrupted", long_status
     rc, job2 = slurm.submit(slurm_args(t, rs))
     assert rc == 0 and job2
     assert "#SBATCH --array=3\n" in open(rs / "slurm-array.sh").read()       # only that line
