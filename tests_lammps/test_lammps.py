@@ -160,33 +160,101 @@ def test_lammps_shear_scene(tmp_path):
 def test_lammps_shear_stops_on_sigterm(tmp_path):
     """SIGTERM to the scene while LAMMPS shears (a run of minutes): LAMMPS is stopped at once,
     the run is marked interrupted (exit 5) with the samples LAMMPS had logged, and the reason
-    says the run starts again from the packing."""
+    says the run starts again from the packing.  The samples reach the log as LAMMPS prints
+    them (one at a time, not in 4 kB blocks of about 20: with those a SIGTERM in the first
+    seconds kept none), and every one seen there before the signal is in the result."""
+    import glob
     import signal
     import sys
     import time
     sys.path.insert(0, os.path.join(ROOT, "yade_scripts"))
     import harness
+    import lammps_export as lx
     env = dict(os.environ, OMP_NUM_THREADS="1", GRANSHEAR_RESULTS=str(tmp_path))
     env.pop("DISPLAY", None)
     proc = subprocess.Popen(["yade", "-n", "-j1", "-x", os.path.join(ROOT, "yade_scripts", "lammps_shear.py"),
                              "N=200", "phi=0.62", "strain_end=60", "window_start=1", "window_end=60",
                              "sample_strain=0.01"], env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True)
-    out = []
-    for line in proc.stdout:
-        out.append(line)
-        if "phase shear" in line:
-            time.sleep(3.0)
-            t0 = time.time()
-            proc.send_signal(signal.SIGTERM)
-            break
-    out += proc.stdout.readlines()
-    assert proc.wait(timeout=60) == harness.EXIT_INTERRUPTED, "".join(out[-20:])
-    assert time.time() - t0 < 10.0
+    out, first_seen, seen = [], None, 0
+    try:
+        for line in proc.stdout:
+            out.append(line)
+            if "phase shear" in line:
+                deadline = time.time() + 120.0
+                while seen < 3 and time.time() < deadline:
+                    time.sleep(0.05)
+                    logs = glob.glob(str(tmp_path / "*.lammps" / "lammps.log"))
+                    seen = len(lx.read_thermo_table(logs[0])[1]) if logs else 0
+                    if seen and first_seen is None:
+                        first_seen = seen
+                assert first_seen is not None and first_seen <= 2, \
+                    "the log's first samples came %s at once (buffered, not flushed per line)" % first_seen
+                t0 = time.time()
+                proc.send_signal(signal.SIGTERM)
+                break
+        out += proc.stdout.readlines()
+        assert proc.wait(timeout=60) == harness.EXIT_INTERRUPTED, "".join(out[-20:])
+        assert time.time() - t0 < 10.0
+    finally:                               # a failed assertion leaves no 60-strain run behind
+        if proc.poll() is None:
+            proc.kill()
     (res,) = [f for f in os.listdir(tmp_path) if f.endswith(".json")]
     with open(tmp_path / res) as f:
         r = json.load(f)
     assert r["status"] == "interrupted"
     assert "SIGTERM: LAMMPS stopped after" in r["reason"] and "starts again from the packing" in r["reason"]
     s = r["series"]["strain"]
-    assert 0 < len(s) and s[-1] < 60 and s == sorted(s)
+    assert len(s) >= seen >= 3 and s[-1] < 60 and s == sorted(s)
+
+
+def _state(pid):
+    """(parent pid, state letter, program) of a process from /proc, or None if it is gone."""
+    try:
+        with open("/proc/%d/stat" % pid) as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        return int(fields[1]), fields[0], os.path.basename(os.readlink("/proc/%d/exe" % pid))
+    except (OSError, ValueError, IndexError):          # gone, or a zombie (no exe link)
+        return None
+
+
+def _children(pid, program):
+    """Pids of the live processes running `program` whose parent is pid."""
+    states = {int(d): _state(int(d)) for d in os.listdir("/proc") if d.isdigit()}
+    return [k for k, st in states.items() if st and st[0] == pid and st[2] == program]
+
+
+def test_lammps_ends_with_a_killed_scene(tmp_path):
+    """SIGKILL to the scene while LAMMPS shears (no handler can run): LAMMPS, started under
+    setpriv --pdeathsig, is ended by the kernel within seconds instead of shearing on alone."""
+    import signal
+    import time
+    env = dict(os.environ, OMP_NUM_THREADS="1", GRANSHEAR_RESULTS=str(tmp_path))
+    env.pop("DISPLAY", None)
+    proc = subprocess.Popen(["yade", "-n", "-j1", "-x", os.path.join(ROOT, "yade_scripts", "lammps_shear.py"),
+                             "N=200", "phi=0.62", "strain_end=60", "window_start=1", "window_end=60"], env=env,
+                            stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    lmp = []
+    try:
+        for line in proc.stdout:
+            if "phase shear" in line:
+                deadline = time.time() + 60.0
+                while not lmp and time.time() < deadline:
+                    time.sleep(0.1)
+                    lmp = _children(proc.pid, "lmp")
+                break
+        assert lmp, "no LAMMPS child of the scene"
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=30)
+        deadline = time.time() + 10.0
+        while _state(lmp[0]) and time.time() < deadline:
+            time.sleep(0.1)
+        assert _state(lmp[0]) is None, "LAMMPS still runs 10 s after its scene was killed"
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        for k in lmp:
+            try:
+                os.kill(k, signal.SIGKILL)
+            except ProcessLookupError:
+                pass

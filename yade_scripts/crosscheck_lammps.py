@@ -89,7 +89,8 @@ result = {"params": args, "dt_s": dt, "cn": cn, "yade_version": __import__("yade
           "yade": yade_series, "lammps": None}
 lmp = shutil.which("lmp")
 if lmp:
-    proc = subprocess.run([lmp, "-in", "in.granshear", "-screen", "none"], cwd=out, capture_output=True, text=True)
+    proc = subprocess.run(harness.dies_with_this_process([lmp, "-in", "in.granshear", "-screen", "none"]), cwd=out,
+                          capture_output=True, text=True)
     result["lammps_returncode"] = proc.returncode
     if proc.returncode == 0:
         thermo = lx.read_thermo(os.path.join(out, "lammps.log"))

@@ -86,6 +86,13 @@ def refuse(exc):
     sys.exit(EXIT_BAD_PARAMS)
 
 
+def dies_with_this_process(cmd):
+    """`cmd` run under util-linux's `setpriv --pdeathsig TERM` (Essential in Debian): the kernel
+    sends the child SIGTERM when this process ends in any way, SIGKILL too, so an engine it
+    starts (LAMMPS) never runs on without its run."""
+    return ["setpriv", "--pdeathsig", "TERM", "--"] + list(cmd)
+
+
 def git_revision():
     try:
         rev = subprocess.run(["git", "-C", REPO, "rev-parse", "HEAD"], capture_output=True,

@@ -85,7 +85,9 @@ THERMO_SHEAR = "step c_p[1] c_p[2] c_p[3] c_p[4] c_p[5] c_p[6] c_nc c_dmean c_dm
 def write_input(path, data, out, dt, gamma, steps, every, coeff, skin, thermo=THERMO_CROSSCHECK):
     """The LAMMPS input: read the state, shear it, print `thermo` every `every` steps (the
     compression-positive pressure tensor of the pair virial, the contact count, the contact
-    distances)."""
+    distances).  Each thermo line is flushed to the log as it is printed (`flush yes`): a
+    LAMMPS stopped by a signal cannot flush, and its log would lose the last 4 kB block of
+    samples (a SIGTERM in the first seconds of the shear left none)."""
     with open(path, "w") as f:
         f.write("""units si
 atom_style sphere
@@ -108,7 +110,7 @@ compute pl all pair/local dist cutoff radius
 compute dmean all reduce ave c_pl
 compute dmin all reduce min c_pl
 thermo_style custom {thermo}
-thermo_modify format float %.17g norm no
+thermo_modify format float %.17g norm no flush yes
 thermo {every}
 log {out}
 run {steps}

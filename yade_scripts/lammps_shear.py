@@ -20,8 +20,10 @@ The result file has the Lees-Edwards scene's format (docs/RESULT_FORMAT.md), sce
 'lammps_shear', with engine 'lammps'.  Columns LAMMPS does not give here (the kinetic
 stress, the sliding fraction) are NaN.  LAMMPS runs in one piece (about three times
 YADE's speed); if it dies, the samples it logged are kept and the run is marked failed.
-SIGTERM or Ctrl-C stops LAMMPS within STOP_POLL_S and marks the run interrupted (exit 5); with
-no checkpoint of the LAMMPS part, started again it reruns from the packing.
+SIGTERM or Ctrl-C stops LAMMPS within STOP_POLL_S and marks the run interrupted (exit 5) with
+the samples logged so far (LAMMPS flushes each to its log); with no checkpoint of the LAMMPS
+part, started again it reruns from the packing.  If the scene is killed outright (SIGKILL),
+the kernel ends LAMMPS too (harness.dies_with_this_process).
 """
 import os
 import shutil
@@ -121,7 +123,8 @@ with run:
     run.phase("shear")
     run.where = "LAMMPS shear (%s)" % work
     with open(os.path.join(work, "lammps.screen"), "w") as screen:
-        proc = subprocess.Popen([lmp, "-in", "in.shear", "-screen", "none"], cwd=work, stdout=screen,
+        cmd = harness.dies_with_this_process([lmp, "-in", "in.shear", "-screen", "none"])
+        proc = subprocess.Popen(cmd, cwd=work, stdout=screen,
                                 stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                                 env=dict(os.environ, OMP_NUM_THREADS="1"))
         try:
