@@ -89,7 +89,8 @@ def refuse(exc):
 def dies_with_this_process(cmd):
     """`cmd` run under util-linux's `setpriv --pdeathsig TERM` (Essential in Debian): the kernel
     sends the child SIGTERM when this process ends in any way, SIGKILL too, so an engine it
-    starts (LAMMPS) never runs on without its run."""
+    starts (LAMMPS) never runs on without its run.  The signal comes when the thread that
+    started the child ends: start it from the scene's own thread, as the scenes do."""
     return ["setpriv", "--pdeathsig", "TERM", "--"] + list(cmd)
 
 
