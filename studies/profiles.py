@@ -9,11 +9,12 @@ Profiles
          gamma*t to 12, averages over 6..12 (210 runs).
 * quick  A reduced study that runs in minutes on 2 cores and still shows the trends:
          mu_s {0.3,0.7} x mu_r {0,0.1} x phi {0.56,0.58,0.60,0.62}, gamma = 100 1/s only,
-         N = 500, dt = tc/10, gamma*t to 3, averages over 1.5..3 (16 runs).  Its numbers
+         N = 250, dt = tc/10, gamma*t to 7.5, averages over 3..7.5 (16 runs).  Its numbers
          are not the paper's: smaller cell, coarser step, shorter window.  The setting is the
          error-against-run-time study's pick among its quick candidates (studies/frontier.py
          QUICK_CANDIDATES, four seeds each): the least worst-case rms error of a single run
-         (until 2026-12-13 it was N = 250, dt = tc/25, candidate q-t3).
+         (candidate q-t7.5 since c1's reference has three realizations, 2026-12-16; q-n500,
+         N = 500 to gamma*t 3, before; until 2026-12-13 q-t3, N = 250, dt = tc/25).
 * paper_equivalent  The paper's grid at the cheapest setting whose measured error stays
          within the statistical uncertainty of the paper's setting (the error-against-run-time
          study, issue 7): dt = tc/15, otherwise the paper's.  Measured on three of the four
@@ -44,11 +45,12 @@ PROFILES = {
                   fixed=dict(N=2000, dt_frac=1.0 / 50.0, strain_end=12.0, window_start=6.0,
                              window_end=12.0, sample_strain=0.01)),
     # the quick candidate whose single run is nearest the paper's setting (make error-vs-runtime,
-    # studies/reference/frontier_quick.csv; tests/test_frontier.py holds this to it)
+    # studies/reference/frontier_quick.csv; tests/test_frontier.py holds this to it): q-t7.5
+    # since c1's reference had three realizations (2026-12-16), q-n500 before
     "quick": dict(grid=dict(mu_s=(0.3, 0.7), mu_r=(0.0, 0.1), phi=(0.56, 0.58, 0.60, 0.62),
                             gamma=(100.0,)),
-                  fixed=dict(N=500, dt_frac=1.0 / 10.0, strain_end=3.0, window_start=1.5,
-                             window_end=3.0, sample_strain=0.01)),
+                  fixed=dict(N=250, dt_frac=1.0 / 10.0, strain_end=7.5, window_start=3.0,
+                             window_end=7.5, sample_strain=0.01)),
     # the cheapest setting measured to stay within the paper setting's uncertainty
     # (make error-vs-runtime, studies/reference/frontier_recommended.csv; tests/test_frontier.py
     # checks that this profile is that measurement's): measured on cases c1, c2, c3 (100 1/s),
