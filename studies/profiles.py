@@ -45,8 +45,7 @@ PROFILES = {
                   fixed=dict(N=2000, dt_frac=1.0 / 50.0, strain_end=12.0, window_start=6.0,
                              window_end=12.0, sample_strain=0.01)),
     # the quick candidate whose single run is nearest the paper's setting (make error-vs-runtime,
-    # studies/reference/frontier_quick.csv; tests/test_frontier.py holds this to it): q-t7.5
-    # since c1's reference had three realizations (2026-12-16), q-n500 before
+    # studies/reference/frontier_quick.csv; tests/test_frontier.py holds this to it)
     "quick": dict(grid=dict(mu_s=(0.3, 0.7), mu_r=(0.0, 0.1), phi=(0.56, 0.58, 0.60, 0.62),
                             gamma=(100.0,)),
                   fixed=dict(N=250, dt_frac=1.0 / 10.0, strain_end=7.5, window_start=3.0,

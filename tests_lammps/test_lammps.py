@@ -27,6 +27,15 @@ def xc(tmp_path_factory):
     return r
 
 
+def scene_args(tmp_path, *params):
+    """subprocess arguments for the reference scene (lammps_shear.py) with `params`: one
+    thread, results in tmp_path, no display, no stdin."""
+    env = dict(os.environ, OMP_NUM_THREADS="1", GRANSHEAR_RESULTS=str(tmp_path))
+    env.pop("DISPLAY", None)
+    return dict(args=["yade", "-n", "-j1", "-x", os.path.join(ROOT, "yade_scripts", "lammps_shear.py")] + list(params),
+                env=env, stdin=subprocess.DEVNULL)
+
+
 def readback_atoms(text):
     lines = text.splitlines()
     k = next(i for i, line in enumerate(lines) if line.startswith("Atoms"))
@@ -134,12 +143,9 @@ def test_lammps_rolling_matches_the_cohfrict_law(tmp_path):
 def test_lammps_shear_scene(tmp_path):
     """The reference scene end to end on a small cell: complete, every sample there, and its
     first sample (the exported state, before LAMMPS moves) has YADE's contacts and overlaps."""
-    env = dict(os.environ, OMP_NUM_THREADS="1", GRANSHEAR_RESULTS=str(tmp_path))
-    env.pop("DISPLAY", None)
-    p = subprocess.run(["yade", "-n", "-j1", "-x", os.path.join(ROOT, "yade_scripts", "lammps_shear.py"), "N=200",
-                        "mu_r=0.1", "phi=0.62", "strain_end=0.2", "window_start=0.1", "window_end=0.2",
-                        "sample_strain=0.01"], env=env, capture_output=True, text=True, timeout=600,
-                       stdin=subprocess.DEVNULL)
+    p = subprocess.run(**scene_args(tmp_path, "N=200", "mu_r=0.1", "phi=0.62", "strain_end=0.2", "window_start=0.1",
+                                    "window_end=0.2", "sample_strain=0.01"),
+                       capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
     (res,) = [f for f in os.listdir(tmp_path) if f.endswith(".json")]
     with open(tmp_path / res) as f:
@@ -170,12 +176,9 @@ def test_lammps_shear_stops_on_sigterm(tmp_path):
     sys.path.insert(0, os.path.join(ROOT, "yade_scripts"))
     import harness
     import lammps_export as lx
-    env = dict(os.environ, OMP_NUM_THREADS="1", GRANSHEAR_RESULTS=str(tmp_path))
-    env.pop("DISPLAY", None)
-    proc = subprocess.Popen(["yade", "-n", "-j1", "-x", os.path.join(ROOT, "yade_scripts", "lammps_shear.py"),
-                             "N=200", "phi=0.62", "strain_end=60", "window_start=1", "window_end=60",
-                             "sample_strain=0.01"], env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
+    proc = subprocess.Popen(**scene_args(tmp_path, "N=200", "phi=0.62", "strain_end=60", "window_start=1",
+                                         "window_end=60", "sample_strain=0.01"),
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     out, first_seen, seen = [], None, 0
     try:
         for line in proc.stdout:
@@ -229,11 +232,9 @@ def test_lammps_ends_with_a_killed_scene(tmp_path):
     setpriv --pdeathsig, is ended by the kernel within seconds instead of shearing on alone."""
     import signal
     import time
-    env = dict(os.environ, OMP_NUM_THREADS="1", GRANSHEAR_RESULTS=str(tmp_path))
-    env.pop("DISPLAY", None)
-    proc = subprocess.Popen(["yade", "-n", "-j1", "-x", os.path.join(ROOT, "yade_scripts", "lammps_shear.py"),
-                             "N=200", "phi=0.62", "strain_end=60", "window_start=1", "window_end=60"], env=env,
-                            stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    proc = subprocess.Popen(**scene_args(tmp_path, "N=200", "phi=0.62", "strain_end=60", "window_start=1",
+                                         "window_end=60"),
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     lmp = []
     try:
         for line in proc.stdout:
