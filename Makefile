@@ -28,7 +28,7 @@ SLURM_MARGIN ?= 1.5
 TIME_LIMIT ?=
 LIMIT := $(if $(TIME_LIMIT),--time-limit $(TIME_LIMIT))
 
-.PHONY: setup setup-slurm setup-lammps crosscheck law-comparison test-slurm study runs report test bench cost ft4 params stability error-vs-runtime clean
+.PHONY: setup setup-slurm setup-lammps crosscheck law-comparison test-slurm study runs report test bench cost ft4 params stability error-vs-runtime reproduce clean
 
 # install the Debian packages of $(1) that are missing (apt-get options $(2)); nothing when all are there
 define install_missing
@@ -135,9 +135,19 @@ law-comparison: $(RESULTS)/lawcompare/yade.table | setup setup-lammps
 $(RESULTS)/lawcompare/yade.table: studies/lawcompare.py yade_scripts/parameters.py | setup
 	$(PYTHON) studies/lawcompare.py tables $(RESULTS)/lawcompare
 
+## reproduce: the Table 5 campaign at 100 1/s (studies/campaign.py, issue 19): runs what the committed
+##            run table studies/reference/table5_runs.jsonl lacks for STAGES (1: mu_r 0, 2: mu_r 0.1,
+##            3: more seeds, 4: mu_r 0.2), whole series first, as many as fit TIME_LIMIT, from a clean
+##            worktree of HEAD; each complete run's row goes into the run table; then its report
+STAGES ?= 1
+reproduce: | setup
+	$(PYTHON) studies/campaign.py run $(RESULTS)/reproduce --stages $(STAGES) --jobs $(JOBS) $(LIMIT)
+	$(PYTHON) studies/campaign.py report --out report/reproduce
+
 ## cost: the estimated cost of every profile on this machine
 cost: | setup
 	$(PYTHON) studies/profiles.py cost --jobs $(JOBS) --bench $(RESULTS)/bench.json
+	$(PYTHON) studies/campaign.py cost --jobs $(JOBS) --results $(RESULTS)/reproduce
 
 ## params: the run parameters, their defaults and allowed ranges
 params:

@@ -104,3 +104,53 @@ def ols(x, y):
     t = sps.t.ppf(0.975, dof) if dof > 0 else math.nan
     return {"a": float(coef[0]), "b": float(coef[1]), "se_a": math.sqrt(cov[0, 0]), "se_b": math.sqrt(cov[1, 1]),
             "cov_ab": float(cov[0, 1]), "r2": r2, "n": n, "ci95_b": t * math.sqrt(cov[1, 1])}
+
+
+def autocovariance(a, b=None):
+    """Cross-covariance c_ab(t) = (1/n) sum_s (a_s - <a>)(b_{s+t} - <b>) for t = 0 .. n-1
+    (the biased estimator, by FFT); b = a gives the autocovariance."""
+    a = np.asarray(a, dtype=float) - np.mean(a)
+    b = a if b is None else np.asarray(b, dtype=float) - np.mean(b)
+    n = a.size
+    size = 1 << (2 * n - 1).bit_length()
+    fa, fb = np.fft.rfft(a, size), np.fft.rfft(b, size)
+    return np.fft.irfft(np.conj(fa) * fb, size)[:n] / n
+
+
+def iat(x, c=5.0):
+    """Integrated autocorrelation time tau_int = 1/2 + sum_{t=1}^{M} rho(t), in samples, with
+    Sokal's automatic window: the smallest M with M >= c tau_int(M) (Sokal 1997, c = 5).
+    Then var(<x>) = 2 tau_int var(x) / n; an AR(1) series x_t = r x_{t-1} + e_t has
+    tau_int = (1 + r) / (2 (1 - r)).  Returns (tau_int, M)."""
+    x = np.asarray(x, dtype=float)
+    acov = autocovariance(x)
+    if x.size < 2 or acov[0] <= 0:
+        return 0.5, 0
+    rho = acov / acov[0]
+    taus = 0.5 + np.cumsum(rho[1:])
+    for m in range(1, taus.size + 1):
+        if m >= c * taus[m - 1]:
+            return float(taus[m - 1]), m
+    return float(taus[-1]), taus.size
+
+
+def iat_se(x, c=5.0):
+    """Standard error of the mean from the integrated autocorrelation time (iat):
+    SE = sqrt(2 tau_int c(0) / n), c(0) the variance.  Returns (se, tau_int)."""
+    x = np.asarray(x, dtype=float)
+    if x.size < 2:
+        return float("nan"), float("nan")
+    tau, _ = iat(x, c)
+    return math.sqrt(2.0 * tau * float(autocovariance(x)[0]) / x.size), tau
+
+
+def mean_cov(a, b, c=5.0):
+    """The covariance of the means of two series sampled together (tau and sigma of one
+    run): cov(<a>, <b>) = (1/n) [c_ab(0) + sum_{t=1}^{M} (c_ab(t) + c_ba(t))], the window M
+    the larger of the two series' Sokal windows (iat); with b = a it is iat_se(a)^2."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if a.size < 2:
+        return float("nan")
+    m = max(iat(a, c)[1], iat(b, c)[1])
+    cab, cba = autocovariance(a, b), autocovariance(b, a)
+    return float(cab[0] + np.sum(cab[1:m + 1]) + np.sum(cba[1:m + 1])) / a.size

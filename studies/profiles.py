@@ -83,9 +83,9 @@ DEFAULT_THROUGHPUT = {"cohfrict": 1.03e6, "frictvisco": 1.33e6, "viscel": 1.3e6,
                       "viscel_fixed": 2.0e5, "lammps": 3.0e6}
 
 
-def description(row):
-    return ("A%g_" % row["aspect"] if "aspect" in row else "") + \
-        "mus%g_mur%g_phi%.2f_g%g_N%d" % (row["mu_s"], row["mu_r"], row["phi"], row["gamma"], row["N"])
+def description(row, scene="lebc"):
+    """The run name of a table line (parameters.run_name of the validated line)."""
+    return P.run_name(P.validate(row, scene))
 
 
 def scene_of(profile):
@@ -117,7 +117,7 @@ def write_table(profile, path):
                 "one line per independent run\n" % profile)
         f.write(" ".join(["description"] + cols) + "\n")
         for r in rows:
-            f.write(" ".join([description(r)] + [repr(r[c]) for c in cols]) + "\n")
+            f.write(" ".join([description(r, scene_of(profile))] + [repr(r[c]) for c in cols]) + "\n")
     os.replace(tmp, path)
     return rows
 

@@ -75,8 +75,7 @@ def read_params(scene):
         refuse(exc)
     desc = O.tags["description"] if "YADE_BATCH" in os.environ and "description" in O.tags.keys() else None
     if not desc:
-        desc = "%s_mus%g_mur%g_phi%g_g%g_N%d_s%d" % (scene, p["mu_s"], p["mu_r"], p["phi"],
-                                                     p["gamma"], p["N"], p["seed"])
+        desc = "%s_%s" % (scene, parameters.run_name(p))
     return p, desc, sorted(explicit)
 
 
@@ -105,11 +104,23 @@ def git_revision():
         return "unknown"
 
 
+def cpu_model():
+    """This machine's CPU model, as /proc/cpuinfo names it ('unknown' where it does not)."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return "unknown"
+
+
 def provenance(description):
     import yade.config
     from yade import O
     return {"yade_version": yade.config.version, "git_revision": git_revision(),
-            "python": platform.python_version(), "host": socket.gethostname(),
+            "python": platform.python_version(), "host": socket.gethostname(), "cpu_model": cpu_model(),
             "threads": O.numThreads, "description": description,
             "batch_line": os.environ.get("YADE_BATCH", ""), "argv": sys.argv[1:],
             "started_utc": datetime.datetime.utcnow().strftime("%Y-%m-%dT%H:%M:%SZ")}
@@ -244,7 +255,8 @@ class Run:
             self.result[key] = val
         self.t0 = time.time() - state["wall_s"]
         self.result["provenance"].setdefault("resumed", []).append(
-            {"at_shear_step": state["done"], "utc": datetime.datetime.utcnow().strftime("%Y-%m-%dT%H:%M:%SZ")})
+            {"at_shear_step": state["done"], "utc": datetime.datetime.utcnow().strftime("%Y-%m-%dT%H:%M:%SZ"),
+             "host": socket.gethostname(), "cpu_model": cpu_model()})
         _say("%s: resumed from its checkpoint at shear step %d" % (self.description, state["done"]))
 
     def save(self, status, reason=None):

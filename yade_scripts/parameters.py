@@ -96,6 +96,16 @@ def sbc_geometry(N, phi, aspect, d=DIAMETER_M):
     return L, aspect * L
 
 
+def run_name(p):
+    """The name of a run, its result file's stem: every parameter a study varies between
+    its lines, the seed and the resolved contact law among them, e.g.
+    mus0.5_mur0_phi0.60_g100_N2000_frictvisco_s1 (A2_... for the baffled box at H/L = 2).
+    `p` is a validated parameter set (validate), so replicates and laws never collide."""
+    return ("A%g_" % p["aspect"] if p["aspect"] != 1.0 else "") + \
+        "mus%g_mur%g_phi%.2f_g%g_N%d_%s_s%d" % (p["mu_s"], p["mu_r"], p["phi"], p["gamma"], p["N"],
+                                                p["contact_law"], p["seed"])
+
+
 def min_particles(phi):
     """Smallest N whose cubic cell at phi is MIN_CELL_DIAMETERS diameters wide."""
     return int(math.ceil(MIN_CELL_DIAMETERS ** 3 * 6.0 * phi / math.pi))

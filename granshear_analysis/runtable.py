@@ -1,0 +1,356 @@
+"""The committed run table: one summary row per complete run, enough to redo any analysis
+once the result files are gone.
+
+* run_row(result)          the row of one complete result file (a dict)
+* read(path)               the table as a tidy DataFrame, one row per run (empty if none)
+* append(path, rows, ...)  add rows atomically; deduplicated by key; a row whose parameters
+                           differ from its design line is refused
+* collect(folder, path, design)   the complete result files of a folder into the table
+* local_throughput(folder) this machine's shear throughput from the result files there
+* column(rows)             per series the yield locus tau = tau_0 + mu_i sigma over phi,
+                           seeds at one phi averaged first, SE(mu_i) propagated (locus_fit)
+
+The file is JSON lines (one run a line), sorted by key.  Each row holds the parameters
+with the seed, per window (WINDOWS) the means of tau, sigma, p, tau/sigma and tau_zy with
+their block SE (stats.block_se) and autocorrelation SE (stats.iat_se), the covariance of
+the means of tau and sigma (stats.mean_cov), the mean contact and kinetic stress tensors,
+Z, the overlap, the inertial number, the cost with this machine's throughput and CPU, the
+provenance (YADE version, git revision, dirty or not, measured_utc), and the block means
+of every BLOCK_STRAIN of strain (all tensor components, Z, overlap).
+"""
+import json
+import math
+import os
+import tempfile
+
+import numpy as np
+import pandas as pd
+
+from .stats import block_se, iat_se, mean_cov, ratio_se
+
+FORMAT = "granshear-runrow/1"
+WINDOWS = ((3.0, 12.0), (3.0, 6.0), (6.0, 12.0))
+MAIN_WINDOW = "3-12"
+BLOCK_STRAIN = 0.25
+TENSOR = ("s_xx", "s_xy", "s_xz", "s_yx", "s_yy", "s_yz", "s_zx", "s_zy", "s_zz")
+KINETIC = ("k_xx", "k_yy", "k_zz", "k_xy", "k_xz", "k_yz")
+BLOCK_COLUMNS = TENSOR + KINETIC + ("Z", "overlap_mean_d")
+# the parameters a design line and a row must agree on (all but run control)
+PARAM_KEYS = ("mu_s", "mu_r", "phi", "gamma", "N", "dt_frac", "strain_end", "sample_strain", "seed",
+              "contact_law", "rolling_law", "pack_rate", "pack_v_rms", "stiffness_scale")
+
+
+class RunTableError(ValueError):
+    """A row refused: its parameters differ from the design line its key names."""
+
+
+def _g(x, digits=7):
+    """A float cut to `digits` significant digits (the table stays small); NaN as None."""
+    x = float(x)
+    return None if not math.isfinite(x) else float("%.*g" % (digits, x))
+
+
+def window_name(w):
+    return "%g-%g" % w
+
+
+def _stats(x):
+    se, _ = block_se(x)
+    se_iat, tau = iat_se(x)
+    return {"mean": _g(np.mean(x)), "se": _g(se), "se_iat": _g(se_iat), "tau_int": _g(tau, 4)}
+
+
+def window_stats(series, w):
+    """The means and SEs of one window [w0, w1] of a run's series (compression positive:
+    tau = -s_yz, sigma = s_zz, p = tr(s)/3, mu_app = <tau>/<sigma>)."""
+    strain = np.asarray(series["strain"], dtype=float)
+    sel = (strain >= w[0] - 1e-12) & (strain <= w[1] + 1e-12)
+    col = {c: np.asarray(series[c], dtype=float)[sel] for c in TENSOR + KINETIC + ("Z", "overlap_mean_d")}
+    tau, sig = -col["s_yz"], col["s_zz"]
+    p = (col["s_xx"] + col["s_yy"] + col["s_zz"]) / 3.0
+    mu = ratio_se(tau, sig)
+    return {"n_samples": int(sel.sum()), "tau_Pa": _stats(tau), "sigma_Pa": _stats(sig), "p_Pa": _stats(p),
+            "tau_zy_Pa": _stats(-col["s_zy"]),
+            "mu_app": {"mean": _g(mu["mean"]), "se": _g(mu["se"]),
+                       "se_iat": _g(iat_se((tau - mu["mean"] * sig) / np.mean(sig))[0])},
+            "cov_tau_sigma_Pa2": _g(mean_cov(tau, sig)),
+            "stress_Pa": {c: _g(np.mean(col[c])) for c in TENSOR},
+            "kinetic_Pa": {c: _g(np.mean(col[c])) for c in KINETIC},
+            "Z": _g(np.mean(col["Z"])), "overlap_mean_d": _g(np.mean(col["overlap_mean_d"]))}
+
+
+def block_means(series, every=BLOCK_STRAIN):
+    """Means over consecutive strain blocks [k every, (k+1) every) of BLOCK_COLUMNS."""
+    strain = np.asarray(series["strain"], dtype=float)
+    k = np.floor(strain / every + 1e-9).astype(int)
+    out = {"strain_from": [], "n": []}
+    out.update({c: [] for c in BLOCK_COLUMNS})
+    for b in range(int(k.max()) + 1 if k.size else 0):
+        sel = k == b
+        if not sel.any():
+            continue
+        out["strain_from"].append(_g(b * every))
+        out["n"].append(int(sel.sum()))
+        for c in BLOCK_COLUMNS:
+            out[c].append(_g(np.mean(np.asarray(series[c], dtype=float)[sel]), 6))
+    return out
+
+
+def run_row(result, key):
+    """The run-table row of one complete result file (a loaded granshear-result/1 dict)."""
+    if result.get("status") != "complete":
+        raise RunTableError("%s: status %r, not complete" % (key, result.get("status")))
+    p, d, prov, cost = result["params"], result["derived"], result["provenance"], result["cost"]
+    series = result["series"]
+    win = {window_name(w): window_stats(series, w) for w in WINDOWS}
+    main = win[MAIN_WINDOW]
+    sigma = main["sigma_Pa"]["mean"]
+    rev = prov.get("git_revision", "unknown")
+    last = (prov.get("resumed") or [{}])[-1]
+    return {"format": FORMAT, "key": key, "scene": result["scene"],
+            "params": {k: p[k] for k in PARAM_KEYS},
+            "windows": win,
+            "inertial_number": _g(p["gamma"] * d["d_m"] / math.sqrt(sigma / d["density_kg_m3"])) if sigma > 0 else None,
+            "sigma_dkn": _g(sigma * d["d_m"] / d["kn_target_N_m"]),
+            "phi_end": _g(d.get("phi_end", math.nan)),
+            "structure_end": _g(result.get("structure", {}).get("end", math.nan)),
+            "contact": {"law": result["contact"]["law"], "rolling_law": result["contact"]["rolling_law"],
+                        "deviation_from_paper": result["contact"].get("deviation_from_paper")},
+            "cost": {"wall_s": _g(cost.get("wall_s", math.nan)), "particle_steps": cost.get("particle_steps"),
+                     "shear_particle_steps_per_s": _g(cost.get("shear_particle_steps_per_s", math.nan), 4),
+                     "segments": 1 + len(prov.get("resumed") or []),
+                     "host": last.get("host", prov.get("host")),
+                     "cpu_model": last.get("cpu_model", prov.get("cpu_model", "unknown"))},
+            "provenance": {"yade_version": prov.get("yade_version"), "git_revision": rev.replace("+dirty", ""),
+                           "dirty": rev.endswith("+dirty"), "measured_utc": prov.get("written_utc")},
+            "blocks": block_means(series)}
+
+
+def read_rows(path):
+    """The rows of a run table as dicts (none if the file does not exist)."""
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return [json.loads(line) for line in f if line.strip()]
+
+
+def flatten(row):
+    """The tidy columns of one row: parameters, the main window's values and the
+    sub-windows' with a _w<from>_<to> suffix, cost and provenance."""
+    out = {"key": row["key"], "scene": row["scene"]}
+    out.update(row["params"])
+    for name, w in row["windows"].items():
+        suffix = "" if name == MAIN_WINDOW else "_w" + name.replace("-", "_")
+        for q in ("tau_Pa", "sigma_Pa", "p_Pa", "tau_zy_Pa", "mu_app"):
+            unit = q[q.find("_Pa"):] if q.endswith("_Pa") else ""
+            base = q[: len(q) - len(unit)]
+            out[q + suffix] = w[q]["mean"]
+            out[base + "_se" + unit + suffix] = w[q]["se"]
+            out[base + "_se_iat" + unit + suffix] = w[q]["se_iat"]
+        out["cov_tau_sigma_Pa2" + suffix] = w["cov_tau_sigma_Pa2"]
+        if suffix == "":
+            for c, v in w["stress_Pa"].items():
+                out[c + "_Pa"] = v
+            for c, v in w["kinetic_Pa"].items():
+                out[c + "_Pa"] = v
+            out["Z"], out["overlap_mean_d"] = w["Z"], w["overlap_mean_d"]
+    for k in ("inertial_number", "sigma_dkn", "phi_end", "structure_end"):
+        out[k] = row.get(k)
+    out.update({"wall_s": row["cost"]["wall_s"], "particle_steps": row["cost"]["particle_steps"],
+                "particle_steps_per_s": row["cost"]["shear_particle_steps_per_s"],
+                "cpu_model": row["cost"]["cpu_model"]})
+    out.update(row["provenance"])
+    return out
+
+
+def read(path):
+    """The run table as a tidy DataFrame, one row per run, or an empty one."""
+    rows = read_rows(path)
+    return pd.DataFrame([flatten(r) for r in rows]) if rows else pd.DataFrame()
+
+
+def check_row(row, design):
+    """Refuse a row whose parameters differ from the design line of its key (design:
+    {key: validated params}); a key not in the design is refused too."""
+    if row["key"] not in design:
+        raise RunTableError("%s: not a line of the campaign's design" % row["key"])
+    want = design[row["key"]]
+    diff = [(k, row["params"].get(k), want.get(k)) for k in PARAM_KEYS if row["params"].get(k) != want.get(k)]
+    if diff:
+        raise RunTableError("%s: made with other parameters than its design line (%s)" % (
+            row["key"], ", ".join("%s %r, the design %r" % d for d in diff)))
+
+
+def append(path, new_rows, design=None):
+    """Add rows to the table at `path` atomically (a temporary file renamed over it), sorted
+    by key.  A key the table holds already is kept as it is (a committed row is never
+    replaced).  Returns the keys added.  Raises RunTableError, writing nothing, if any row
+    differs from its design line."""
+    if design is not None:
+        for r in new_rows:
+            check_row(r, design)
+    rows = {r["key"]: r for r in read_rows(path)}
+    added = []
+    for r in new_rows:
+        if r["key"] not in rows:
+            rows[r["key"]] = r
+            added.append(r["key"])
+    if not added:
+        return []
+    folder = os.path.dirname(os.path.abspath(path))
+    os.makedirs(folder, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-", suffix=".jsonl")
+    try:
+        with os.fdopen(fd, "w") as f:
+            for k in sorted(rows):
+                f.write(json.dumps(rows[k], sort_keys=True, separators=(",", ":")) + "\n")
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
+    return added
+
+
+def _complete_results(folder):
+    """(key, result) of the complete result files of a folder."""
+    if not os.path.isdir(folder):
+        return
+    for name in sorted(os.listdir(folder)):
+        if not name.endswith(".json") or name.startswith(".") or name.endswith(".ckpt.json") or name == "bench.json":
+            continue
+        try:
+            with open(os.path.join(folder, name)) as f:
+                r = json.load(f)
+        except (OSError, ValueError):
+            continue
+        if r.get("status") == "complete" and str(r.get("format", "")).startswith("granshear-result/"):
+            yield name[:-5], r
+
+
+def collect(folder, path, design):
+    """Append the rows of the complete runs of `folder` that the table at `path` lacks and
+    the design holds; a run whose parameters differ from its line is refused (RunTableError)."""
+    held = {r["key"] for r in read_rows(path)}
+    new = [run_row(r, key) for key, r in _complete_results(folder) if key not in held and key in design]
+    return append(path, new, design)
+
+
+def local_throughput(folder):
+    """{law: median shear particle-steps/s} of the complete runs in `folder` (this machine's)."""
+    seen = {}
+    for _, r in _complete_results(folder):
+        rate = r.get("cost", {}).get("shear_particle_steps_per_s")
+        if rate:
+            seen.setdefault(r["params"]["contact_law"], []).append(rate)
+    return {law: float(np.median(v)) for law, v in seen.items()}
+
+
+SERIES = ["mu_s", "mu_r", "gamma", "contact_law"]
+
+
+def locus_gradient(x, y):
+    """The OLS slope b = Sxy/Sxx of y = a + b x and its gradient: db/dy_i = (x_i - <x>)/Sxx,
+    db/dx_i = ((y_i - <y>) - 2 b (x_i - <x>))/Sxx.  Returns (b, a, db/dx, db/dy)."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    dx, dy = x - x.mean(), y - y.mean()
+    sxx = float(dx @ dx)
+    b = float(dx @ dy) / sxx
+    return b, float(y.mean() - b * x.mean()), (dy - 2.0 * b * dx) / sxx, dx / sxx
+
+
+def locus_fit(sigma, tau, var_sigma, var_tau, cov):
+    """The yield locus tau = tau_0 + mu_i sigma through the points (sigma_i, tau_i), an OLS
+    line with an intercept (the paper's Table 5), with SE(mu_i) propagated from each point's
+    2x2 covariance (var_sigma_i, var_tau_i, cov_i) through the slope's gradient (locus_gradient):
+        var(mu_i) = sum_i g_i^T C_i g_i,  g_i = (d mu_i/d sigma_i, d mu_i/d tau_i).
+    Also the residual SE of the slope (what the scatter about the line says) and the chi^2
+    of the residuals against the propagated point variances (about n - 2 for a straight locus).
+    Returns {'mu_i', 'mu_i_se', 'tau0_Pa', 'mu_i_se_resid', 'chi2', 'n'}."""
+    from .stats import ols
+    sigma, tau = np.asarray(sigma, float), np.asarray(tau, float)
+    b, a, gx, gy = locus_gradient(sigma, tau)
+    var = float(np.sum(gx ** 2 * np.asarray(var_sigma) + gy ** 2 * np.asarray(var_tau) + 2 * gx * gy * np.asarray(cov)))
+    resid = tau - a - b * sigma
+    var_r = np.asarray(var_tau) + b ** 2 * np.asarray(var_sigma) - 2 * b * np.asarray(cov)
+    f = ols(sigma, tau)
+    return {"mu_i": b, "mu_i_se": math.sqrt(var), "tau0_Pa": a, "mu_i_se_resid": f["se_b"],
+            "chi2": float(np.sum(resid ** 2 / var_r)), "n": int(sigma.size)}
+
+
+def scatter_factor(g):
+    """(k_tau^2, k_sigma^2, dof): the seed scatter over the run SE, pooled over the phi of
+    `g` that have two or more seeds: k^2 = sum (n-1) s^2 / sum (n-1) <se^2>, s the sample SD
+    over seeds and se a run's own SE (the larger of block and autocorrelation SE).  NaN with
+    dof 0 where no phi has a replicate."""
+    num_t = num_s = den_t = den_s = 0.0
+    dof = 0
+    for _, h in g.groupby("phi"):
+        n = len(h)
+        if n < 2:
+            continue
+        num_t += (n - 1) * float(np.var(h.tau_Pa, ddof=1))
+        num_s += (n - 1) * float(np.var(h.sigma_Pa, ddof=1))
+        den_t += (n - 1) * float(np.mean(run_se(h, "tau") ** 2))
+        den_s += (n - 1) * float(np.mean(run_se(h, "sigma") ** 2))
+        dof += n - 1
+    if not dof:
+        return math.nan, math.nan, 0
+    return num_t / den_t, num_s / den_s, dof
+
+
+def run_se(h, q):
+    """A run's own SE of tau or sigma: the larger of its block and autocorrelation SE."""
+    return np.maximum(h[q + "_se_Pa"].to_numpy(float), h[q + "_se_iat_Pa"].to_numpy(float))
+
+
+def column(rows, paper_rel_sd=None):
+    """Per series (mu_s, mu_r, gamma, contact_law) with 3 or more phi: the yield locus over
+    the phi, seeds at one phi averaged first, each point's uncertainty its runs' own SE
+    scaled by the seed scatter (scatter_factor: of the series where it has replicates, else
+    pooled over the series of the same mu_r and law, never below 1: a run's SE is a floor).
+    paper_rel_sd: the relative SD of tau of one run at the paper's setting; gives
+    mu_i_se_paper, the paper's own likely noise on its mu_i, with one run per phi.
+    Returns one row per series: mu_i, mu_i_se, tau0_Pa, mu_i_se_resid, chi2, n_phi, n_runs,
+    k2_tau, k2_sigma, scatter_from ('series', 'pooled', 'none'), and the sub-windows'
+    mu_i (3-6, 6-12) with their SEs."""
+    if rows is None or not len(rows):
+        return pd.DataFrame()
+    pooled = {}
+    for key, g in rows.groupby(["mu_r", "contact_law"]):
+        pooled[key] = scatter_factor(g)
+    out = []
+    for key, g in rows.groupby(SERIES, sort=True):
+        if g.phi.nunique() < 3:
+            continue
+        kt, ks, dof = scatter_factor(g)
+        source = "series"
+        if not dof:
+            kt, ks, dof = pooled[(key[1], key[3])]
+            source = "pooled" if dof else "none"
+        kt, ks = (1.0 if not dof else max(1.0, kt)), (1.0 if not dof else max(1.0, ks))
+        rec = dict(zip(SERIES, key), n_phi=int(g.phi.nunique()), n_runs=len(g), k2_tau=kt, k2_sigma=ks,
+                   scatter_dof=dof, scatter_from=source)
+        for suffix in ("", "_w3_6", "_w6_12"):
+            pts = []
+            for phi, h in g.groupby("phi"):
+                n = len(h)
+                st, ss = (np.maximum(h["tau_se_Pa" + suffix], h["tau_se_iat_Pa" + suffix]),
+                          np.maximum(h["sigma_se_Pa" + suffix], h["sigma_se_iat_Pa" + suffix]))
+                pts.append((phi, h["sigma_Pa" + suffix].mean(), h["tau_Pa" + suffix].mean(),
+                            ks * float(np.mean(ss ** 2)) / n, kt * float(np.mean(st ** 2)) / n,
+                            math.sqrt(kt * ks) * float(np.mean(h["cov_tau_sigma_Pa2" + suffix])) / n))
+            phi, sig, tau, vs, vt, cv = (np.array(c) for c in zip(*pts))
+            f = locus_fit(sig, tau, vs, vt, cv)
+            if suffix == "":
+                rec.update(f)
+                rec.update(phi_min=float(phi.min()), phi_max=float(phi.max()))
+                if paper_rel_sd is not None:
+                    _, _, _, gy = locus_gradient(sig, tau)
+                    rec["mu_i_se_paper"] = float(math.sqrt(np.sum((gy * paper_rel_sd * tau) ** 2)))
+            else:
+                rec["mu_i" + suffix], rec["mu_i_se" + suffix] = f["mu_i"], f["mu_i_se"]
+        out.append(rec)
+    return pd.DataFrame(out)

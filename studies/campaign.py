@@ -1,0 +1,283 @@
+"""The Table 5 campaign: the 100 1/s column measured the paper's way, run by run (issue 19).
+
+    /usr/bin/python3 studies/campaign.py cost    [--stages 1,2] [--jobs 2]
+    /usr/bin/python3 studies/campaign.py table   PATH [--stages 1] [--time-left 2.5h] [--jobs 2]
+    /usr/bin/python3 studies/campaign.py run     RESULTS [--stages 1] [--time-limit 2.5h] [--jobs 2]
+    /usr/bin/python3 studies/campaign.py collect RESULTS
+    /usr/bin/python3 studies/campaign.py report  [--out report/reproduce]
+
+The setting is the paper-equivalent one (profiles.PROFILES["paper_equivalent"]: N = 2000,
+dt = tc/15, gamma*t to 12), averaged over 3-12; every run also reports 3-6 and 6-12.
+Stages, each a result on its own:
+1. mu_r = 0: mu_s {0.5, 0.3, 0.7, 0.1, 0.9} x the seven phi, with both frictvisco (the
+   default law at mu_r = 0) and cohfrict (the default at mu_r > 0, so that the rolling
+   effect is measured within one law), plus a second seed at phi 0.61 and 0.62;
+2. mu_r = 0.1 with cohfrict, the same lines;
+3. more seeds at phi 0.61 and 0.62 where SE(mu_i) is still above its target (SE_TARGET);
+4. mu_r = 0.2, as stages 2 and 3.
+Stages 2-4 wait on the screening of eq. 5's readings (issue 20); the default is stage 1.
+
+A complete run's row goes into the committed run table RUN_TABLE
+(granshear_analysis.runtable); a line that table holds is never run again.  `run` writes
+the table of what it lacks, whole series first and only as many lines as fit the time left
+at 1.3 x this machine's estimate, runs it from a clean git worktree of HEAD (a run never
+picks up half-made edits, and its row's revision is the code that made it), and collects.
+"""
+import argparse
+import math
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path[:0] = [ROOT, HERE, os.path.join(ROOT, "yade_scripts")]
+
+import parameters as P  # noqa: E402
+import profiles  # noqa: E402
+import run_batch  # noqa: E402
+from granshear_analysis import runtable  # noqa: E402
+
+SETTING = dict(profiles.PROFILES["paper_equivalent"]["fixed"], window_start=3.0)
+GAMMA = 100.0
+MU_S = (0.5, 0.3, 0.7, 0.1, 0.9)          # mu_s 0.5 first: the series whose gap was measured
+PHI = profiles.PHI_PAPER
+REPLICATE_PHI = (0.61, 0.62)              # the highest sigma: most of the slope's variance
+STAGES = {1: [(0.0, "frictvisco"), (0.0, "cohfrict")], 2: [(0.1, "cohfrict")], 4: [(0.2, "cohfrict")]}
+SE_TARGET = {0.0: 0.004, 0.1: 0.01, 0.2: 0.01}
+START_FACTOR = 1.3                        # start a run only if the time left is 1.3 x its estimate
+RUN_TABLE = os.path.join(HERE, "reference", "table5_runs.jsonl")
+
+
+def line(mu_s, mu_r, law, phi, seed):
+    """One validated run of the campaign."""
+    return P.validate(dict(SETTING, mu_s=mu_s, mu_r=mu_r, contact_law=law, phi=phi, gamma=GAMMA, seed=seed))
+
+
+def series_lines(mu_s, mu_r, law, seeds=(1,)):
+    """A series' seven phi at seed 1, then the replicates at REPLICATE_PHI."""
+    out = [line(mu_s, mu_r, law, phi, 1) for phi in PHI]
+    return out + [line(mu_s, mu_r, law, phi, s) for s in seeds if s != 1 for phi in REPLICATE_PHI]
+
+
+def extra_seeds(rows, mu_r, law):
+    """Stage 3: for each series of (mu_r, law) whose SE(mu_i) in the run table is above its
+    target, one more seed at each of REPLICATE_PHI."""
+    out = []
+    loci = runtable.column(rows) if len(rows) else None
+    for mu_s in MU_S:
+        if loci is None:
+            break
+        sel = loci[(loci.mu_s == mu_s) & (loci.mu_r == mu_r) & (loci.contact_law == law)]
+        if sel.empty or not sel.mu_i_se.iloc[0] > SE_TARGET[mu_r]:
+            continue
+        have = rows[(rows.mu_s == mu_s) & (rows.mu_r == mu_r) & (rows.contact_law == law)]
+        nxt = int(have.seed.max()) + 1
+        out += [line(mu_s, mu_r, law, phi, nxt) for phi in REPLICATE_PHI]
+    return out
+
+
+def design(stages, rows=None):
+    """The campaign's lines for `stages`, in the order they run: whole series first."""
+    out = []
+    for st in sorted(stages):
+        if st == 3:
+            for k in (2, 4):
+                if k in stages and rows is not None:
+                    for mu_r, law in STAGES[k]:
+                        out += extra_seeds(rows, mu_r, law)
+            continue
+        for mu_s in MU_S:
+            for mu_r, law in STAGES[st]:
+                out += series_lines(mu_s, mu_r, law, seeds=(1, 2))
+    return out
+
+
+def missing(lines, held):
+    """The lines whose run name the run table does not hold."""
+    return [p for p in lines if P.run_name(p) not in held]
+
+
+def estimate_s(p, throughput, done=0.0):
+    """Estimated wall seconds of one run at this machine's throughput (particle-steps/s of
+    its law), what is left of it if a checkpoint holds `done` of its shear."""
+    steps = profiles.steps(p) if not done else P.shear_schedule(p, P.contact_values(p)["dt_s"])[0] * (1 - done)
+    return steps * p["N"] / throughput[p["contact_law"]]
+
+
+def fit(lines, seconds, jobs, time_left_s, factor=START_FACTOR):
+    """The first lines, in order, that `jobs` parallel slots finish within time_left_s, each
+    started only while the time left exceeds `factor` x its estimate (seconds[i])."""
+    if time_left_s is None:
+        return list(lines)
+    slots, out = [0.0] * max(jobs, 1), []
+    for p, s in zip(lines, seconds):
+        k = min(range(len(slots)), key=slots.__getitem__)
+        if time_left_s - slots[k] < factor * s:
+            break
+        slots[k] += s
+        out.append(p)
+    return out
+
+
+def throughput_here(results):
+    """({law: particle-steps/s}, source): the shear throughput of this machine's recent
+    complete or checkpointed runs in `results` where there are some, else its benchmark
+    (results/bench.json), else the defaults (profiles.throughput)."""
+    tp, source = profiles.throughput(os.path.join(ROOT, "results", "bench.json"))
+    seen = runtable.local_throughput(results)
+    for law, rate in seen.items():
+        tp[law] = rate
+    if seen:
+        source = "this machine's runs in %s (%s)" % (results, ", ".join("%s %.3g" % kv for kv in sorted(seen.items())))
+    return tp, source
+
+
+def write_table(path, lines, results):
+    """The yade-batch table of `lines` (named by parameters.run_name)."""
+    cols = ["mu_s", "mu_r", "contact_law", "phi", "gamma", "seed"] + sorted(SETTING)
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        f.write("# granshear Table 5 campaign (studies/campaign.py): what %s lacks, whole series first\n"
+                % os.path.relpath(RUN_TABLE, ROOT))
+        f.write(" ".join(["description"] + cols) + "\n")
+        for p in lines:
+            f.write(" ".join([P.run_name(p)] + [repr(p[c]) for c in cols]) + "\n")
+    os.replace(tmp, path)
+
+
+def plan(stages, results, jobs, time_left_s, table_path=RUN_TABLE):
+    """(lines to run now, every line still missing, throughput source): what the run table
+    lacks for `stages`, resumed runs first (their checkpoints are here), sized to the time."""
+    rows = runtable.read(table_path)
+    held = set(rows.key) if len(rows) else set()
+    todo = missing(design(stages, rows if len(rows) else None), held)
+    done = [run_batch.checkpoint_share(results, P.run_name(p), p) for p in todo]
+    order = sorted(range(len(todo)), key=lambda i: (done[i] == 0, i))
+    todo, done = [todo[i] for i in order], [done[i] for i in order]
+    tp, source = throughput_here(results)
+    secs = [estimate_s(p, tp, f) for p, f in zip(todo, done)]
+    return fit(todo, secs, jobs, time_left_s), todo, secs, source
+
+
+def pinned_tree(results):
+    """A clean git worktree of HEAD under results/pinned/<revision> (made once per revision):
+    the campaign's runs start from there.  Says so if the working tree has uncommitted changes
+    (they are not in the runs)."""
+    rev = subprocess.run(["git", "-C", ROOT, "rev-parse", "HEAD"], capture_output=True, text=True,
+                         check=True).stdout.strip()
+    dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"],
+                           capture_output=True, text=True).stdout.strip()
+    if dirty:
+        print("granshear: the working tree has uncommitted changes; the runs use HEAD %s without them" % rev[:10])
+    path = os.path.join(os.path.abspath(results), "pinned", rev[:12])
+    if not os.path.isdir(path):
+        subprocess.run(["git", "-C", ROOT, "worktree", "prune"], check=False)
+        subprocess.run(["git", "-C", ROOT, "worktree", "add", "--detach", path, rev], check=True,
+                       stdout=subprocess.DEVNULL)
+    return path, rev
+
+
+def collect(results, table_path=RUN_TABLE):
+    """Append the complete runs of `results` that the run table lacks; returns the keys added."""
+    design_lines = {P.run_name(p): p for p in design((1, 2, 4))}
+    added = runtable.collect(results, table_path, design_lines)
+    for key in added:
+        print("granshear: run table + %s" % key)
+    print("granshear: %s holds %d runs (%d added)" % (os.path.relpath(table_path, ROOT),
+                                                       len(runtable.read(table_path)), len(added)))
+    return added
+
+
+def cost_lines(stages, results, jobs):
+    """The campaign's cost: every stage's lines, what the run table lacks, at this machine's
+    throughput and at the default one."""
+    rows = runtable.read(RUN_TABLE)
+    held = set(rows.key) if len(rows) else set()
+    tp, source = throughput_here(results)
+    out = []
+    for st in sorted(stages):
+        lines = design([st], rows if len(rows) else None)
+        todo = missing(lines, held)
+        here = sum(estimate_s(p, tp) for p in todo) / 3600.0
+        dflt = sum(estimate_s(p, profiles.DEFAULT_THROUGHPUT) for p in todo) / 3600.0
+        out.append("stage %d: %d lines, %d in the run table, %d to run: %.1f core-hours here (%.1f h on %d cores),"
+                   " %.1f at the default throughput" % (st, len(lines), len(lines) - len(todo), len(todo),
+                                                         here, here / jobs, jobs, dflt))
+    out.append("throughput: " + source)
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    stages = dict(type=lambda s: [int(x) for x in s.split(",")], default=[1],
+                  help="stages, comma separated (1 mu_r 0; 2 mu_r 0.1; 3 more seeds; 4 mu_r 0.2)")
+    c = sub.add_parser("cost")
+    c.add_argument("--stages", **dict(stages, default=[1, 2, 3, 4]))
+    c.add_argument("--results", default=os.path.join(ROOT, "results", "reproduce"))
+    c.add_argument("--jobs", type=int, default=2)
+    t = sub.add_parser("table")
+    t.add_argument("path")
+    t.add_argument("--stages", **stages)
+    t.add_argument("--time-left", default=None)
+    t.add_argument("--jobs", type=int, default=2)
+    r = sub.add_parser("run")
+    r.add_argument("results")
+    r.add_argument("--stages", **stages)
+    r.add_argument("--time-limit", default=None)
+    r.add_argument("--jobs", type=int, default=2)
+    k = sub.add_parser("collect")
+    k.add_argument("results")
+    rp = sub.add_parser("report")
+    rp.add_argument("--out", default=os.path.join(ROOT, "report", "reproduce"))
+    a = ap.parse_args(argv)
+    try:
+        for s in getattr(a, "stages", []):
+            if s not in (1, 2, 3, 4):
+                raise ValueError("--stages: %r is not a stage; stages are 1, 2, 3, 4" % s)
+        left = getattr(a, "time_left", None) or getattr(a, "time_limit", None)
+        left_s = None if left is None else run_batch.duration_s(left)
+    except ValueError as exc:
+        print("granshear: %s; nothing was run" % exc)
+        return 2
+    if a.cmd == "cost":
+        print("\n".join("granshear: " + s for s in cost_lines(a.stages, a.results, a.jobs)))
+        return 0
+    if a.cmd == "collect":
+        collect(a.results)
+        return 0
+    if a.cmd == "report":
+        from granshear_analysis import campaign_report
+        print(campaign_report.write(runtable.read(RUN_TABLE), a.out))
+        return 0
+    results = a.results if a.cmd == "run" else os.path.dirname(os.path.abspath(a.path))
+    now, todo, secs, source = plan(a.stages, results, a.jobs, left_s)
+    print("granshear: campaign stages %s: %d lines missing from the run table (%.1f core-hours at %s);"
+          " %d fit %s" % (",".join(map(str, a.stages)), len(todo), sum(secs) / 3600.0, source, len(now),
+                          "the time left (%s, each started with %.1f x its estimate to spare)" % (left, START_FACTOR)
+                          if left else "(no time limit)"))
+    if a.cmd == "table":
+        write_table(a.path, now, results)
+        return 0
+    if a.cmd == "run":
+        collect(a.results)
+        if not now:
+            return 0
+        path = os.path.join(a.results, "study.table")
+        write_table(path, now, a.results)
+        tree, rev = pinned_tree(a.results)
+        print("granshear: running %d lines from the clean worktree %s (HEAD %s)" % (len(now), tree, rev[:10]))
+        cmd = [sys.executable, os.path.join(tree, "studies", "run_batch.py"), path, a.results, "--jobs", str(a.jobs),
+               "--scene", os.path.join(tree, "yade_scripts", "lebc_shear.py")]
+        if left:
+            cmd += ["--time-limit", str(left_s)]
+        rc = subprocess.call(cmd)
+        collect(a.results)
+        return rc
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
