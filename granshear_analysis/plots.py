@@ -195,6 +195,37 @@ def fig7_mu_i(loci, published, path, label):
     return _save(fig, path, label + "  Error bars: 95 % CI of the slope.")
 
 
+def fig7_column(col, published, path, label, gamma=100.0):
+    """Fig. 7 of the campaign: mu_i against mu_s, one panel per contact law, error bars
+    +- 1 SE (propagated, runtable.column), beside the paper's Table 5 at `gamma` with its own
+    likely noise (+- mu_i_se_paper of the same series, where known)."""
+    if col.empty:
+        return None
+    laws = sorted(col.contact_law.unique())
+    fig, axes = plt.subplots(1, len(laws), figsize=(5.0 * len(laws), 4.2), sharey=True, squeeze=False)
+    for ax, law in zip(axes[0], laws):
+        g = col[col.contact_law == law]
+        for k, (mu_r, s) in enumerate(g.groupby("mu_r")):
+            c = "C%d" % int(round(mu_r * 10))
+            s = s.sort_values("mu_s")
+            ax.errorbar(s.mu_s, s.mu_i, yerr=s.mu_i_se, marker="o", color=c, capsize=3,
+                        label=r"this study, $\mu_r$ = %g" % mu_r)
+            p = published[np.isclose(published.gamma_1_s, gamma) & np.isclose(published.mu_r, mu_r)]
+            p = p[p.mu_s.isin(s.mu_s)] if len(s) < 3 else p
+            if len(p):
+                err = s.set_index("mu_s").reindex(p.mu_s).get("mu_i_se_paper")
+                ax.errorbar(p.mu_s + 0.01, p.mu_i, yerr=None if err is None else err.to_numpy(), marker="o",
+                            mfc="none", ls=":", color=c, capsize=2,
+                            label=r"paper Table 5, $\mu_r$ = %g (bars: its likely noise)" % mu_r)
+        ax.axhline(REGIME_BOUNDARY_MU_I, color="0.4", lw=0.8, ls="--")
+        ax.set_title("%s, %g 1/s" % (law, gamma))
+        ax.set_xlabel(r"sliding friction $\mu_s$")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0][0].set_ylabel(r"internal friction $\mu_i$ (-)")
+    return _save(fig, path, label + "  Error bars: +- 1 SE.")
+
+
 def fig8_overlap(runs, path, label, mu_s=0.3):
     """Fig. 8: mean overlap against mu_r and shear rate at mu_s = 0.3."""
     g = runs[np.isclose(runs.mu_s, mu_s)]

@@ -8,7 +8,9 @@ once the result files are gone.
 * collect(folder, path, design)   the complete result files of a folder into the table
 * local_throughput(folder) this machine's shear throughput from the result files there
 * column(rows)             per series the yield locus tau = tau_0 + mu_i sigma over phi,
-                           seeds at one phi averaged first, SE(mu_i) propagated (locus_fit)
+                           seeds at one phi averaged first (series_points), SE(mu_i)
+                           propagated from the points (locus_fit), the point uncertainties
+                           scaled by the seed scatter (scatter_factors)
 
 The file is JSON lines (one run a line), sorted by key.  Each row holds the parameters
 with the seed, per window (WINDOWS) the means of tau, sigma, p, tau/sigma and tau_zy with
@@ -38,6 +40,9 @@ BLOCK_COLUMNS = TENSOR + KINETIC + ("Z", "overlap_mean_d")
 # the parameters a design line and a row must agree on (all but run control)
 PARAM_KEYS = ("mu_s", "mu_r", "phi", "gamma", "N", "dt_frac", "strain_end", "sample_strain", "seed",
               "contact_law", "rolling_law", "pack_rate", "pack_v_rms", "stiffness_scale")
+
+
+SERIES = ["mu_s", "mu_r", "gamma", "contact_law"]
 
 
 class RunTableError(ValueError):
@@ -248,9 +253,6 @@ def local_throughput(folder):
     return {law: float(np.median(v)) for law, v in seen.items()}
 
 
-SERIES = ["mu_s", "mu_r", "gamma", "contact_law"]
-
-
 def locus_gradient(x, y):
     """The OLS slope b = Sxy/Sxx of y = a + b x and its gradient: db/dy_i = (x_i - <x>)/Sxx,
     db/dx_i = ((y_i - <y>) - 2 b (x_i - <x>))/Sxx.  Returns (b, a, db/dx, db/dy)."""
@@ -283,11 +285,12 @@ def locus_fit(sigma, tau, var_sigma, var_tau, cov):
 def scatter_factor(g):
     """(k_tau^2, k_sigma^2, dof): the seed scatter over the run SE, pooled over the phi of
     `g` that have two or more seeds: k^2 = sum (n-1) s^2 / sum (n-1) <se^2>, s the sample SD
-    over seeds and se a run's own SE (the larger of block and autocorrelation SE).  NaN with
-    dof 0 where no phi has a replicate."""
+    over seeds and se a run's own SE (the larger of block and autocorrelation SE); the runs
+    of one point are those of one series and phi.  NaN with dof 0 where no point has a
+    replicate."""
     num_t = num_s = den_t = den_s = 0.0
     dof = 0
-    for _, h in g.groupby("phi"):
+    for _, h in g.groupby(SERIES + ["phi"]):
         n = len(h)
         if n < 2:
             continue
@@ -306,50 +309,69 @@ def run_se(h, q):
     return np.maximum(h[q + "_se_Pa"].to_numpy(float), h[q + "_se_iat_Pa"].to_numpy(float))
 
 
-def column(rows, paper_rel_sd=None):
-    """Per series (mu_s, mu_r, gamma, contact_law) with 3 or more phi: the yield locus over
-    the phi, seeds at one phi averaged first, each point's uncertainty its runs' own SE
-    scaled by the seed scatter (scatter_factor: of the series where it has replicates, else
-    pooled over the series of the same mu_r and law, never below 1: a run's SE is a floor).
-    paper_rel_sd: the relative SD of tau of one run at the paper's setting; gives
-    mu_i_se_paper, the paper's own likely noise on its mu_i, with one run per phi.
-    Returns one row per series: mu_i, mu_i_se, tau0_Pa, mu_i_se_resid, chi2, n_phi, n_runs,
-    k2_tau, k2_sigma, scatter_from ('series', 'pooled', 'none'), and the sub-windows'
-    mu_i (3-6, 6-12) with their SEs."""
-    if rows is None or not len(rows):
-        return pd.DataFrame()
-    pooled = {}
-    for key, g in rows.groupby(["mu_r", "contact_law"]):
-        pooled[key] = scatter_factor(g)
-    out = []
+def scatter_factors(rows):
+    """{series key: (k2_tau, k2_sigma, dof, source)}: each series' scatter_factor where it
+    has replicates ('series'), else that of all series of its mu_r and law ('pooled'), else
+    1 ('none'); never below 1, since a run's own SE is a floor."""
+    pooled = {key: scatter_factor(g) for key, g in rows.groupby(["mu_r", "contact_law"])}
+    out = {}
     for key, g in rows.groupby(SERIES, sort=True):
-        if g.phi.nunique() < 3:
-            continue
         kt, ks, dof = scatter_factor(g)
         source = "series"
         if not dof:
             kt, ks, dof = pooled[(key[1], key[3])]
             source = "pooled" if dof else "none"
-        kt, ks = (1.0 if not dof else max(1.0, kt)), (1.0 if not dof else max(1.0, ks))
+        out[key] = ((1.0, 1.0) if not dof else (max(1.0, kt), max(1.0, ks))) + (dof, source)
+    return out
+
+
+def series_points(g, k2_tau, k2_sigma, suffix=""):
+    """The points of one series' locus: per phi the mean of its seeds' tau and sigma, with
+    the covariance of those means, each run's own SEs scaled by the scatter factors and
+    divided by the number of seeds.  A DataFrame: phi, n_seeds, sigma_Pa, tau_Pa,
+    var_sigma, var_tau, cov_Pa2 (Pa^2)."""
+    pts = []
+    for phi, h in g.groupby("phi"):
+        n = len(h)
+        st = np.maximum(h["tau_se_Pa" + suffix], h["tau_se_iat_Pa" + suffix]).to_numpy(float)
+        ss = np.maximum(h["sigma_se_Pa" + suffix], h["sigma_se_iat_Pa" + suffix]).to_numpy(float)
+        pts.append({"phi": phi, "n_seeds": n, "sigma_Pa": h["sigma_Pa" + suffix].mean(),
+                    "tau_Pa": h["tau_Pa" + suffix].mean(),
+                    "var_sigma": k2_sigma * float(np.mean(ss ** 2)) / n, "var_tau": k2_tau * float(np.mean(st ** 2)) / n,
+                    "cov_Pa2": math.sqrt(k2_tau * k2_sigma) * float(np.mean(h["cov_tau_sigma_Pa2" + suffix])) / n})
+    return pd.DataFrame(pts)
+
+
+def column(rows, paper_rel_sd=None):
+    """Per series (mu_s, mu_r, gamma, contact_law) with 3 or more phi: the yield locus over
+    the phi (locus_fit over series_points: seeds at one phi averaged first, each point's
+    uncertainty its runs' own SE scaled by the seed scatter, scatter_factors).
+    paper_rel_sd: {mu_r: r}, the relative SD r of one run's tau/sigma at the paper's setting
+    (a float for every mu_r); gives mu_i_se_paper, the paper's own likely noise on its
+    mu_i, one run per phi, each tau_i off by r tau_i at its sigma_i:
+        SE_paper^2 = sum_i (d mu_i / d tau_i)^2 (r tau_i)^2.
+    Returns one row per series: mu_i, mu_i_se, tau0_Pa, mu_i_se_resid, chi2, n, n_phi,
+    n_runs, k2_tau, k2_sigma, scatter_dof, scatter_from, and the sub-windows' mu_i (3-6,
+    6-12) with their SEs."""
+    if rows is None or not len(rows):
+        return pd.DataFrame()
+    factors = scatter_factors(rows)
+    out = []
+    for key, g in rows.groupby(SERIES, sort=True):
+        if g.phi.nunique() < 3:
+            continue
+        kt, ks, dof, source = factors[key]
         rec = dict(zip(SERIES, key), n_phi=int(g.phi.nunique()), n_runs=len(g), k2_tau=kt, k2_sigma=ks,
-                   scatter_dof=dof, scatter_from=source)
+                   scatter_dof=dof, scatter_from=source, phi_min=float(g.phi.min()), phi_max=float(g.phi.max()))
         for suffix in ("", "_w3_6", "_w6_12"):
-            pts = []
-            for phi, h in g.groupby("phi"):
-                n = len(h)
-                st, ss = (np.maximum(h["tau_se_Pa" + suffix], h["tau_se_iat_Pa" + suffix]),
-                          np.maximum(h["sigma_se_Pa" + suffix], h["sigma_se_iat_Pa" + suffix]))
-                pts.append((phi, h["sigma_Pa" + suffix].mean(), h["tau_Pa" + suffix].mean(),
-                            ks * float(np.mean(ss ** 2)) / n, kt * float(np.mean(st ** 2)) / n,
-                            math.sqrt(kt * ks) * float(np.mean(h["cov_tau_sigma_Pa2" + suffix])) / n))
-            phi, sig, tau, vs, vt, cv = (np.array(c) for c in zip(*pts))
-            f = locus_fit(sig, tau, vs, vt, cv)
+            pt = series_points(g, kt, ks, suffix)
+            f = locus_fit(pt.sigma_Pa, pt.tau_Pa, pt.var_sigma, pt.var_tau, pt.cov_Pa2)
             if suffix == "":
                 rec.update(f)
-                rec.update(phi_min=float(phi.min()), phi_max=float(phi.max()))
-                if paper_rel_sd is not None:
-                    _, _, _, gy = locus_gradient(sig, tau)
-                    rec["mu_i_se_paper"] = float(math.sqrt(np.sum((gy * paper_rel_sd * tau) ** 2)))
+                r = paper_rel_sd.get(key[1]) if isinstance(paper_rel_sd, dict) else paper_rel_sd
+                if r is not None:
+                    _, _, _, gy = locus_gradient(pt.sigma_Pa, pt.tau_Pa)
+                    rec["mu_i_se_paper"] = float(math.sqrt(np.sum((gy * r * pt.tau_Pa.to_numpy()) ** 2)))
             else:
                 rec["mu_i" + suffix], rec["mu_i_se" + suffix] = f["mu_i"], f["mu_i_se"]
         out.append(rec)

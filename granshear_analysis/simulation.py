@@ -176,13 +176,39 @@ def intersect(f1, f2):
     return x, math.sqrt(var) if var >= 0 else math.nan
 
 
-def critical_phi(runs, split="paper"):
+def phi_c_bootstrap(phi, mu, se, lo, hi, n_boot=2000, seed=1):
+    """The critical filling fraction's uncertainty by a parametric bootstrap: every point
+    redrawn from N(mu_k, se_k), the two lines (phi[lo], phi[hi]) refitted, x* = (a2 - a1)/(b1 - b2)
+    recomputed.  One run per phi leaves nothing to resample but the points themselves, and
+    the delta method (intersect) fails where the lines are nearly parallel.
+    Returns {'median', 'sd_robust' (1.4826 MAD), 'sd' (heavy-tailed where the lines are
+    nearly parallel), 'ci95' (2.5 and 97.5 percentiles),
+    'outside' (the share of draws meeting outside the phi range)}."""
+    phi, mu, se = (np.asarray(v, dtype=float) for v in (phi, mu, se))
+    rng = np.random.default_rng(seed)
+    draws = mu + se * rng.standard_normal((n_boot, mu.size))
+    X1 = np.column_stack([np.ones(lo.sum()), phi[lo]])
+    X2 = np.column_stack([np.ones(hi.sum()), phi[hi]])
+    c1 = np.linalg.lstsq(X1, draws[:, lo].T, rcond=None)[0]
+    c2 = np.linalg.lstsq(X2, draws[:, hi].T, rcond=None)[0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = (c2[0] - c1[0]) / (c1[1] - c2[1])
+    x = x[np.isfinite(x)]
+    med = float(np.median(x))
+    return {"median": med, "sd_robust": float(1.4826 * np.median(np.abs(x - med))), "sd": float(np.std(x)),
+            "ci95": (float(np.percentile(x, 2.5)), float(np.percentile(x, 97.5))),
+            "outside": float(np.mean((x < phi.min()) | (x > phi.max())))}
+
+
+def critical_phi(runs, split="paper", n_boot=0):
     """Per series: the critical filling fraction, the intersection of the regression lines
     of tau/sigma against phi below and above the split (Table 4 layout).
 
     split='paper' uses the paper's split points; split='auto' picks the split that
     minimises the total squared residual of the two lines (each with >= 2 points).
-    A series without enough points on a side gets NaN with the reason in 'note'."""
+    A series without enough points on a side gets NaN with the reason in 'note'.
+    n_boot > 0 adds phi_c_boot_sd (robust SD) and phi_c_ci95_lo/hi by phi_c_bootstrap from the
+    points' mu_app_se."""
     out = []
     for key, g in runs.groupby(SERIES, sort=True):
         g = g.sort_values("phi")
@@ -218,6 +244,10 @@ def critical_phi(runs, split="paper"):
         x, se = intersect(f1, f2)
         rec.update(phi_c=x, phi_c_se=se, low_a=f1["a"], low_b=f1["b"], high_a=f2["a"], high_b=f2["b"],
                    n_low=int(lo.sum()), n_high=int(hi.sum()))
+        if n_boot:
+            b = phi_c_bootstrap(phi, mu, g["mu_app_se"].to_numpy(), lo, hi, n_boot)
+            rec.update(phi_c_boot_sd=b["sd_robust"], phi_c_ci95_lo=b["ci95"][0], phi_c_ci95_hi=b["ci95"][1],
+                       phi_c_boot_outside=b["outside"])
         notes = []
         if not math.isfinite(se):
             notes.append("a line through 2 points has no error estimate")

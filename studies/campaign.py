@@ -209,6 +209,55 @@ def cost_lines(stages, results, jobs):
     return out
 
 
+BLOCK_SE_UNDERSTATES = 1.3      # a short run's block SE against the seed scatter of tau/sigma (frontier)
+
+
+def paper_rel_sd(frontier_csv=profiles.FRONTIER_CSV):
+    """{mu_r: r}, the relative SD of one run's tau/sigma at the paper's setting (N 2000,
+    tc/50, window 6-12), from the committed frontier references: at mu_r > 0 case c1's
+    scatter over its realizations (0.017 / 0.431), at mu_r = 0 case c3's one run, its block
+    SE x BLOCK_SE_UNDERSTATES (no replicate yet).  Taken as the relative noise of each of the
+    paper's tau values at its sigma (runtable.column); {} without the table."""
+    import pandas as pd
+    if not os.path.exists(frontier_csv):
+        return {}
+    t = pd.read_csv(frontier_csv)
+    out = {}
+    for case, mu_rs in (("c1", (0.1, 0.2)), ("c3", (0.0,))):
+        ref = t[(t.case == case) & (t.setting == "fin")]
+        if ref.empty:
+            continue
+        r = ref.iloc[0]
+        rel = r.ref_se_mu_app / r.ref_mu_app * (1.0 if r.ref_runs >= 2 else BLOCK_SE_UNDERSTATES)
+        out.update({m: float(rel) for m in mu_rs})
+    return out
+
+
+def rest_cost(jobs):
+    """What the 10 1/s column and Table 4 (at 10 1/s) would cost at the campaign's setting,
+    and the command that runs them on a cluster."""
+    tp, source = profiles.throughput(os.path.join(ROOT, "results", "bench.json"))
+    lines10 = [dict(p, gamma=10.0) for p in design([1, 2, 4])]
+    hours = sum(estimate_s(p, tp) for p in lines10) / 3600.0
+    return ["the 10 1/s column (Table 5's other half, which also gives Table 4's phi_c): %d runs, about %.0f"
+            " core-hours (%.0f h a run: ten times the steps of a 100 1/s run) at %s" % (
+                len(lines10), hours, hours / len(lines10), source),
+            "on a SLURM cluster: `make study PROFILE=paper_equivalent BACKEND=slurm SLURM_PARTITION=...` runs the"
+            " paper-equivalent grid at both rates (window 6-12; its 100 1/s lines overlap this campaign's)"]
+
+
+def report(out, jobs=2):
+    """The campaign's report from the committed run table (granshear_analysis.campaign_report)."""
+    import pandas as pd
+    from granshear_analysis import campaign_report
+    paper = pd.read_csv(os.path.join(ROOT, "data", "paper", "table5_mu_i.csv"), comment="#")
+    setting = "N = %d, dt = tc/%g, gamma*t to %g, window %g-%g, %g 1/s" % (
+        SETTING["N"], 1 / SETTING["dt_frac"], SETTING["strain_end"], SETTING["window_start"], SETTING["window_end"], GAMMA)
+    return campaign_report.write(runtable.read(RUN_TABLE), out, paper, paper_rel_sd(), setting,
+                                 cost_lines([1, 2, 3, 4], os.path.join(ROOT, "results", "reproduce"), jobs) + rest_cost(jobs),
+                                 os.path.relpath(RUN_TABLE, ROOT), SE_TARGET)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -232,6 +281,7 @@ def main(argv=None):
     k.add_argument("results")
     rp = sub.add_parser("report")
     rp.add_argument("--out", default=os.path.join(ROOT, "report", "reproduce"))
+    rp.add_argument("--jobs", type=int, default=2)
     a = ap.parse_args(argv)
     try:
         for s in getattr(a, "stages", []):
@@ -249,8 +299,7 @@ def main(argv=None):
         collect(a.results)
         return 0
     if a.cmd == "report":
-        from granshear_analysis import campaign_report
-        print(campaign_report.write(runtable.read(RUN_TABLE), a.out))
+        print("granshear: " + report(a.out, a.jobs))
         return 0
     results = a.results if a.cmd == "run" else os.path.dirname(os.path.abspath(a.path))
     now, todo, secs, source = plan(a.stages, results, a.jobs, left_s)

@@ -142,3 +142,35 @@ def test_study_table_selects_its_lines(study):
     assert sorted(runs.description) == ["mus0.3_mur0.1_phi0.56_g100", "mus0.3_mur0.1_phi0.58_g100"]
     names = {s[0]: s[1] for s in skipped}
     assert names["mus0.5_mur0_phi0.60_g10.json"] == "not in study.table" and len(skipped) == 15
+
+
+def test_phi_c_bootstrap_against_a_known_answer():
+    """Two lines meeting at phi 0.59: over 200 noisy data sets, the bootstrap's median sits
+    on 0.59 and its robust SD matches the spread of phi_c between data sets; near-parallel
+    lines give heavy tails, which the robust SD and the interval survive."""
+    import numpy as np
+    from granshear_analysis.simulation import intersect, phi_c_bootstrap
+    from granshear_analysis.stats import ols
+    phi = np.array([0.56, 0.57, 0.58, 0.59, 0.60, 0.61, 0.62])
+    lo, hi = phi <= 0.58 + 1e-9, phi >= 0.59 - 1e-9
+    truth = np.where(phi < 0.59, 0.30 + 2.0 * (phi - 0.59), 0.30 + 8.0 * (phi - 0.59))
+    se = np.full(7, 0.004)
+    rng = np.random.default_rng(7)
+    est, sds = [], []
+    for _ in range(200):
+        mu = truth + se * rng.standard_normal(7)
+        x, _ = intersect(ols(phi[lo], mu[lo]), ols(phi[hi], mu[hi]))
+        est.append(x)
+        sds.append(phi_c_bootstrap(phi, mu, se, lo, hi, n_boot=1000)["sd_robust"])
+    spread = 1.4826 * np.median(np.abs(np.array(est) - np.median(est)))
+    assert np.median(est) == pytest.approx(0.59, abs=0.002)
+    assert np.median(sds) == pytest.approx(spread, rel=0.3)
+    b = phi_c_bootstrap(phi, truth, se, lo, hi, n_boot=2000)
+    assert b["ci95"][0] < 0.59 < b["ci95"][1] and b["median"] == pytest.approx(0.59, abs=0.002)
+    # nearly parallel lines (slopes 2.0 and 2.5): the draws' plain SD is dominated by the few
+    # near-zero denominators; the robust SD and the interval stay finite and the share of
+    # draws that meet outside the range says the transition is barely resolved
+    flat = 0.30 + 2.0 * (phi - 0.59) + np.where(phi >= 0.59, 0.5 * (phi - 0.59), 0.0)
+    bf = phi_c_bootstrap(phi, flat, se, lo, hi, n_boot=4000)
+    assert bf["sd"] > 3 * bf["sd_robust"] and bf["outside"] > 0.05
+    assert bf["ci95"][0] < 0.59 < bf["ci95"][1]

@@ -62,3 +62,39 @@ def test_slope_two_series_closed_form():
     assert r["mean"] == pytest.approx(m, rel=1e-6)
     naive = math.hypot(m * sx, m * sx) / math.sqrt(n) / 6
     assert r["se"] < naive / 100
+
+
+def test_iat_se_matches_ar1_with_known_integrated_time():
+    """AR(1) of correlation time T samples (r = exp(-1/T)): tau_int = (1 + r)/(2 (1 - r)).
+    Over 300 series of 900 samples (a 3-12 window), the mean of the autocorrelation
+    variance estimate is within 10 % of the true variance of the mean, and its tau_int within
+    15 %; the block SE's plateau reads low (the reason for the new estimator)."""
+    from granshear_analysis.stats import iat, iat_se
+    rng = np.random.default_rng(11)
+    n = 900
+    for T in (10.0, 20.0):
+        r = math.exp(-1.0 / T)
+        tau_true = (1 + r) / (2 * (1 - r))
+        se_true = math.sqrt(2 * tau_true / n)          # unit-variance AR(1)
+        v_iat, v_blk, taus = [], [], []
+        for _ in range(300):
+            x = ar1(n + 200, r, rng)[200:]
+            v_iat.append(iat_se(x)[0] ** 2)
+            v_blk.append(block_se(x)[0] ** 2)
+            taus.append(iat(x)[0])
+        assert math.sqrt(np.mean(v_iat)) / se_true == pytest.approx(1.0, abs=0.10)
+        assert np.mean(taus) == pytest.approx(tau_true, rel=0.15)
+        assert np.median(np.sqrt(v_blk)) < np.median(np.sqrt(v_iat))
+
+
+def test_mean_cov_of_correlated_pair():
+    """b = a + independent noise: cov(<a>, <b>) = var(<a>); with b = a it is iat_se(a)^2,
+    and with b independent of a it is near 0 against var(<a>)."""
+    from granshear_analysis.stats import iat_se, mean_cov
+    rng = np.random.default_rng(12)
+    a = ar1(20000, 0.8, rng)
+    assert mean_cov(a, a) == pytest.approx(iat_se(a)[0] ** 2, rel=1e-9)
+    b = a + rng.normal(size=a.size)
+    assert mean_cov(a, b) == pytest.approx(iat_se(a)[0] ** 2, rel=0.2)
+    c = ar1(20000, 0.8, rng)
+    assert abs(mean_cov(a, c)) < 0.3 * iat_se(a)[0] ** 2

@@ -1,0 +1,234 @@
+"""The Table 5 campaign's report: the 100 1/s column beside the paper, the paper's effects
+with their significance, the window check, and Figs. 4, 5, 7 and 10, all from the
+committed run table (runtable.read).
+
+* paper_column(col, paper)   our mu_i per series beside Table 5: difference and z-score,
+                             z = d / sqrt(SE^2 + SE_paper^2), SE_paper the paper's own
+                             likely noise (runtable.column's mu_i_se_paper)
+* effects(col, paper)        the paper's effects (mu_r 0 -> 0.1, 0.1 -> 0.2, the law at
+                             mu_r 0, the mu_s trend) ours beside the paper's, with z-scores
+* window_check(rows, col)    3-6 against 6-12, per run and per series
+* as_points(rows)            the seed-averaged points in the layout of simulation.run_row
+* write(rows, out, ...)      the page, its CSV tables and figures; returns a summary line
+"""
+import math
+import os
+
+import numpy as np
+import pandas as pd
+
+from . import runtable as rt
+from .simulation import critical_phi
+
+LABEL_LAW = {"frictvisco": "frictvisco (normal dashpot, no tangential dashpot)",
+             "cohfrict": "cohfrict (no dashpots; elastic-plastic rolling)"}
+
+
+def paper_column(col, paper, gamma=100.0):
+    """Our mu_i per series beside the paper's Table 5 at `gamma`: diff = ours - paper,
+    z = diff / sqrt(mu_i_se^2 + mu_i_se_paper^2), and whether the series meets its SE
+    target (runtable SE(mu_i) <= target[mu_r])."""
+    if col.empty:
+        return col
+    pub = paper[np.isclose(paper.gamma_1_s, gamma)][["mu_s", "mu_r", "mu_i"]].rename(columns={"mu_i": "mu_i_paper"})
+    m = col.merge(pub, on=["mu_s", "mu_r"], how="left")
+    m["diff"] = m.mu_i - m.mu_i_paper
+    se_p = m["mu_i_se_paper"] if "mu_i_se_paper" in m else 0.0
+    m["z"] = m["diff"] / np.sqrt(m.mu_i_se ** 2 + se_p ** 2)
+    return m
+
+
+def _pair(a, b, what, setting, pa=None, pb=None, sea_p=None, seb_p=None):
+    """One effect b - a with its SE and z; the paper's effect pb - pa beside it, with the
+    z of ours against the paper's (both noises)."""
+    d = b.mu_i - a.mu_i
+    se = math.hypot(a.mu_i_se, b.mu_i_se)
+    rec = {"effect": what, "at": setting, "ours": d, "se": se, "z": d / se}
+    if pa is not None and pb is not None:
+        dp = pb - pa
+        sp = math.hypot(sea_p, seb_p) if sea_p is not None else math.nan
+        rec.update(paper=dp, paper_se=sp, paper_z=dp / sp if sp else math.nan,
+                   ours_minus_paper=d - dp, z_vs_paper=(d - dp) / math.hypot(se, sp) if math.isfinite(sp) else math.nan)
+    return rec
+
+
+def effects(col, paper, gamma=100.0):
+    """The paper's effects, ours beside its own, each with an SE and a z-score:
+    mu_r 0 -> 0.1 and 0.1 -> 0.2 at each mu_s within cohfrict (one law: the rolling effect
+    alone), the same from frictvisco at mu_r 0 (the default law's column), the law at
+    mu_r 0 (cohfrict - frictvisco), and the mu_s trend at each (mu_r, law): the weighted
+    least-squares slope d mu_i / d mu_s over the series (weights 1/SE^2)."""
+    if col.empty:
+        return pd.DataFrame()
+    pub = {(r.mu_s, r.mu_r): r.mu_i for r in paper[np.isclose(paper.gamma_1_s, gamma)].itertuples()}
+    by = {(r.mu_s, r.mu_r, r.contact_law): r for r in col.itertuples()}
+    out = []
+    for mu_s in sorted(col.mu_s.unique()):
+        def get(mu_r, law):
+            return by.get((mu_s, mu_r, law))
+        for (ra, la), (rb, lb), what in (((0.0, "cohfrict"), (0.1, "cohfrict"), "mu_r 0 -> 0.1 (cohfrict both)"),
+                                         ((0.1, "cohfrict"), (0.2, "cohfrict"), "mu_r 0.1 -> 0.2 (cohfrict)"),
+                                         ((0.0, "frictvisco"), (0.1, "cohfrict"), "mu_r 0 -> 0.1 (default laws)"),
+                                         ((0.0, "frictvisco"), (0.0, "cohfrict"), "law at mu_r 0: cohfrict - frictvisco")):
+            a, b = get(ra, la), get(rb, lb)
+            if a is None or b is None:
+                continue
+            paper_pair = (pub.get((mu_s, ra)), pub.get((mu_s, rb))) if ra != rb else (None, None)
+            out.append(_pair(a, b, what, "mu_s %g" % mu_s, *paper_pair,
+                             getattr(a, "mu_i_se_paper", None), getattr(b, "mu_i_se_paper", None)))
+    for (mu_r, law), g in col.groupby(["mu_r", "contact_law"]):
+        if len(g) < 3:
+            continue
+        w = 1.0 / g.mu_i_se.to_numpy() ** 2
+        x, y = g.mu_s.to_numpy(), g.mu_i.to_numpy()
+        xm = np.sum(w * x) / np.sum(w)
+        slope = np.sum(w * (x - xm) * y) / np.sum(w * (x - xm) ** 2)
+        se = 1.0 / math.sqrt(np.sum(w * (x - xm) ** 2))
+        rec = {"effect": "mu_s trend d mu_i/d mu_s (%s)" % law, "at": "mu_r %g, mu_s %s" % (
+            mu_r, ",".join("%g" % v for v in sorted(x))), "ours": slope, "se": se, "z": slope / se}
+        pp = [pub.get((v, mu_r)) for v in x]
+        if all(v is not None for v in pp):
+            rec["paper"] = float(np.polyfit(x, pp, 1)[0])
+        out.append(rec)
+    return pd.DataFrame(out)
+
+
+def window_check(rows, col):
+    """The two non-overlapping windows against each other: per run
+    z = (mu_app(3-6) - mu_app(6-12)) / hypot(SE, SE), each SE the larger of block and
+    autocorrelation SE; per series the same for mu_i.  Returns (summary dict, per-series
+    DataFrame); rms z near 1 says the windows agree within their SEs, larger says a drift
+    or SEs too small."""
+    if not len(rows):
+        return {}, pd.DataFrame()
+    se1 = np.maximum(rows.mu_app_se_w3_6, rows.mu_app_se_iat_w3_6)
+    se2 = np.maximum(rows.mu_app_se_w6_12, rows.mu_app_se_iat_w6_12)
+    d = rows.mu_app_w3_6 - rows.mu_app_w6_12
+    z = d / np.hypot(se1, se2)
+    summary = {"runs": int(len(rows)), "mean_diff": float(d.mean()), "mean_diff_se": float(d.std(ddof=1) / math.sqrt(len(d)))
+               if len(d) > 1 else math.nan, "rms_z": float(np.sqrt(np.mean(z ** 2))), "n_abs_z_gt_2": int((z.abs() > 2).sum())}
+    per = pd.DataFrame()
+    if len(col):
+        per = col[rt.SERIES + ["mu_i_w3_6", "mu_i_se_w3_6", "mu_i_w6_12", "mu_i_se_w6_12"]].copy()
+        per["diff"] = per.mu_i_w3_6 - per.mu_i_w6_12
+        per["z"] = per["diff"] / np.hypot(per.mu_i_se_w3_6, per.mu_i_se_w6_12)
+    return summary, per
+
+
+def as_points(rows):
+    """The seed-averaged points per series and phi in the columns of simulation.run_row
+    (scene carries the law, so that its SERIES grouping keeps the laws apart): tau, sigma
+    and tau/sigma with their scaled SEs (runtable.series_points), tau d/kn, the overlap."""
+    if not len(rows):
+        return pd.DataFrame()
+    factors = rt.scatter_factors(rows)
+    out = []
+    for key, g in rows.groupby(rt.SERIES, sort=True):
+        kt, ks, _, _ = factors[key]
+        d_over_kn = float((g.sigma_dkn / g.sigma_Pa).iloc[0])
+        pts = rt.series_points(g, kt, ks)
+        for p in pts.itertuples():
+            h = g[g.phi == p.phi]
+            t, s = p.tau_Pa, p.sigma_Pa
+            var_mu = p.var_tau / s ** 2 + t ** 2 * p.var_sigma / s ** 4 - 2 * t * p.cov_Pa2 / s ** 3
+            out.append({"scene": "lebc:" + key[3], "mu_s": key[0], "mu_r": key[1], "gamma": key[2],
+                        "contact_law": key[3], "phi": p.phi, "n_seeds": p.n_seeds,
+                        "tau_Pa": t, "tau_se_Pa": math.sqrt(p.var_tau), "sigma_Pa": s, "sigma_se_Pa": math.sqrt(p.var_sigma),
+                        "mu_app": t / s, "mu_app_se": math.sqrt(max(var_mu, 0.0)),
+                        "tau_dkn": t * d_over_kn, "tau_dkn_se": math.sqrt(p.var_tau) * d_over_kn,
+                        "overlap_d": float(h.overlap_mean_d.mean()), "overlap_d_se": math.nan,
+                        "Z": float(h.Z.mean()), "inertial_number": float(h.inertial_number.mean())})
+    return pd.DataFrame(out)
+
+
+def _md(df, floatfmt=4):
+    from .report import _md as md
+    return md(df, floatfmt)
+
+
+def figures(points, col, crit, paper, out, label):
+    """Figs. 4, 5, 7 and 10 of the paper from the campaign's points; returns {name: path}."""
+    from . import plots
+    made = {}
+    for law, g in points.groupby("contact_law"):
+        lab = "%s Law: %s." % (label, law)
+        made["fig4_%s" % law] = plots.fig4_tau_vs_phi(g, os.path.join(out, "fig4_tau_vs_phi_%s.png" % law), lab)
+        made["fig5_%s" % law] = plots.fig5_friction_vs_phi(
+            g, crit[crit.scene == "lebc:" + law] if len(crit) else crit, os.path.join(out, "fig5_friction_vs_phi_%s.png" % law), lab)
+        lc = col[col.contact_law == law].assign(r2=np.nan)
+        for mu_s in sorted(g.mu_s.unique()):
+            made["fig10_%s_mus%g" % (law, mu_s)] = plots.fig10_sim_loci(
+                g, lc, os.path.join(out, "fig10_loci_%s_mus%g.png" % (law, mu_s)), lab, mu_s=mu_s)
+    made["fig7"] = plots.fig7_column(col, paper, os.path.join(out, "fig7_mu_i_column.png"), label)
+    return {k: v for k, v in made.items() if v}
+
+
+def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), source="", targets=None):
+    """The campaign's page (index.md), its tables (CSV) and figures, in `out`.  Returns a
+    one-line summary."""
+    os.makedirs(out, exist_ok=True)
+    if not len(rows):
+        text = "# Table 5 at 100 1/s: the campaign\n\nThe run table (%s) holds no runs yet.\n" % source
+        with open(os.path.join(out, "index.md"), "w") as f:
+            f.write(text)
+        return "wrote %s (no runs yet)" % os.path.join(out, "index.md")
+    col = rt.column(rows, paper_rel_sd)
+    pc = paper_column(col, paper)
+    if len(pc) and targets:
+        pc["target"] = [targets.get(m, math.nan) for m in pc.mu_r]
+        pc["meets_target"] = pc.mu_i_se <= pc.target
+    eff = effects(col, paper)
+    summary, per = window_check(rows, col)
+    pts = as_points(rows)
+    crit = critical_phi(pts, split="paper", n_boot=2000) if len(pts) else pd.DataFrame()
+    label = "Campaign: %s. Points: seeds averaged per phi, error bars the seed-scaled SE." % setting_text
+    figs = figures(pts, col, crit, paper, out, label)
+    for name, df in (("column", pc), ("effects", eff), ("windows", per), ("points", pts), ("critical_phi", crit)):
+        df.to_csv(os.path.join(out, name + ".csv"), index=False)
+    md = ["# Table 5 at 100 1/s: the campaign", "",
+          "From the committed run table `%s`: %d runs, %d series. Setting: %s." % (
+              source, len(rows), rows.groupby(rt.SERIES).ngroups, setting_text), "",
+          "mu_i is the OLS slope of tau against sigma over the phi (with an intercept), the seeds at one phi "
+          "averaged first. SE(mu_i) is the points' uncertainty propagated through the slope (tau and sigma "
+          "with their covariance); each point's uncertainty is its runs' own SE (the larger of block and "
+          "autocorrelation SE) scaled by the seed scatter measured at replicated phi (`scatter_from`: the "
+          "series itself, or pooled over the series of the same mu_r and law). `mu_i_se_resid` is the "
+          "fit's residual SE, shown for contrast only. `mu_i_se_paper` is the paper's own likely noise on "
+          "its value (one run per phi, each tau off by the relative scatter of one run's tau/sigma at its "
+          "setting: %s); z uses both." % (", ".join("%.4f at mu_r %g" % (v, k) for k, v in sorted(paper_rel_sd.items()))
+                                           if isinstance(paper_rel_sd, dict) else paper_rel_sd), ""]
+    if len(pc):
+        show = pc[[c for c in ("mu_s", "mu_r", "contact_law", "n_phi", "n_runs", "mu_i", "mu_i_se", "mu_i_se_resid",
+                               "mu_i_paper", "mu_i_se_paper", "diff", "z", "target", "meets_target", "chi2",
+                               "scatter_from") if c in pc]]
+        md += ["## The column", "", _md(show), ""]
+        missing = rows.groupby(rt.SERIES).phi.nunique()
+        short = missing[missing < 3]
+        if len(short):
+            md += ["Series with fewer than 3 phi, not fitted yet: " + ", ".join(
+                "mu_s %g mu_r %g %s (%d phi)" % (k[0], k[1], k[3], v) for k, v in short.items()), ""]
+        for law in sorted(pc.contact_law.unique()):
+            md += ["- **%s**: %s" % (law, LABEL_LAW.get(law, law))]
+        md += [""]
+    if len(eff):
+        md += ["## The paper's effects, with their significance", "",
+               "An effect counts at |z| >= 3. `paper_z` is the paper's own effect over its own likely noise.", "",
+               _md(eff), ""]
+    md += ["## The two windows against each other (3-6 and 6-12)", ""]
+    if summary:
+        md += ["Over %d runs: mean difference of tau/sigma %+.4f +- %.4f, rms z %.2f, %d with |z| > 2." % (
+            summary["runs"], summary["mean_diff"], summary["mean_diff_se"], summary["rms_z"], summary["n_abs_z_gt_2"]), ""]
+    if len(per):
+        md += [_md(per), ""]
+    if len(crit):
+        cshow = crit[[c for c in ("scene", "mu_s", "mu_r", "phi_c", "phi_c_boot_sd", "phi_c_ci95_lo", "phi_c_ci95_hi",
+                                  "phi_c_boot_outside", "note") if c in crit]]
+        md += ["## Critical filling fraction (Table 4 layout, at 100 1/s)", "",
+               "Uncertainty by a parametric bootstrap of the points (robust SD, 95 % interval); the paper's "
+               "Table 4 is at 10 1/s, so this is not its column.", "", _md(cshow), ""]
+    md += ["## Figures", ""] + ["![%s](%s)" % (k, os.path.basename(v)) for k, v in sorted(figs.items())] + [""]
+    if cost_text:
+        md += ["## What the rest would cost", ""] + ["- " + c for c in cost_text] + [""]
+    with open(os.path.join(out, "index.md"), "w") as f:
+        f.write("\n".join(md))
+    return "wrote %s (%d runs, %d series fitted, %d figures)" % (os.path.join(out, "index.md"), len(rows), len(col), len(figs))

@@ -1,0 +1,227 @@
+"""The committed run table (granshear_analysis.runtable) and the campaign's design and
+plan (studies/campaign.py), on synthetic result files and tables."""
+import json
+import math
+import os
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import campaign
+import parameters as P
+from granshear_analysis import runtable as rt
+
+
+def fake_result(p, tau=400.0, sigma=1000.0, seed=0, rev="abc", n=1201):
+    """A complete result file of parameters p, with noisy stress series over gamma*t 0..12."""
+    rng = np.random.default_rng(seed)
+    strain = np.linspace(0.0, 12.0, n)
+    cols = {c: list(rng.normal(0, 1, n)) for c in rt.TENSOR + rt.KINETIC}
+    cols["s_yz"] = list(-tau + 10 * rng.normal(size=n))
+    cols["s_zz"] = list(sigma + 20 * rng.normal(size=n))
+    cols.update(strain=list(strain), Z=list(4 + 0.01 * rng.normal(size=n)),
+                overlap_mean_d=list(0.001 + 0 * strain))
+    return {"format": "granshear-result/1", "scene": "lebc_shear", "status": "complete", "params": p,
+            "derived": {"d_m": P.DIAMETER_M, "kn_target_N_m": P.KN_N_PER_M, "density_kg_m3": P.DENSITY_KG_M3,
+                        "phi_end": p["phi"]},
+            "contact": {"law": p["contact_law"], "rolling_law": p["rolling_law"], "deviation_from_paper": "x"},
+            "structure": {"end": 0.8},
+            "cost": {"wall_s": 100.0, "particle_steps": 1e9, "shear_particle_steps_per_s": 1e6},
+            "provenance": {"yade_version": "2023.02a", "git_revision": rev, "host": "h", "cpu_model": "EPYC",
+                           "written_utc": "2026-12-17T00:00:00Z", "description": P.run_name(p)},
+            "series": cols}
+
+
+def write_results(folder, ps, **kw):
+    os.makedirs(folder, exist_ok=True)
+    for i, p in enumerate(ps):
+        with open(os.path.join(folder, P.run_name(p) + ".json"), "w") as f:
+            json.dump(fake_result(p, seed=i, **kw), f)
+
+
+def test_row_windows_and_blocks():
+    p = campaign.line(0.5, 0.0, "frictvisco", 0.60, 1)
+    row = rt.run_row(fake_result(p), P.run_name(p))
+    w = row["windows"]
+    assert set(w) == {"3-12", "3-6", "6-12"}
+    assert w["3-12"]["n_samples"] == 901 and w["3-6"]["n_samples"] == 301
+    assert w["3-12"]["tau_Pa"]["mean"] == pytest.approx(400.0, abs=2.0)
+    assert w["3-12"]["mu_app"]["mean"] == pytest.approx(0.4, abs=0.003)
+    # white noise: the SEs are the naive ones, and tau and sigma are independent
+    assert w["3-12"]["tau_Pa"]["se_iat"] == pytest.approx(10 / math.sqrt(901), rel=0.2)
+    assert abs(w["3-12"]["cov_tau_sigma_Pa2"]) < 3 * 10 * 20 / 901
+    b = row["blocks"]
+    assert len(b["strain_from"]) == 49 and b["strain_from"][12] == 3.0 and b["n"][12] == 25
+    assert set(rt.BLOCK_COLUMNS) <= set(b)
+    assert len(json.dumps(row)) < 30000                       # a few kB a run
+    assert row["cost"]["cpu_model"] == "EPYC" and row["provenance"]["dirty"] is False
+
+
+def test_append_is_atomic_deduplicated_and_refuses_mismatch(tmp_path):
+    path = str(tmp_path / "runs.jsonl")
+    ps = [campaign.line(0.5, 0.0, "frictvisco", phi, 1) for phi in (0.56, 0.57)]
+    design = {P.run_name(p): p for p in ps}
+    rows = [rt.run_row(fake_result(p), P.run_name(p)) for p in ps]
+    assert rt.append(path, rows[:1], design) == [rows[0]["key"]]
+    assert rt.append(path, rows, design) == [rows[1]["key"]]      # the first is held: not replaced
+    assert rt.append(path, rows, design) == []
+    assert len(rt.read(path)) == 2 and not [f for f in os.listdir(tmp_path) if f.startswith(".tmp")]
+    before = open(path).read()
+    bad = rt.run_row(fake_result(dict(ps[0], seed=1, dt_frac=0.02)), P.run_name(ps[0]))
+    bad["key"] = "mus0.5_mur0_phi0.58_g100_N2000_frictvisco_s1"
+    with pytest.raises(rt.RunTableError, match="not a line"):
+        rt.append(path, [bad], design)
+    bad["key"] = rows[0]["key"]
+    with pytest.raises(rt.RunTableError, match="dt_frac"):
+        rt.append(path, [bad], design)
+    assert open(path).read() == before
+
+
+def test_dirty_tree_is_marked():
+    p = campaign.line(0.5, 0.0, "frictvisco", 0.60, 1)
+    row = rt.run_row(fake_result(p, rev="abc+dirty"), P.run_name(p))
+    assert row["provenance"] == dict(row["provenance"], git_revision="abc", dirty=True)
+
+
+def test_collect_takes_complete_design_runs_only(tmp_path):
+    folder, path = str(tmp_path / "res"), str(tmp_path / "runs.jsonl")
+    ps = [campaign.line(0.5, 0.0, "frictvisco", phi, 1) for phi in (0.56, 0.57, 0.58)]
+    write_results(folder, ps)
+    r = json.load(open(os.path.join(folder, P.run_name(ps[2]) + ".json")))
+    r["status"] = "interrupted"
+    json.dump(r, open(os.path.join(folder, P.run_name(ps[2]) + ".json"), "w"))
+    design = {P.run_name(p): p for p in ps[:2]}
+    assert sorted(rt.collect(folder, path, design)) == sorted(design)
+    assert rt.local_throughput(folder) == {"frictvisco": 1e6}
+
+
+def test_design_order_and_skipping():
+    lines = campaign.design([1])
+    names = [P.run_name(p) for p in lines]
+    assert len(lines) == 5 * 2 * 9 and len(set(names)) == len(names)
+    # whole series first: mu_s 0.5 frictvisco's seven phi, then its two replicates
+    assert [p["phi"] for p in lines[:9]] == list(campaign.PHI) + [0.61, 0.62]
+    assert [p["seed"] for p in lines[:9]] == [1] * 7 + [2, 2]
+    assert {p["contact_law"] for p in lines[9:18]} == {"cohfrict"} and lines[9]["mu_s"] == 0.5
+    assert all(p["N"] == 2000 and p["dt_frac"] == 1 / 15 and p["window_start"] == 3.0 for p in lines)
+    held = set(names[:4])
+    assert campaign.missing(lines, held) == lines[4:]
+
+
+def test_fit_sizes_to_the_time_left():
+    lines = list(range(10))
+    secs = [1000.0] * 10
+    # two slots, 3000 s: each slot starts a run only with 1.3 x 1000 s left -> 2 per slot
+    assert campaign.fit(lines, secs, 2, 3000.0) == [0, 1, 2, 3]
+    assert campaign.fit(lines, secs, 2, 1200.0) == []
+    assert campaign.fit(lines, secs, 2, None) == lines
+
+
+def synthetic_rows(mu_i, tau0=50.0, k=1.0, seeds_at=(0.61, 0.62), rng=None, mu_r=0.0, law="frictvisco"):
+    """Run-table rows of one series on a known locus tau = tau0 + mu_i sigma, each run's
+    points drawn with SE-scale noise times k (k > 1: the seed scatter exceeds the SEs)."""
+    rng = rng or np.random.default_rng(0)
+    out = []
+    for phi in campaign.PHI:
+        for seed in (1, 2) if phi in seeds_at else (1,):
+            sigma = 1000.0 * math.exp(30 * (phi - 0.56))
+            se_s, se_t = 0.01 * sigma, 0.01 * sigma * mu_i
+            s = sigma + k * se_s * rng.normal()
+            t = tau0 + mu_i * sigma + k * se_t * rng.normal()
+            r = {"mu_s": 0.5, "mu_r": mu_r, "gamma": 100.0, "contact_law": law, "phi": phi, "seed": seed}
+            for suf in ("", "_w3_6", "_w6_12"):
+                r.update({"tau_Pa" + suf: t, "sigma_Pa" + suf: s, "tau_se_Pa" + suf: se_t,
+                          "tau_se_iat_Pa" + suf: se_t, "sigma_se_Pa" + suf: se_s, "sigma_se_iat_Pa" + suf: se_s,
+                          "cov_tau_sigma_Pa2" + suf: 0.0})
+            out.append(r)
+    return pd.DataFrame(out)
+
+
+def test_locus_gradient_against_finite_differences():
+    rng = np.random.default_rng(3)
+    x, y = rng.uniform(1, 5, 7), rng.uniform(1, 3, 7)
+    b, a, gx, gy = rt.locus_gradient(x, y)
+    assert b == pytest.approx(np.polyfit(x, y, 1)[0])
+    h = 1e-6
+    for i in range(7):
+        xp, yp = x.copy(), y.copy()
+        xp[i] += h
+        yp[i] += h
+        assert gx[i] == pytest.approx((np.polyfit(xp, y, 1)[0] - b) / h, rel=1e-4)
+        assert gy[i] == pytest.approx((np.polyfit(x, yp, 1)[0] - b) / h, rel=1e-4)
+
+
+def test_column_se_is_calibrated_on_synthetic_series():
+    """Over 400 synthetic series with noise 2x the runs' SEs: the propagated SE(mu_i)
+    (scatter factor from the replicates) covers the true mu_i at about the nominal rate,
+    and is not the residual SE; with k = 1 the factor stays near 1."""
+    rng = np.random.default_rng(5)
+    z, k2 = [], []
+    for _ in range(400):
+        c = rt.column(synthetic_rows(0.37, k=2.0, rng=rng)).iloc[0]
+        z.append((c.mu_i - 0.37) / c.mu_i_se)
+        k2.append(c.k2_tau)
+        assert c.scatter_from == "series" and c.n_phi == 7 and c.n_runs == 9
+    z = np.array(z)
+    assert np.mean(np.abs(z) < 1.96) > 0.85
+    assert np.median(k2) == pytest.approx(4.0, rel=0.5)
+    c1 = rt.column(synthetic_rows(0.37, k=1.0, rng=rng)).iloc[0]
+    assert c1.mu_i_se != c1.mu_i_se_resid
+
+
+def test_column_pools_like_series_without_replicates():
+    rng = np.random.default_rng(6)
+    a = synthetic_rows(0.37, k=3.0, rng=rng)
+    b = synthetic_rows(0.30, k=3.0, rng=rng, seeds_at=())
+    b["mu_s"] = 0.3
+    col = rt.column(pd.concat([a, b]))
+    got = col.set_index("mu_s")
+    assert got.loc[0.3, "scatter_from"] == "pooled" and got.loc[0.3, "k2_tau"] == got.loc[0.5, "k2_tau"]
+
+
+def table_of_series(tmp_path, spec):
+    """A run table from fake result files: spec [(mu_s, mu_r, law, mu_i)] on the locus
+    tau = 50 Pa + mu_i sigma, sigma = 1000 Pa exp(30 (phi - 0.56)), seven phi and the
+    replicates of the design."""
+    folder, path = str(tmp_path / "res"), str(tmp_path / "runs.jsonl")
+    design = {}
+    for mu_s, mu_r, law, mu_i in spec:
+        for k, p in enumerate(campaign.series_lines(mu_s, mu_r, law, seeds=(1, 2))):
+            sigma = 1000.0 * math.exp(30 * (p["phi"] - 0.56))
+            os.makedirs(folder, exist_ok=True)
+            with open(os.path.join(folder, P.run_name(p) + ".json"), "w") as f:
+                json.dump(fake_result(p, tau=50 + mu_i * sigma, sigma=sigma, seed=hash((mu_s, mu_r, law, k)) % 1000), f)
+            design[P.run_name(p)] = p
+    rt.collect(folder, path, design)
+    return rt.read(path)
+
+
+def test_report_column_and_effects_on_synthetic_rows(tmp_path):
+    from granshear_analysis import campaign_report as cr
+    rows = table_of_series(tmp_path, [(0.5, 0.0, "frictvisco", 0.37), (0.5, 0.0, "cohfrict", 0.35),
+                                      (0.5, 0.1, "cohfrict", 0.45)])
+    assert len(rows) == 27
+    paper = pd.read_csv(os.path.join(os.path.dirname(campaign.HERE), "data", "paper", "table5_mu_i.csv"), comment="#")
+    col = rt.column(rows, paper_rel_sd=0.04)
+    got = col.set_index(["mu_r", "contact_law"]).mu_i
+    assert got[(0.0, "frictvisco")] == pytest.approx(0.37, abs=0.003)
+    assert got[(0.1, "cohfrict")] == pytest.approx(0.45, abs=0.003)
+    assert (col.mu_i_se < 0.004).all() and (col.mu_i_se_paper > col.mu_i_se).all()
+    pc = cr.paper_column(col, paper)
+    fv = pc[(pc.contact_law == "frictvisco")].iloc[0]
+    assert fv.mu_i_paper == 0.340 and fv["diff"] == pytest.approx(0.03, abs=0.003)
+    assert fv.z == pytest.approx(fv["diff"] / math.hypot(fv.mu_i_se, fv.mu_i_se_paper))
+    eff = cr.effects(col, paper).set_index("effect")
+    roll = eff.loc["mu_r 0 -> 0.1 (cohfrict both)"]
+    assert roll.ours == pytest.approx(0.10, abs=0.005) and roll.z > 3
+    assert roll.paper == pytest.approx(0.362 - 0.340)
+    assert eff.loc["law at mu_r 0: cohfrict - frictvisco"].ours == pytest.approx(-0.02, abs=0.005)
+    summary, per = cr.window_check(rows, col)
+    assert summary["runs"] == 27 and 0.3 < summary["rms_z"] < 2.5
+    out = str(tmp_path / "report")
+    line = cr.write(rows, out, paper, 0.04, "synthetic", [], "runs.jsonl", campaign.SE_TARGET)
+    text = open(os.path.join(out, "index.md")).read()
+    assert "3 series fitted" in line and "## The column" in text and "fig7_mu_i_column.png" in text
+    for name in ("fig7_mu_i_column.png", "fig4_tau_vs_phi_cohfrict.png", "fig10_loci_frictvisco_mus0.5.png"):
+        assert os.path.getsize(os.path.join(out, name)) > 10000
