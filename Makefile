@@ -28,7 +28,7 @@ SLURM_MARGIN ?= 1.5
 TIME_LIMIT ?=
 LIMIT := $(if $(TIME_LIMIT),--time-limit $(TIME_LIMIT))
 
-.PHONY: setup setup-slurm setup-lammps crosscheck law-comparison test-slurm study runs report test bench cost ft4 params stability error-vs-runtime reproduce clean
+.PHONY: setup setup-slurm setup-lammps crosscheck law-comparison test-slurm study runs report test bench cost ft4 params stability error-vs-runtime reproduce attribution clean
 
 # install the Debian packages of $(1) that are missing (apt-get options $(2)); nothing when all are there
 define install_missing
@@ -143,6 +143,16 @@ STAGES ?= 1
 reproduce: | setup
 	$(PYTHON) studies/campaign.py run $(RESULTS)/reproduce --stages $(STAGES) --jobs $(JOBS) $(LIMIT)
 	$(PYTHON) studies/campaign.py report --out report/reproduce
+
+## attribution: the screen of the candidate causes of the gap to the paper (studies/attribution.py,
+##              issue 20): runs what studies/reference/attribution_runs.jsonl lacks for SEEDS, from a
+##              clean worktree of HEAD, collects the rows, writes docs/PAPER_COMPARISON.md
+SEEDS ?= 1,2
+attribution: | setup
+	$(PYTHON) studies/attribution.py table $(RESULTS)/attribution/study.table --seeds $(SEEDS)
+	-$(PYTHON) studies/run_batch.py $(RESULTS)/attribution/study.table $(RESULTS)/attribution --jobs $(JOBS) --pinned $(LIMIT)
+	$(PYTHON) studies/attribution.py collect $(RESULTS)/attribution
+	$(PYTHON) studies/attribution.py analyse
 
 ## cost: the estimated cost of every profile on this machine
 cost: | setup

@@ -39,7 +39,8 @@ KINETIC = ("k_xx", "k_yy", "k_zz", "k_xy", "k_xz", "k_yz")
 BLOCK_COLUMNS = TENSOR + KINETIC + ("Z", "overlap_mean_d")
 # the parameters a design line and a row must agree on (all but run control)
 PARAM_KEYS = ("mu_s", "mu_r", "phi", "gamma", "N", "dt_frac", "strain_end", "sample_strain", "seed",
-              "contact_law", "rolling_law", "pack_rate", "pack_v_rms", "stiffness_scale")
+              "contact_law", "rolling_law", "pack_rate", "pack_v_rms", "stiffness_scale", "kr_scale")
+PARAM_DEFAULTS = {"kr_scale": 1.0}       # parameters added since the first rows: the value they had
 
 
 SERIES = ["mu_s", "mu_r", "gamma", "contact_law"]
@@ -101,20 +102,21 @@ def block_means(series, every=BLOCK_STRAIN):
     return out
 
 
-def run_row(result, key):
-    """The run-table row of one complete result file (a loaded granshear-result/1 dict)."""
+def run_row(result, key, windows=WINDOWS):
+    """The run-table row of one complete result file (a loaded granshear-result/1 dict); its
+    main window is the first of `windows`."""
     if result.get("status") != "complete":
         raise RunTableError("%s: status %r, not complete" % (key, result.get("status")))
     p, d, prov, cost = result["params"], result["derived"], result["provenance"], result["cost"]
     series = result["series"]
-    win = {window_name(w): window_stats(series, w) for w in WINDOWS}
-    main = win[MAIN_WINDOW]
+    win = {window_name(w): window_stats(series, w) for w in windows}
+    main = win[window_name(windows[0])]
     sigma = main["sigma_Pa"]["mean"]
     rev = prov.get("git_revision", "unknown")
     last = (prov.get("resumed") or [{}])[-1]
     return {"format": FORMAT, "key": key, "scene": result["scene"],
-            "params": {k: p[k] for k in PARAM_KEYS},
-            "windows": win,
+            "params": {k: p.get(k, PARAM_DEFAULTS.get(k)) for k in PARAM_KEYS},
+            "windows": win, "main_window": window_name(windows[0]),
             "inertial_number": _g(p["gamma"] * d["d_m"] / math.sqrt(sigma / d["density_kg_m3"])) if sigma > 0 else None,
             "sigma_dkn": _g(sigma * d["d_m"] / d["kn_target_N_m"]),
             "phi_end": _g(d.get("phi_end", math.nan)),
@@ -144,8 +146,9 @@ def flatten(row):
     sub-windows' with a _w<from>_<to> suffix, cost and provenance."""
     out = {"key": row["key"], "scene": row["scene"]}
     out.update(row["params"])
+    main = row.get("main_window", MAIN_WINDOW)
     for name, w in row["windows"].items():
-        suffix = "" if name == MAIN_WINDOW else "_w" + name.replace("-", "_")
+        suffix = "" if name == main else "_w" + name.replace("-", "_")
         for q in ("tau_Pa", "sigma_Pa", "p_Pa", "tau_zy_Pa", "mu_app"):
             unit = q[q.find("_Pa"):] if q.endswith("_Pa") else ""
             base = q[: len(q) - len(unit)]
@@ -165,6 +168,7 @@ def flatten(row):
                 "particle_steps_per_s": row["cost"]["shear_particle_steps_per_s"],
                 "cpu_model": row["cost"]["cpu_model"]})
     out.update(row["provenance"])
+    out["law_deviation"] = row["contact"].get("deviation_from_paper")
     return out
 
 
@@ -180,7 +184,8 @@ def check_row(row, design):
     if row["key"] not in design:
         raise RunTableError("%s: not a line of the campaign's design" % row["key"])
     want = design[row["key"]]
-    diff = [(k, row["params"].get(k), want.get(k)) for k in PARAM_KEYS if row["params"].get(k) != want.get(k)]
+    diff = [(k, row["params"].get(k), want.get(k, PARAM_DEFAULTS.get(k))) for k in PARAM_KEYS
+            if row["params"].get(k) != want.get(k, PARAM_DEFAULTS.get(k))]
     if diff:
         raise RunTableError("%s: made with other parameters than its design line (%s)" % (
             row["key"], ", ".join("%s %r, the design %r" % d for d in diff)))
@@ -235,11 +240,11 @@ def _complete_results(folder):
             yield name[:-5], r
 
 
-def collect(folder, path, design):
+def collect(folder, path, design, windows=WINDOWS):
     """Append the rows of the complete runs of `folder` that the table at `path` lacks and
     the design holds; a run whose parameters differ from its line is refused (RunTableError)."""
     held = {r["key"] for r in read_rows(path)}
-    new = [run_row(r, key) for key, r in _complete_results(folder) if key not in held and key in design]
+    new = [run_row(r, key, windows) for key, r in _complete_results(folder) if key not in held and key in design]
     return append(path, new, design)
 
 
@@ -282,7 +287,7 @@ def locus_fit(sigma, tau, var_sigma, var_tau, cov):
             "chi2": float(np.sum(resid ** 2 / var_r)), "n": int(sigma.size)}
 
 
-def scatter_factor(g):
+def scatter_factor(g, series=None):
     """(k_tau^2, k_sigma^2, dof): the seed scatter over the run SE, pooled over the phi of
     `g` that have two or more seeds: k^2 = sum (n-1) s^2 / sum (n-1) <se^2>, s the sample SD
     over seeds and se a run's own SE (the larger of block and autocorrelation SE); the runs
@@ -290,7 +295,7 @@ def scatter_factor(g):
     replicate."""
     num_t = num_s = den_t = den_s = 0.0
     dof = 0
-    for _, h in g.groupby(SERIES + ["phi"]):
+    for _, h in g.groupby((series or SERIES) + ["phi"]):
         n = len(h)
         if n < 2:
             continue
@@ -309,17 +314,22 @@ def run_se(h, q):
     return np.maximum(h[q + "_se_Pa"].to_numpy(float), h[q + "_se_iat_Pa"].to_numpy(float))
 
 
-def scatter_factors(rows):
+POOL_BY = ["mu_r", "contact_law"]
+
+
+def scatter_factors(rows, series=SERIES, pool_by=POOL_BY):
     """{series key: (k2_tau, k2_sigma, dof, source)}: each series' scatter_factor where it
-    has replicates ('series'), else that of all series of its mu_r and law ('pooled'), else
-    1 ('none'); never below 1, since a run's own SE is a floor."""
-    pooled = {key: scatter_factor(g) for key, g in rows.groupby(["mu_r", "contact_law"])}
+    has replicates ('series'), else that of all series of the same `pool_by` values
+    ('pooled'; by default the same mu_r and law), else 1 ('none'); never below 1, since a
+    run's own SE is a floor."""
+    pooled = {key if isinstance(key, tuple) else (key,): scatter_factor(g, series) for key, g in rows.groupby(pool_by)}
     out = {}
-    for key, g in rows.groupby(SERIES, sort=True):
-        kt, ks, dof = scatter_factor(g)
+    for key, g in rows.groupby(series, sort=True):
+        key = key if isinstance(key, tuple) else (key,)
+        kt, ks, dof = scatter_factor(g, series)
         source = "series"
         if not dof:
-            kt, ks, dof = pooled[(key[1], key[3])]
+            kt, ks, dof = pooled[tuple(g[c].iloc[0] for c in pool_by)]
             source = "pooled" if dof else "none"
         out[key] = ((1.0, 1.0) if not dof else (max(1.0, kt), max(1.0, ks))) + (dof, source)
     return out
@@ -342,7 +352,7 @@ def series_points(g, k2_tau, k2_sigma, suffix=""):
     return pd.DataFrame(pts)
 
 
-def column(rows, paper_rel_sd=None):
+def column(rows, paper_rel_sd=None, series=SERIES, pool_by=POOL_BY):
     """Per series (mu_s, mu_r, gamma, contact_law) with 3 or more phi: the yield locus over
     the phi (locus_fit over series_points: seeds at one phi averaged first, each point's
     uncertainty its runs' own SE scaled by the seed scatter, scatter_factors).
@@ -355,20 +365,21 @@ def column(rows, paper_rel_sd=None):
     6-12) with their SEs."""
     if rows is None or not len(rows):
         return pd.DataFrame()
-    factors = scatter_factors(rows)
+    factors = scatter_factors(rows, series, pool_by)
     out = []
-    for key, g in rows.groupby(SERIES, sort=True):
+    for key, g in rows.groupby(series, sort=True):
+        key = key if isinstance(key, tuple) else (key,)
         if g.phi.nunique() < 3:
             continue
         kt, ks, dof, source = factors[key]
-        rec = dict(zip(SERIES, key), n_phi=int(g.phi.nunique()), n_runs=len(g), k2_tau=kt, k2_sigma=ks,
+        rec = dict(zip(series, key), n_phi=int(g.phi.nunique()), n_runs=len(g), k2_tau=kt, k2_sigma=ks,
                    scatter_dof=dof, scatter_from=source, phi_min=float(g.phi.min()), phi_max=float(g.phi.max()))
-        for suffix in ("", "_w3_6", "_w6_12"):
+        for suffix in [""] + sorted({c[len("tau_Pa"):] for c in g.columns if c.startswith("tau_Pa_w")}):
             pt = series_points(g, kt, ks, suffix)
             f = locus_fit(pt.sigma_Pa, pt.tau_Pa, pt.var_sigma, pt.var_tau, pt.cov_Pa2)
             if suffix == "":
                 rec.update(f)
-                r = paper_rel_sd.get(key[1]) if isinstance(paper_rel_sd, dict) else paper_rel_sd
+                r = paper_rel_sd.get(g.mu_r.iloc[0]) if isinstance(paper_rel_sd, dict) else paper_rel_sd
                 if r is not None:
                     _, _, _, gy = locus_gradient(pt.sigma_Pa, pt.tau_Pa)
                     rec["mu_i_se_paper"] = float(math.sqrt(np.sum((gy * r * pt.tau_Pa.to_numpy()) ** 2)))

@@ -21,7 +21,8 @@ A complete run's row goes into the committed run table RUN_TABLE
 (granshear_analysis.runtable); a line that table holds is never run again.  `run` writes
 the table of what it lacks, whole series first and only as many lines as fit the time left
 at 1.3 x this machine's estimate, runs it from a clean git worktree of HEAD (a run never
-picks up half-made edits, and its row's revision is the code that made it), and collects.
+picks up half-made edits, and its row's revision is the code that made it: run_batch
+--pinned), and collects.
 """
 import argparse
 import math
@@ -161,24 +162,6 @@ def plan(stages, results, jobs, time_left_s, table_path=RUN_TABLE):
     return fit(todo, secs, jobs, time_left_s), todo, secs, source
 
 
-def pinned_tree(results):
-    """A clean git worktree of HEAD under results/pinned/<revision> (made once per revision):
-    the campaign's runs start from there.  Says so if the working tree has uncommitted changes
-    (they are not in the runs)."""
-    rev = subprocess.run(["git", "-C", ROOT, "rev-parse", "HEAD"], capture_output=True, text=True,
-                         check=True).stdout.strip()
-    dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"],
-                           capture_output=True, text=True).stdout.strip()
-    if dirty:
-        print("granshear: the working tree has uncommitted changes; the runs use HEAD %s without them" % rev[:10])
-    path = os.path.join(os.path.abspath(results), "pinned", rev[:12])
-    if not os.path.isdir(path):
-        subprocess.run(["git", "-C", ROOT, "worktree", "prune"], check=False)
-        subprocess.run(["git", "-C", ROOT, "worktree", "add", "--detach", path, rev], check=True,
-                       stdout=subprocess.DEVNULL)
-    return path, rev
-
-
 def collect(results, table_path=RUN_TABLE):
     """Append the complete runs of `results` that the run table lacks; returns the keys added."""
     design_lines = {P.run_name(p): p for p in design((1, 2, 4))}
@@ -316,10 +299,7 @@ def main(argv=None):
             return 0
         path = os.path.join(a.results, "study.table")
         write_table(path, now, a.results)
-        tree, rev = pinned_tree(a.results)
-        print("granshear: running %d lines from the clean worktree %s (HEAD %s)" % (len(now), tree, rev[:10]))
-        cmd = [sys.executable, os.path.join(tree, "studies", "run_batch.py"), path, a.results, "--jobs", str(a.jobs),
-               "--scene", os.path.join(tree, "yade_scripts", "lebc_shear.py")]
+        cmd = [sys.executable, os.path.join(HERE, "run_batch.py"), path, a.results, "--jobs", str(a.jobs), "--pinned"]
         if left:
             cmd += ["--time-limit", str(left_s)]
         rc = subprocess.call(cmd)

@@ -17,6 +17,7 @@
    after a checkpoint (status interrupted; the next batch resumes it there).  A run still
    going --grace seconds later gets a second SIGTERM (it stops at once; its last regular
    checkpoint resumes it).  The driver waits for them all before it reports.
+   With --pinned the driver runs itself again from a clean git worktree of HEAD.
 6. yade-batch exits 0 even when jobs fail, so the outcome comes from the result files: a
    summary of done, failed (with the reason) and missing lines; the exit status is 1 if
    any line is not complete.
@@ -199,6 +200,36 @@ def summary(rows, results_dir):
     return bad
 
 
+def pinned_tree(results):
+    """A clean git worktree of HEAD under RESULTS/pinned/<revision> (made once per revision),
+    for runs that must not pick up half-made edits and whose rows must name the code that made
+    them.  Says so if the working tree has uncommitted changes (they are not in the runs)."""
+    rev = subprocess.run(["git", "-C", ROOT, "rev-parse", "HEAD"], capture_output=True, text=True,
+                         check=True).stdout.strip()
+    dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"],
+                           capture_output=True, text=True).stdout.strip()
+    if dirty:
+        print("granshear: the working tree has uncommitted changes; the runs use HEAD %s without them" % rev[:10])
+    path = os.path.join(os.path.abspath(results), "pinned", rev[:12])
+    if not os.path.isdir(path):
+        subprocess.run(["git", "-C", ROOT, "worktree", "prune"], check=False)
+        subprocess.run(["git", "-C", ROOT, "worktree", "add", "--detach", path, rev], check=True,
+                       stdout=subprocess.DEVNULL)
+    return path, rev
+
+
+def run_pinned(argv, results, scene):
+    """Run this driver again from the pinned tree of HEAD, its scene from there too."""
+    tree, rev = pinned_tree(results)
+    print("granshear: running from the clean worktree %s (HEAD %s)" % (tree, rev[:10]), flush=True)
+    rest = [a for a in argv if a != "--pinned"]
+    if "--scene" in rest:
+        k = rest.index("--scene")
+        del rest[k:k + 2]
+    scene = os.path.join(tree, os.path.relpath(os.path.abspath(scene), ROOT))
+    return subprocess.call([sys.executable, os.path.join(tree, "studies", "run_batch.py")] + rest + ["--scene", scene])
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("table")
@@ -215,7 +246,11 @@ def main(argv=None):
                     " its next sample before a second SIGTERM stops it at once (default %(default)s)")
     ap.add_argument("--summary-only", action="store_true", help="only report the outcome of each line")
     ap.add_argument("--dry-run", action="store_true", help="validate and estimate, run nothing")
+    ap.add_argument("--pinned", action="store_true", help="run from a clean git worktree of HEAD (RESULTS/pinned):"
+                    " the runs never see uncommitted edits, and their revision is the code that made them")
     a = ap.parse_args(argv)
+    if a.pinned:
+        return run_pinned(sys.argv[1:] if argv is None else argv, a.results, a.scene)
     t_start = time.time()
     try:
         limit_s = None if a.time_limit is None else duration_s(a.time_limit)

@@ -53,7 +53,7 @@ sampler = sampling.Sampler(O, p["contact_law"], law["stored_force_is_total"], P.
 ke_ref = 0.5 * p["N"] * m * ((p["gamma"] * L) ** 2 + p["pack_v_rms"] ** 2)
 guards = harness.Guards(p["max_overlap"], p["max_ke_factor"], ke_ref)
 run.series_fn = sampler.series
-extra = species.extra_engines(p["contact_law"], O, p["mu_s"])    # also re-arms them after a restore
+extra = species.extra_engines(p["contact_law"], O, p["mu_s"]) + species.rolling_engines(p, O, cv)  # re-armed after a restore
 
 
 def build():

@@ -100,10 +100,15 @@ def run_name(p):
     """The name of a run, its result file's stem: every parameter a study varies between
     its lines, the seed and the resolved contact law among them, e.g.
     mus0.5_mur0_phi0.60_g100_N2000_frictvisco_s1 (A2_... for the baffled box at H/L = 2).
+    A rolling law other than the contact law's own at that mu_r (species.resolve's 'auto') and
+    a scaled rolling stiffness are named too: ..._cohfrict_own_spin_s1, ..._cohfrict_kr10_s1.
     `p` is a validated parameter set (validate), so replicates and laws never collide."""
+    own = species.resolve(p["contact_law"], "auto", p["mu_r"])[1]
+    variant = ("_" + p["rolling_law"] if p["rolling_law"] != own else "") + \
+        ("_kr%g" % p["kr_scale"] if p["kr_scale"] != 1.0 else "")
     return ("A%g_" % p["aspect"] if p["aspect"] != 1.0 else "") + \
-        "mus%g_mur%g_phi%.2f_g%g_N%d_%s_s%d" % (p["mu_s"], p["mu_r"], p["phi"], p["gamma"], p["N"],
-                                                p["contact_law"], p["seed"])
+        "mus%g_mur%g_phi%.2f_g%g_N%d_%s%s_s%d" % (p["mu_s"], p["mu_r"], p["phi"], p["gamma"], p["N"],
+                                                  p["contact_law"], variant, p["seed"])
 
 
 def min_particles(phi):
@@ -116,6 +121,11 @@ def min_particles(phi):
 # low/high None means unbounded on that side.
 # ---------------------------------------------------------------------------------------
 INF = float("inf")
+# The largest omega_r dt of the elastic-plastic rolling spring, omega_r = sqrt(kr / I), that
+# a run with a scaled kr (kr_scale) may take (leapfrog is stable below 2): with YADE's own kr
+# the quick profile's tc/10 has 0.52 and the paper-equivalent tc/15 0.35, so kr x 10 needs
+# about tc/50 (0.33).
+MAX_ROTATION_STEP = 0.6
 SPEC = {
     "mu_s": (float, 0.5, "-", 0.0, 10.0, False, False,
              "sliding (Coulomb) friction coefficient, abs(Ft) <= mu_s abs(Fn) (eq. 4)"),
@@ -154,6 +164,9 @@ SPEC = {
                "H/L of the baffled box (sbc only; the Lees-Edwards cell is cubic)"),
     "stiffness_scale": (float, 1.0, "-", 0.0, 1.0e4, True, False,
                         "multiplies kn and kt (stiff cases); dt follows from the new tc"),
+    "kr_scale": (float, 1.0, "-", 0.0, 1.0e3, True, False,
+                 "multiplies cohfrict's rolling stiffness kr = 2 R^2 kt (rolling_law elastic_plastic);"
+                 " the rotational spring must stay resolved: omega_r dt <= %g" % MAX_ROTATION_STEP),
     "checkpoint_strain": (float, 0.5, "-", 0.0, 1.0e4, False, False,
                           "strain between checkpoints of the shear phase (0: none)"),
     "keep_checkpoint": (int, 0, "-", 0, 1, False, False,
@@ -259,7 +272,28 @@ def validate(given, scene="lebc"):
     law, rolling = species.resolve(p["contact_law"], p["rolling_law"], p["mu_r"], scene,
                                    accept_lebc_defect=bool(p["accept_lebc_defect"]))
     p["contact_law"], p["rolling_law"] = law, rolling
+    if p["kr_scale"] != 1.0 and rolling != "elastic_plastic":
+        raise ParameterError("kr_scale=%g: scales the elastic-plastic rolling spring only; here rolling_law"
+                             " is %r" % (p["kr_scale"], rolling))
+    if rolling == "elastic_plastic" and p["kr_scale"] != 1.0:       # YADE's own kr: as before
+        step = rotation_step(p)
+        if step > MAX_ROTATION_STEP:
+            raise ParameterError("kr_scale=%g with dt_frac=%g: the rolling spring turns %.2f rad per step"
+                                 " (omega_r dt), above the %g allowed; use dt_frac <= %.3g"
+                                 % (p["kr_scale"], p["dt_frac"], step, MAX_ROTATION_STEP,
+                                    p["dt_frac"] * MAX_ROTATION_STEP / step))
+    if rolling.startswith("own_spin") and scene != "lebc":
+        raise ParameterError("rolling_law=%r: the own-spin reference torque is for the Lees-Edwards cell"
+                             " only (its wall contacts would need the 60 %% rule)" % rolling)
     return p
+
+
+def rotation_step(p):
+    """omega_r dt of the elastic-plastic rolling spring: kr = ALPHA_KR kr_scale R^2 kt on
+    I = (2/5) m R^2, so omega_r = sqrt(5 ALPHA_KR kr_scale kt / (2 m)), against dt = dt_frac tc."""
+    cv = contact_values(p)
+    omega = math.sqrt(species.ALPHA_KR * p["kr_scale"] * cv["kt_target_N_m"] / (0.4 * cv["mass_kg"]))
+    return omega * cv["dt_s"]
 
 
 # ---------------------------------------------------------------------------------------

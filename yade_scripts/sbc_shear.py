@@ -55,10 +55,11 @@ run.result["contact"] = {"law": p["contact_law"], "rolling_law": p["rolling_law"
                          "measured_deviation": species.measured_deviation(p["contact_law"], p["mu_r"])}
 ke_ref = 0.5 * p["N"] * m * (v_lid ** 2 + p["pack_v_rms"] ** 2)
 guards = harness.Guards(p["max_overlap"], p["max_ke_factor"], ke_ref)
-args = (p["contact_law"], p["rolling_law"], p["mu_s"], p["mu_r"], kn, kt, P.DAMPING_RATIO, m, P.DENSITY_KG_M3, R)
+args = (p["contact_law"], p["rolling_law"], p["mu_s"], p["mu_r"], kn, kt, P.DAMPING_RATIO, m, P.DENSITY_KG_M3, R,
+        p["kr_scale"])
 box = None
 sampler = None
-extra = species.extra_engines(p["contact_law"], O, p["mu_s"])    # also re-arms them after a restore
+extra = species.extra_engines(p["contact_law"], O, p["mu_s"]) + species.rolling_engines(p, O, cv)  # re-armed after a restore
 
 
 def build():

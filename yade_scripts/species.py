@@ -25,7 +25,18 @@ that build YADE objects import YADE when called.
 import math
 import os
 
-ROLLING_LAWS = ("none", "elastic_plastic")
+ROLLING_LAWS = ("none", "elastic_plastic", "own_spin", "own_spin_literal")
+# The rolling laws beside cohfrict's elastic-plastic moment are references for the attribution
+# study (issue 20; rolling_ref.py): eq. 5 read as a torque on each particle's own spin.
+ROLLING_DEVIATION = {
+    "none": "no rolling resistance",
+    "elastic_plastic": "elastic-plastic bending moment on the relative rotation of the two spheres,"
+                       " capped at mu_r R |Fn| (eq. 5's magnitude), twist free",
+    "own_spin": "eq. 5 on each particle's own spin (rolling_ref.py, Python every step), limited to"
+                " what stops the spin in one step; |Fn| summed from the per-body stress, low by delta/2R",
+    "own_spin_literal": "eq. 5 on each particle's own spin as written (rolling_ref.py, Python every"
+                        " step): reverses a spin within a step; |Fn| low by delta/2R",
+}
 
 # Rolling stiffness of the elastic-plastic rolling law, kr = ALPHA_KR * R1 R2 * kt.  YADE's
 # default; with it the elastic rolling angle before the cap is mu_r*delta/(2R), i.e. the
@@ -39,7 +50,7 @@ LAWS = {
         deviation="FrictViscoPhys: normal dashpot only (no tangential dashpot), no rolling"
                   " resistance, viscous normal force not clipped"),
     "cohfrict": dict(
-        rolling=("none", "elastic_plastic"), lebc_ok=True, dashpots="none",
+        rolling=("none", "elastic_plastic", "own_spin", "own_spin_literal"), lebc_ok=True, dashpots="none",
         stored_force_is_total=True,
         deviation="CohFrictPhys: no normal or tangential dashpot; rolling (if any) is an"
                   " elastic-plastic bending moment on the relative rotation, capped at"
@@ -112,12 +123,14 @@ def resolve(contact_law, rolling_law, mu_r, scene="lebc", accept_lebc_defect=Fal
     return contact_law, rolling_law
 
 
-def material(law, rolling_law, mu_s, mu_r, kn, kt, zeta, m, rho, R):
+def material(law, rolling_law, mu_s, mu_r, kn, kt, zeta, m, rho, R, kr_scale=1.0):
     """The YADE material giving a particle-particle contact of stiffness kn, kt, damping
     ratio zeta (reduced mass m/2, as SPEC.md asks) and friction mu_s, for two identical
     spheres of radius R.  YADE combines two materials in series (harmonic mean), so:
 
     * FrictViscoMat / CohFrictMat: kn = E R, kt = poisson * kn  ->  E = kn/R, poisson = kt/kn;
+      CohFrictMat's rolling stiffness kr = alphaKr R^2 kt, alphaKr = ALPHA_KR kr_scale (its
+      moment only with rolling_law='elastic_plastic'; the own-spin torques are rolling_ref's);
       FrictViscoMat's betan is the damping ratio itself (cn = betan * 2 sqrt(m_eff kn)).
     * ViscElMat: contact value = x1 x2 / (x1 + x2)  ->  material value = 2 x contact value.
     """
@@ -130,7 +143,7 @@ def material(law, rolling_law, mu_s, mu_r, kn, kt, zeta, m, rho, R):
         roll = rolling_law == "elastic_plastic"
         return CohFrictMat(young=kn / R, poisson=kt / kn, frictionAngle=phi_f, density=rho,
                            isCohesive=False, momentRotationLaw=roll,
-                           etaRoll=mu_r if roll else -1.0, alphaKr=ALPHA_KR if roll else 0.0,
+                           etaRoll=mu_r if roll else -1.0, alphaKr=ALPHA_KR * kr_scale if roll else 0.0,
                            etaTwist=-1.0, alphaKtw=0.0)
     if law in ("viscel", "viscel_fixed"):
         m_eff = m / 2.0
@@ -144,7 +157,7 @@ def material(law, rolling_law, mu_s, mu_r, kn, kt, zeta, m, rho, R):
 WALL_FRICTION_SHARE = 0.6        # wall mu_s and mu_r are 60 % of the particle values (sec. 2.3.2)
 
 
-def wall_material(law, rolling_law, mu_s, mu_r, kn, kt, zeta, m, rho, R):
+def wall_material(law, rolling_law, mu_s, mu_r, kn, kt, zeta, m, rho, R, kr_scale=1.0):
     """The material of walls (base, lid, baffles): friction and rolling 60 % of the particle
     values, the same stiffness, and damping ratio zeta with the particle mass as the
     effective mass (the wall's mass is infinite).
@@ -157,7 +170,7 @@ def wall_material(law, rolling_law, mu_s, mu_r, kn, kt, zeta, m, rho, R):
     1/(1/(2 cn_pp) + 1/cn_w) = 2 zeta sqrt(kn m), i.e. cn_w = 4.83 cn_pp (tests/test_walls.py).
     """
     mat = material(law, rolling_law, WALL_FRICTION_SHARE * mu_s, WALL_FRICTION_SHARE * mu_r,
-                   kn, kt, zeta, m, rho, R)
+                   kn, kt, zeta, m, rho, R, kr_scale)
     if law in ("viscel", "viscel_fixed"):
         target_n = 2.0 * zeta * math.sqrt(kn * m)
         target_s = 2.0 * zeta * math.sqrt(kt * m)
@@ -210,6 +223,18 @@ def extra_engines(law, O, mu_s):
         return []
     import viscel_fix
     return [viscel_fix.install(O, mu_s)]
+
+
+def rolling_engines(p, O, cv):
+    """The engines of a reference rolling law between the InteractionLoop and
+    NewtonIntegrator: the own-spin torque of rolling_ref for rolling_law own_spin and
+    own_spin_literal, none otherwise (cohfrict's elastic-plastic moment is in its law).
+    Called before a checkpoint is restored too: it registers the Python state the saved
+    PyRunner finds."""
+    if p["rolling_law"] not in ("own_spin", "own_spin_literal"):
+        return []
+    import rolling_ref
+    return [rolling_ref.install(O, p, cv)]
 
 
 MEASURED_TABLE = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),

@@ -1,0 +1,182 @@
+"""Why the numbers differ from the paper: each candidate cause screened as a controlled
+comparison at a small cell (issue 20), its rows committed, its table in docs/PAPER_COMPARISON.md.
+
+    /usr/bin/python3 studies/attribution.py table   RESULTS/study.table [--seeds 1,2]
+    /usr/bin/python3 studies/attribution.py collect RESULTS
+    /usr/bin/python3 studies/attribution.py analyse [--out docs/PAPER_COMPARISON.md]
+
+The screen: mu_s 0.5, mu_r 0.1, 100 1/s, N = 500, dt = tc/15, gamma*t to 8, window 3-8,
+a three-point locus over phi 0.58, 0.60, 0.62 with the same seeds for every variant; one thing
+changed at a time from the base (cohfrict's elastic-plastic rolling, the default law):
+* own_spin          eq. 5 on each particle's own spin, limited to what stops it (cause 1, 2)
+* own_spin_literal  the same torque as written, reversing spins within a step (cause 2)
+* kr0.1, kr10       the rolling spring's stiffness x0.1 and x10 (cause 3; x10 needs tc/50)
+* R/2               the effective radius R/2 in eq. 5, i.e. mu_r 0.05 with R (cause 4)
+* mu_r0             no rolling friction (the scale of the rolling effect at this setting)
+Decision rule, fixed before the screen: every variant's SE(mu_i) <= 0.01 (seeds added until
+it is); an effect counts at |z| >= 3; the number of causes tried is stated beside the table.
+"""
+import argparse
+import math
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path[:0] = [ROOT, HERE, os.path.join(ROOT, "yade_scripts")]
+
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+import parameters as P  # noqa: E402
+from granshear_analysis import runtable  # noqa: E402
+
+SETTING = dict(N=500, dt_frac=1.0 / 15.0, strain_end=8.0, window_start=3.0, window_end=8.0, sample_strain=0.01,
+               gamma=100.0, mu_s=0.5)
+WINDOWS = ((3.0, 8.0), (3.0, 5.5), (5.5, 8.0))
+PHI = (0.58, 0.60, 0.62)
+BASE = dict(mu_r=0.1, contact_law="cohfrict")
+# name: (cause, reading, the change from BASE), in the order they are screened
+VARIANTS = {
+    "base": ("-", "cohfrict: elastic-plastic moment on the relative rotation, kr = 2 R^2 kt", {}),
+    "own_spin": ("1, 2", "eq. 5 on the particle's own spin, torque limited to stop the spin", {"rolling_law": "own_spin"}),
+    "R/2": ("4", "effective radius R/2 in eq. 5 (mu_r 0.05 with R)", {"mu_r": 0.05}),
+    "mu_r0": ("scale", "no rolling friction (cohfrict, mu_r 0)", {"mu_r": 0.0}),
+    "kr0.1": ("3", "rolling spring kr x 0.1", {"kr_scale": 0.1}),
+    "own_spin_literal": ("2", "eq. 5 on the particle's own spin as written (reverses spins)",
+                         {"rolling_law": "own_spin_literal"}),
+    "kr10": ("3", "rolling spring kr x 10 (dt tc/50 to resolve it)", {"kr_scale": 10.0, "dt_frac": 0.02}),
+}
+SE_TARGET = 0.01
+Z_COUNTS = 3.0
+RUN_TABLE = os.path.join(HERE, "reference", "attribution_runs.jsonl")
+DOC = os.path.join(ROOT, "docs", "PAPER_COMPARISON.md")
+
+
+def line(variant, phi, seed):
+    return P.validate(dict(dict(SETTING, **BASE), **VARIANTS[variant][2], phi=phi, seed=seed))
+
+
+def design(seeds=(1, 2), variants=tuple(VARIANTS)):
+    """[(variant, params)]: every variant at every phi, seed by seed (every variant's first
+    seed before any second one)."""
+    return [(v, line(v, phi, s)) for s in seeds for v in variants for phi in PHI]
+
+
+def design_index(seeds=range(1, 11)):
+    """{run name: (variant, params)} of the screen's possible lines."""
+    return {P.run_name(p): (v, p) for v, p in design(seeds)}
+
+
+def rows_with_variant(path=RUN_TABLE):
+    rows = runtable.read(path)
+    if len(rows):
+        idx = design_index()
+        rows["variant"] = [idx[k][0] for k in rows.key]
+    return rows
+
+
+def analyse(rows):
+    """Per variant: the three-point mu_i (runtable.column, seeds averaged first, point SEs
+    scaled by the seed scatter of the variant itself) and tau/sigma at phi 0.60 (the mean
+    over seeds, SE from the seed scatter where there are 2 or more seeds); then each variant
+    against the base: differences, SEs, z and whether the effect counts."""
+    col = runtable.column(rows, series=["variant"], pool_by=["variant"]).set_index("variant")
+    out = []
+    for v, (cause, reading, change) in VARIANTS.items():
+        g = rows[rows.variant == v]
+        if g.empty or v not in col.index:
+            continue
+        mid = g[np.isclose(g.phi, 0.60)]
+        se_mid = (mid.mu_app.std(ddof=1) / math.sqrt(len(mid)) if len(mid) > 1
+                  else np.maximum(mid.mu_app_se, mid.mu_app_se_iat).iloc[0])
+        c = col.loc[v]
+        out.append({"variant": v, "cause": cause, "reading": reading, "seeds": int(g.seed.nunique()),
+                    "runs": len(g), "mu_app_060": float(mid.mu_app.mean()), "mu_app_060_se": float(se_mid),
+                    "mu_i": c.mu_i, "mu_i_se": c.mu_i_se, "meets_se_target": bool(c.mu_i_se <= SE_TARGET),
+                    "wall_s_per_run": float(g.wall_s.median()),
+                    "particle_steps_per_s": float(g.particle_steps_per_s.median())})
+    t = pd.DataFrame(out)
+    if t.empty or "base" not in set(t.variant):
+        return t
+    b = t[t.variant == "base"].iloc[0]
+    t["d_mu_app_060"] = t.mu_app_060 - b.mu_app_060
+    t["d_mu_app_060_se"] = np.hypot(t.mu_app_060_se, b.mu_app_060_se)
+    t["d_mu_i"] = t.mu_i - b.mu_i
+    t["d_mu_i_se"] = np.hypot(t.mu_i_se, b.mu_i_se)
+    t["z_mu_i"] = t.d_mu_i / t.d_mu_i_se
+    t["counts"] = (t.z_mu_i.abs() >= Z_COUNTS) & t.meets_se_target & (t.variant != "base")
+    t["cost_x_base"] = t.wall_s_per_run / b.wall_s_per_run
+    t.loc[t.variant == "base", ["d_mu_app_060_se", "d_mu_i_se", "z_mu_i"]] = np.nan
+    return t
+
+
+def stress_readings(campaign_rows):
+    """Cause 5 from the campaign's committed rows (no new runs): tau/sigma with sigma = s_zz
+    (the project's), with sigma = p = tr(s)/3, each with and without the kinetic stress;
+    per run, then the mean over runs per (mu_r, law) with the SD over runs."""
+    if not len(campaign_rows):
+        return pd.DataFrame()
+    r = campaign_rows
+    tau = -r.s_yz_Pa
+    readings = {"tau/s_zz (contact)": tau / r.s_zz_Pa, "tau/p (contact)": tau / ((r.s_xx_Pa + r.s_yy_Pa + r.s_zz_Pa) / 3),
+                "tau/s_zz (contact + kinetic)": (tau + r.k_yz_Pa) / (r.s_zz_Pa + r.k_zz_Pa),
+                "tau/p (contact + kinetic)": (tau + r.k_yz_Pa) / ((r.s_xx_Pa + r.s_yy_Pa + r.s_zz_Pa + r.k_xx_Pa + r.k_yy_Pa
+                                                                   + r.k_zz_Pa) / 3),
+                "tau_zy/s_zz (the other shear component)": -r.s_zy_Pa / r.s_zz_Pa}
+    out = []
+    for name, v in readings.items():
+        d = (v - readings["tau/s_zz (contact)"])
+        out.append({"reading": name, "mean_over_runs": float(v.mean()), "diff_from_project": float(d.mean()),
+                    "diff_sd": float(d.std(ddof=1)) if len(d) > 1 else math.nan, "runs": len(v)})
+    return pd.DataFrame(out)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    t = sub.add_parser("table")
+    t.add_argument("path")
+    t.add_argument("--seeds", default="1,2")
+    t.add_argument("--variants", default=",".join(VARIANTS))
+    k = sub.add_parser("collect")
+    k.add_argument("results")
+    a_ = sub.add_parser("analyse")
+    a_.add_argument("--out", default=DOC)
+    a = ap.parse_args(argv)
+    if a.cmd == "table":
+        try:
+            seeds = [int(s) for s in a.seeds.split(",")]
+            wanted = a.variants.split(",")
+            bad = [v for v in wanted if v not in VARIANTS]
+            if bad:
+                raise ValueError("--variants: unknown %s; known: %s" % (", ".join(bad), ", ".join(VARIANTS)))
+        except ValueError as exc:
+            print("granshear: %s; nothing was written" % exc)
+            return 2
+        held = set(runtable.read(RUN_TABLE).key) if os.path.exists(RUN_TABLE) else set()
+        lines = [p for _, p in design(seeds, wanted) if P.run_name(p) not in held]
+        cols = sorted(set().union(*[set(dict(dict(SETTING, **BASE), **VARIANTS[v][2])) for v in VARIANTS])) + ["phi", "seed"]
+        os.makedirs(os.path.dirname(os.path.abspath(a.path)), exist_ok=True)
+        with open(a.path + ".tmp", "w") as f:
+            f.write("# granshear attribution screen (studies/attribution.py): what %s lacks\n"
+                    % os.path.relpath(RUN_TABLE, ROOT))
+            f.write(" ".join(["description"] + cols) + "\n")
+            for p in lines:
+                f.write(" ".join([P.run_name(p)] + [repr(p[c]) for c in cols]) + "\n")
+        os.replace(a.path + ".tmp", a.path)
+        print("granshear: wrote %s (%d lines)" % (a.path, len(lines)))
+        return 0
+    if a.cmd == "collect":
+        idx = design_index()
+        added = runtable.collect(a.results, RUN_TABLE, {k: p for k, (_, p) in idx.items()}, WINDOWS)
+        print("granshear: %s + %d rows (%s)" % (os.path.relpath(RUN_TABLE, ROOT), len(added), ", ".join(added)))
+        return 0
+    from granshear_analysis import attribution_report
+    print("granshear: " + attribution_report.write(analyse(rows_with_variant()), a.out, SETTING, PHI,
+                                                   SE_TARGET, Z_COUNTS, os.path.relpath(RUN_TABLE, ROOT)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
