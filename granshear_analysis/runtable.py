@@ -210,6 +210,7 @@ def append(path, new_rows, design=None):
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-", suffix=".jsonl")
+    os.chmod(tmp, 0o644)
     try:
         with os.fdopen(fd, "w") as f:
             for k in sorted(rows):
