@@ -323,9 +323,10 @@ def scatter_factors(rows, series=SERIES, pool_by=POOL_BY):
     has replicates ('series'), else that of all series of the same `pool_by` values
     ('pooled'; by default the same mu_r and law), else 1 ('none'); never below 1, since a
     run's own SE is a floor."""
-    pooled = {key if isinstance(key, tuple) else (key,): scatter_factor(g, series) for key, g in rows.groupby(pool_by)}
+    pooled = {key if isinstance(key, tuple) else (key,): scatter_factor(g, series)
+              for key, g in rows.groupby(pool_by if len(pool_by) > 1 else pool_by[0])}
     out = {}
-    for key, g in rows.groupby(series, sort=True):
+    for key, g in rows.groupby(series if len(series) > 1 else series[0], sort=True):
         key = key if isinstance(key, tuple) else (key,)
         kt, ks, dof = scatter_factor(g, series)
         source = "series"
@@ -368,7 +369,7 @@ def column(rows, paper_rel_sd=None, series=SERIES, pool_by=POOL_BY):
         return pd.DataFrame()
     factors = scatter_factors(rows, series, pool_by)
     out = []
-    for key, g in rows.groupby(series, sort=True):
+    for key, g in rows.groupby(series if len(series) > 1 else series[0], sort=True):
         key = key if isinstance(key, tuple) else (key,)
         if g.phi.nunique() < 3:
             continue

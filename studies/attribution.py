@@ -81,7 +81,10 @@ def analyse(rows):
     scaled by the seed scatter of the variant itself) and tau/sigma at phi 0.60 (the mean
     over seeds, SE from the seed scatter where there are 2 or more seeds); then each variant
     against the base: differences, SEs, z and whether the effect counts."""
-    col = runtable.column(rows, series=["variant"], pool_by=["variant"]).set_index("variant")
+    if not len(rows):
+        return pd.DataFrame()
+    col = runtable.column(rows, series=["variant"], pool_by=["variant"])
+    col = col.set_index("variant") if len(col) else col
     out = []
     for v, (cause, reading, change) in VARIANTS.items():
         g = rows[rows.variant == v]
@@ -124,11 +127,24 @@ def stress_readings(campaign_rows):
                 "tau/p (contact + kinetic)": (tau + r.k_yz_Pa) / ((r.s_xx_Pa + r.s_yy_Pa + r.s_zz_Pa + r.k_xx_Pa + r.k_yy_Pa
                                                                    + r.k_zz_Pa) / 3),
                 "tau_zy/s_zz (the other shear component)": -r.s_zy_Pa / r.s_zz_Pa}
+    p = (r.s_xx_Pa + r.s_yy_Pa + r.s_zz_Pa) / 3
+    pk = p + (r.k_xx_Pa + r.k_yy_Pa + r.k_zz_Pa) / 3
+    pairs = {"tau/s_zz (contact)": (tau, r.s_zz_Pa), "tau/p (contact)": (tau, p),
+             "tau/s_zz (contact + kinetic)": (tau + r.k_yz_Pa, r.s_zz_Pa + r.k_zz_Pa),
+             "tau/p (contact + kinetic)": (tau + r.k_yz_Pa, pk), "tau_zy/s_zz (the other shear component)": (-r.s_zy_Pa, r.s_zz_Pa)}
     out = []
     for name, v in readings.items():
         d = (v - readings["tau/s_zz (contact)"])
-        out.append({"reading": name, "mean_over_runs": float(v.mean()), "diff_from_project": float(d.mean()),
-                    "diff_sd": float(d.std(ddof=1)) if len(d) > 1 else math.nan, "runs": len(v)})
+        rec = {"reading": name, "mean_over_runs": float(v.mean()), "diff_from_project": float(d.mean()),
+               "diff_sd": float(d.std(ddof=1)) if len(d) > 1 else math.nan, "runs": len(v)}
+        # mu_i under this reading: the OLS slope over phi of each series with 3 or more phi (seeds averaged)
+        y, x = pairs[name]
+        t = pd.DataFrame({"y": y, "x": x, "phi": r.phi, "mu_s": r.mu_s, "mu_r": r.mu_r, "law": r.contact_law})
+        for key, g in t.groupby(["mu_s", "mu_r", "law"]):
+            m = g.groupby("phi")[["x", "y"]].mean()
+            if len(m) >= 3:
+                rec["mu_i mu_s %g mu_r %g %s" % key] = float(np.polyfit(m.x, m.y, 1)[0])
+        out.append(rec)
     return pd.DataFrame(out)
 
 
@@ -172,10 +188,24 @@ def main(argv=None):
         added = runtable.collect(a.results, RUN_TABLE, {k: p for k, (_, p) in idx.items()}, WINDOWS)
         print("granshear: %s + %d rows (%s)" % (os.path.relpath(RUN_TABLE, ROOT), len(added), ", ".join(added)))
         return 0
-    from granshear_analysis import attribution_report
-    print("granshear: " + attribution_report.write(analyse(rows_with_variant()), a.out, SETTING, PHI,
-                                                   SE_TARGET, Z_COUNTS, os.path.relpath(RUN_TABLE, ROOT)))
+    print("granshear: " + write_doc(a.out))
     return 0
+
+
+def write_doc(out=DOC):
+    """docs/PAPER_COMPARISON.md from the committed rows (granshear_analysis.attribution_report)."""
+    import campaign
+    from granshear_analysis import attribution_report
+    camp = runtable.read(campaign.RUN_TABLE)
+    col = runtable.column(camp, campaign.paper_rel_sd()) if len(camp) else pd.DataFrame()
+    if len(col):
+        col = col[["mu_s", "mu_r", "contact_law", "n_phi", "n_runs", "mu_i", "mu_i_se"]]
+    laws = pd.read_csv(os.path.join(HERE, "reference", "lawcompare_summary.csv"))
+    laws = laws[laws.law.isin(["frictvisco", "cohfrict"])][["law", "mu_r", "cases", "mu_app_median_rel",
+                                                            "mu_app_chi2_per_case"]]
+    return attribution_report.write(analyse(rows_with_variant()), out, SETTING, PHI, SE_TARGET, Z_COUNTS,
+                                    os.path.relpath(RUN_TABLE, ROOT), stress_readings(camp),
+                                    "%s, %d runs" % (os.path.relpath(campaign.RUN_TABLE, ROOT), len(camp)), laws, col)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,68 @@
+"""The attribution screen's analysis and page (studies/attribution.py,
+granshear_analysis/attribution_report.py) on synthetic rows with known answers."""
+import json
+import math
+import os
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import attribution
+import parameters as P
+from granshear_analysis import attribution_report, runtable as rt
+from test_runtable import fake_result
+
+
+def screen_rows(tmp_path, mu_i, seeds=(1, 2, 3)):
+    """Rows of the screen: every variant of `mu_i` ({variant: slope}) on the locus
+    tau = 30 Pa + mu_i sigma, sigma = 1000 Pa exp(30 (phi - 0.58))."""
+    folder, path = str(tmp_path / "res"), str(tmp_path / "att.jsonl")
+    os.makedirs(folder, exist_ok=True)
+    design = {}
+    for k, (v, p) in enumerate(attribution.design(seeds, tuple(mu_i))):
+        sigma = 1000.0 * math.exp(30 * (p["phi"] - 0.58))
+        r = fake_result(dict(p, strain_end=8.0), tau=30 + mu_i[v] * sigma, sigma=sigma, seed=k, n=801)
+        r["series"]["strain"] = list(np.linspace(0, 8, 801))
+        with open(os.path.join(folder, P.run_name(p) + ".json"), "w") as f:
+            json.dump(r, f)
+        design[P.run_name(p)] = p
+    rt.collect(folder, path, design, attribution.WINDOWS)
+    rows = rt.read(path)
+    idx = attribution.design_index()
+    rows["variant"] = [idx[k][0] for k in rows.key]
+    return rows
+
+
+def test_effects_and_the_rule_on_synthetic_rows(tmp_path):
+    rows = screen_rows(tmp_path, {"base": 0.45, "own_spin": 0.55, "R/2": 0.45})
+    t = attribution.analyse(rows).set_index("variant")
+    assert t.loc["base", "mu_i"] == pytest.approx(0.45, abs=0.002)
+    assert t.loc["own_spin", "d_mu_i"] == pytest.approx(0.10, abs=0.003)
+    assert t.loc["own_spin", "counts"] and not t.loc["R/2", "counts"]          # the same locus: no effect
+    assert (t.mu_i_se < attribution.SE_TARGET).all() and (t.seeds == 3).all()
+    assert t.loc["own_spin", "d_mu_i_se"] == pytest.approx(math.hypot(t.loc["own_spin", "mu_i_se"],
+                                                                     t.loc["base", "mu_i_se"]))
+    page = tmp_path / "PAPER_COMPARISON.md"
+    line = attribution_report.write(t.reset_index(), str(page), attribution.SETTING, attribution.PHI,
+                                    attribution.SE_TARGET, attribution.Z_COUNTS, "att.jsonl")
+    text = page.read_text()
+    assert "2 variants screened, 1 count" in line
+    assert "| cause | reading | setting | effect on tau/sigma (phi 0.60) | effect on mu_i | SE | z | counts | cost |" in text
+    assert "own_spin (eq. 5 on the particle's own spin" in text          # named in what remains
+
+
+def test_stress_readings_against_hand_values():
+    """A run whose tensor is known: s_zz 1000, s_xx = s_yy 800 (p = 866.67), s_yz = -400,
+    s_zy = -390, kinetic k_yz 10, k_zz 20: every reading by hand."""
+    base = {"s_xx_Pa": 800.0, "s_yy_Pa": 800.0, "s_zz_Pa": 1000.0, "s_yz_Pa": -400.0, "s_zy_Pa": -390.0,
+            "k_xx_Pa": 20.0, "k_yy_Pa": 20.0, "k_zz_Pa": 20.0, "k_yz_Pa": 10.0, "mu_s": 0.5, "mu_r": 0.0,
+            "contact_law": "frictvisco"}
+    rows = pd.DataFrame([dict(base, phi=phi) for phi in (0.58, 0.60)])
+    r = attribution.stress_readings(rows).set_index("reading").mean_over_runs
+    p = 2600.0 / 3
+    assert r["tau/s_zz (contact)"] == pytest.approx(0.4)
+    assert r["tau/p (contact)"] == pytest.approx(400 / p)
+    assert r["tau/s_zz (contact + kinetic)"] == pytest.approx(410 / 1020)
+    assert r["tau/p (contact + kinetic)"] == pytest.approx(410 / (p + 20))
+    assert r["tau_zy/s_zz (the other shear component)"] == pytest.approx(0.39)
