@@ -481,7 +481,9 @@ def compare(df):
     (granshear_analysis.frontier.errors) for tau/sigma and tau d/kn, the combined SEs, and the
     error a user of the setting makes in one run, its bias and its noise: sqrt(diff^2 + se^2).
     The reference's value is the mean of its realizations (the run and its REFERENCE_SEEDS
-    measured, fin_seed2, ...; ref_runs of them) with the SE of that mean (ref_mean_se_*), and
+    measured, fin_seed2, ...; ref_runs of them) with the SE of that mean (ref_mean_se_*); a
+    realization itself is compared with the mean of the others (its diff_mu_app; ref_mu_app is
+    the mean of all), and
     ref_se_mu_app, the bound's unit, is the uncertainty of one run of it
     (granshear_analysis.frontier.reference_value: its block SE while it has one realization).
     One setting at a time: a run is compared only if it differs from the reference in at most
@@ -501,20 +503,29 @@ def compare(df):
             continue
         ref = g[g.setting == ref_name].iloc[0]
         reals = g[(g.kind == "run") & [is_realization(st, ref_name) for st in g.setting]]
-        mu_ref, mu_ref_se, mu_run_se = fr.reference_value(reals.mu_app, reals.mu_app_se)
+        mu_all, mu_all_se, mu_run_se = fr.reference_value(reals.mu_app, reals.mu_app_se)
         t_reals = reals[np.isfinite(reals.tau_dkn.astype(float))]
-        t_ref, t_ref_se, _ = fr.reference_value(t_reals.tau_dkn, t_reals.tau_dkn_se) if len(t_reals) else \
+        t_all, t_all_se, _ = fr.reference_value(t_reals.tau_dkn, t_reals.tau_dkn_se) if len(t_reals) else \
             (math.nan,) * 3
         for i, r in g.iterrows():
             if r.kind == "quick":
                 ok = ref_name == "fin"
             else:
                 ok = (r.N != ref.N) + (r.dt_frac != ref.dt_frac) <= 1
+            mu_ref, mu_ref_se = mu_all, mu_all_se
+            others = reals[reals.setting != r.setting]
+            if r.setting in set(reals.setting) and len(others):
+                # a realization against the mean of the others, never against a mean holding itself
+                mu_ref, mu_ref_se, _ = fr.reference_value(others.mu_app, others.mu_app_se)
             dm, rel, nse = fr.errors(r.mu_app, r.mu_app_se, mu_ref, mu_ref_se) if ok else (math.nan,) * 3
             new = {"reference": ref_name, "diff_mu_app": dm, "rel_diff_mu_app": rel, "diff_mu_app_in_se": nse,
                    "combined_se_mu_app": math.hypot(r.mu_app_se, mu_ref_se), "ref_se_mu_app": mu_run_se,
-                   "ref_mu_app": mu_ref, "ref_mean_se_mu_app": mu_ref_se, "ref_runs": len(reals),
+                   "ref_mu_app": mu_all, "ref_mean_se_mu_app": mu_all_se, "ref_runs": len(reals),
                    "rms_error_mu_app": math.hypot(dm, r.mu_app_se)}
+            t_ref, t_ref_se = t_all, t_all_se
+            t_others = t_reals[t_reals.setting != r.setting]
+            if r.setting in set(t_reals.setting) and len(t_others):
+                t_ref, t_ref_se, _ = fr.reference_value(t_others.tau_dkn, t_others.tau_dkn_se)
             if math.isfinite(r.tau_dkn) and math.isfinite(t_ref):
                 _, relt, nset = fr.errors(r.tau_dkn, r.tau_dkn_se, t_ref, t_ref_se) if ok else (math.nan,) * 3
                 new.update(rel_diff_tau_dkn=relt, diff_tau_dkn_in_se=nset,

@@ -69,7 +69,11 @@ def test_reference_realizations_set_the_bound():
     assert df.at["dt10", "diff_mu_app"] == pytest.approx(0.01)
     assert df.at["dt10", "ref_se_mu_app"] == pytest.approx(0.02)
     assert df.at["dt10", "combined_se_mu_app"] == pytest.approx(math.hypot(0.005, 0.02 / math.sqrt(3)))
-    assert df.at["fin_seed2", "diff_mu_app"] == pytest.approx(0.02)
+    # a realization against the mean of the others (0.40, 0.42), not a mean holding itself (0.42)
+    assert df.at["fin_seed2", "diff_mu_app"] == pytest.approx(0.03)
+    # the others' scatter: sd(0.40, 0.42) = 0.0141 over sqrt(2) runs
+    assert df.at["fin_seed2", "combined_se_mu_app"] == pytest.approx(math.hypot(0.005, 0.02 / math.sqrt(2) / math.sqrt(2)))
+    assert df.ref_mu_app.tolist() == pytest.approx([0.42] * 4)
     assert list(frontier.equivalence_candidates(df.reset_index()).setting) == ["dt10"]
     rec = frontier.recommend(df.reset_index()).iloc[0]
     assert rec.paper_equivalent == "dt10" and rec.reference_runs == 3 and rec.reference_mu_app == pytest.approx(0.42)
