@@ -81,7 +81,7 @@ report: | setup
 
 ## ft4: the FT4 shear-cell analysis alone (Tables 2 and 3, yield-locus figures)
 ft4: | setup
-	$(PYTHON) -m granshear_analysis ft4 data/ft4 --out report/ft4
+	$(PYTHON) -m granshear_analysis ft4 data/ft4/points.csv --compare data/ft4/published_tables.csv --out report/ft4
 
 ## test: the test suite (pytest; drives YADE as a subprocess)
 test: | setup

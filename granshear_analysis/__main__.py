@@ -1,6 +1,8 @@
 """Command line of granshear_analysis.  Run with Debian's Python:
 
-    /usr/bin/python3 -m granshear_analysis ft4 data/ft4 [--out report/ft4] [--prorating efce|none]
+    /usr/bin/python3 -m granshear_analysis ft4 INPUT [--format auto|points|timeseries|rst]
+                     [--columns field=Header,...] [--units kPa|Pa] [--compare TABLE.csv]
+                     [--fallback end-point|raise] [--prorating efce|none] [--out report/ft4]
     /usr/bin/python3 -m granshear_analysis report results/quick [--ft4 data/ft4] [--sbc results/sbc_quick]
                                                   [--out report/quick]
 """
@@ -37,11 +39,19 @@ def main(argv=None):
     sub = ap.add_subparsers(dest="cmd", required=True)
     f = sub.add_parser("ft4", help="analyse FT4 shear tests (Tables 2 and 3, yield-locus figures)",
                        description=FT4_HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
-    f.add_argument("data", help="folder with points.csv and published_tables.csv (data/ft4)")
+    f.add_argument("data", help="the data: a shear-point CSV, a raw step series, a ring-shear-tester results"
+                   " table, or a folder holding points.csv (data/ft4/SCHEMA.md)")
+    f.add_argument("--format", default="auto", help="auto | points | timeseries | rst (auto: from the header)")
+    f.add_argument("--columns", default=None, help="map your headers: field=Header,... e.g."
+                   " sigma='Normal Stress (kPa)',tau_steady='Shear Stress (kPa)'")
+    f.add_argument("--units", default=None, help="the stress unit of columns whose header names none: kPa or Pa")
+    f.add_argument("--compare", default=None, help="a table to compare with, matched by material name"
+                   " (data/ft4/published_tables.csv: the paper's Tables 2 and 3)")
+    f.add_argument("--fallback", default="end-point", help="end-point (default: the circle tangent to the locus at"
+                   " sigma_pre when the pre-shear point lies above it, named everywhere) or raise (refuse)")
     f.add_argument("--out", default=os.path.join("report", "ft4"), help="output folder (default report/ft4)")
-    f.add_argument("--prorating", default="efce", choices=("efce", "none"))
-    f.add_argument("--locus", default="linear", choices=("linear", "warren-spring"),
-                   help="also fit the curved Warren-Spring locus (tangencies solved numerically)")
+    f.add_argument("--prorating", default="efce", help="efce (eq. 1, default) or none")
+    f.add_argument("--dry-run", action="store_true", help="read, check and analyse; print the summary, write nothing")
     r = sub.add_parser("report", help="the comparison report from a study's result files")
     r.add_argument("study", help="folder of result files (results/<profile>)")
     r.add_argument("--ft4", default=None, help="FT4 data folder to compare with (data/ft4)")
@@ -51,20 +61,39 @@ def main(argv=None):
     a = ap.parse_args(argv)
 
     from . import ft4_io, report
+    if a.cmd == "ft4":
+        return ft4_command(a)
     try:
-        if a.cmd == "ft4":
-            os.makedirs(a.out, exist_ok=True)
-            md, _ = report.ft4_section(a.data, a.out, a.prorating, a.locus)
-            path = os.path.join(a.out, "index.md")
-            with open(path, "w") as fh:
-                fh.write(md + "\n")
-        else:
-            out = a.out or os.path.join("report", os.path.basename(os.path.normpath(a.study)))
-            path = report.build(a.study, a.ft4, out, a.profile, a.sbc)
+        out = a.out or os.path.join("report", os.path.basename(os.path.normpath(a.study)))
+        path = report.build(a.study, a.ft4, out, a.profile, a.sbc)
     except ft4_io.FT4FormatError as exc:
         print("granshear_analysis: bad FT4 input: %s" % exc, file=sys.stderr)
         return 2
     print("granshear_analysis: wrote %s" % path)
+    return 0
+
+
+def ft4_command(a):
+    """The shear-cell analysis of a user's file: everything read and checked before the
+    output folder is made; exit 2 with one message, never a traceback, on bad input."""
+    from . import shearcell_io, sheartest_report
+    try:
+        if a.fallback not in ("end-point", "raise"):
+            raise shearcell_io.InputError("--fallback %r: allowed end-point or raise" % a.fallback)
+        if a.prorating not in ("efce", "none"):
+            raise shearcell_io.InputError("--prorating %r: allowed efce or none" % a.prorating)
+        prep = sheartest_report.prepare(a.data, a.format, shearcell_io.parse_columns(a.columns), a.units,
+                                        a.prorating, a.fallback, a.compare)
+    except (shearcell_io.InputError, ValueError) as exc:
+        print("granshear_analysis: refused, nothing written: %s" % exc, file=sys.stderr)
+        return 2
+    if a.dry_run:
+        for line in sheartest_report.terminal_lines(prep):
+            print("granshear_analysis: " + line)
+        return 0
+    for line in sheartest_report.write(prep, a.out):
+        print("granshear_analysis: " + line)
+    print("granshear_analysis: wrote %s" % os.path.join(a.out, "index.md"))
     return 0
 
 

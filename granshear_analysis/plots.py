@@ -318,3 +318,107 @@ def fig9_boundaries(sbc, lebc, path, label, mu_s=0.5, mu_r=0.1):
                     capsize=2, label="LEBC N=%d, %g 1/s" % (s.N.iloc[0], gamma))
     _phi_log_axes(ax, "tau d / kn (-)", "boundaries and system size, mu_s = %g, mu_r = %g" % (mu_s, mu_r), 7)
     return _save(fig, path, label + ("" if len(le) else "  No Lees-Edwards runs at this friction in this profile."))
+
+
+def shear_test_locus(res, points, material, level, which, path, source):
+    """One material and consolidation level: each replicate's prorated shear points, the
+    shown replicate's (the first) yield locus drawn up to its pre-shear point, its MPS
+    circle (or the end-point fallback's, named), UYS circle, effective locus, the tangent
+    points marked, and an inset on the UYS circle; axes from the data."""
+    sub = res[(res.material == material) & (res.level == level) & (res.which == which)]
+    if sub.empty:
+        return None
+    col = "tau_incipient" if which == "incipient" else "tau_steady"
+    fig, ax = plt.subplots(figsize=(8.0, 6.4))
+    shown = sub.replicate.min()
+    for _, r in sub.iterrows():
+        g = points[(points.material == material) & (points.level == level) & (points.replicate == r.replicate)]
+        tau = yl.prorate(g[col].to_numpy(), g["tau_pre"].to_numpy(), r.prorating)
+        main = r.replicate == shown
+        ax.plot(g["sigma"], tau, "o", color="C0", alpha=1.0 if main else 0.3, ms=5,
+                label=("shear points, replicate %d (shown)" % r.replicate) if main else
+                ("other replicates" if r.replicate == sub.replicate[sub.replicate != shown].min() else None))
+    r = sub[sub.replicate == shown].iloc[0]
+    ax.plot(r.sigma_p, r.tau_p, "D", color="C3", ms=6, label=r"pre-shear point ($\sigma_{pre}$, $\tau_{pre}$)")
+    x = np.linspace(0, r.sigma_p, 100)
+    ax.plot(x, r.tau_c + r.mu_i * x, "-", color="C0",
+            label=r"yield locus: $\tau_c$ = %.3g kPa, $\mu_i$ = %.3f ($\varphi_{lin}$ = %.1f°)" % (r.tau_c, r.mu_i, r.phi_lin_deg))
+    t = np.linspace(0, np.pi, 200)
+    fb = r.mps_method != "tangent"
+    ax.plot(r.mps_centre + r.mps_radius * np.cos(t), r.mps_radius * np.sin(t), "-", color="C1",
+            label=(r"MPS circle, END-POINT FALLBACK: tangent at $\sigma_{pre}$, misses the pre-shear point; "
+                   r"$\sigma_1$ = %.3g kPa" % r.sigma1) if fb else r"MPS circle: $\sigma_1$ = %.3g kPa" % r.sigma1)
+    ax.plot(r.tangent_sigma, r.tangent_tau, "x", color="C1", ms=8, mew=2, label="tangent points")
+    if r.sigma_c > 0:
+        ax.plot(r.sigma_c / 2 * (1 + np.cos(t)), r.sigma_c / 2 * np.sin(t), "-", color="C2",
+                label=r"UYS circle: $\sigma_c$ = %.3g kPa, ffc = %.3g" % (r.sigma_c, r.ffc))
+        phi = math.atan(r.mu_i)
+        xs, ys = r.sigma_c / 2 * (1 - math.sin(phi)), r.sigma_c / 2 * math.cos(phi)
+        ax.plot(xs, ys, "x", color="C2", ms=8, mew=2)
+    xe = np.linspace(0, r.mps_centre + r.mps_radius, 50)
+    ax.plot(xe, r.mu_e * xe, "--", color="0.3", label=r"effective locus: $\varphi_e$ = %.1f°" % r.phi_e_deg)
+    top = max(r.mps_radius, float(np.nanmax(points[col]))) * 1.15
+    ax.set_xlim(0, 1.05 * (r.mps_centre + r.mps_radius))
+    ax.set_ylim(0, top)
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_xlabel(r"normal stress $\sigma$ (kPa)")
+    ax.set_ylabel(r"shear stress $\tau$ (kPa)")
+    ax.set_title("%s, consolidation level %s, %s" % (material, level, which))
+    ax.grid(alpha=0.3)
+    if r.sigma_c > 0:
+        ins = ax.inset_axes([0.03, 0.58, 0.26, 0.38])
+        ins.plot(r.sigma_c / 2 * (1 + np.cos(t)), r.sigma_c / 2 * np.sin(t), "-", color="C2")
+        xx = np.linspace(0, 1.2 * r.sigma_c, 20)
+        ins.plot(xx, r.tau_c + r.mu_i * xx, "-", color="C0")
+        ins.set_xlim(0, 1.15 * r.sigma_c)
+        ins.set_ylim(0, 0.75 * r.sigma_c)
+        ins.set_title("UYS circle (zoom)", fontsize=7)
+        ins.tick_params(labelsize=6)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, frameon=False)
+    return _save(fig, path, "Data: %s. Prorating: %s." % (source, r.prorating))
+
+
+def flow_function(summary, path, source, rst=None):
+    """The flow function: sigma_c against sigma_1 per material over its consolidation
+    levels (error bars: SD over replicates where there are some, else the fit's SE), with
+    the ffc = 1, 2, 4, 10 lines and the Jenike/Schulze class regions."""
+    fig, ax = plt.subplots(figsize=(7.4, 4.8))
+    pts = []
+    if summary is not None and len(summary):
+        for k, ((mat, which), g) in enumerate(summary.groupby(["material", "which"])):
+            g = g.sort_values("sigma1")
+            xerr = np.where(np.isfinite(g.sigma1_sd), g.sigma1_sd, g.sigma1_se_fit)
+            yerr = np.where(np.isfinite(g.sigma_c_sd), g.sigma_c_sd, g.sigma_c_se_fit)
+            ax.errorbar(g.sigma1, g.sigma_c, xerr=xerr, yerr=yerr, marker="o" if which == "steady" else "^",
+                        color="C%d" % (k % 10), capsize=2, label="%s (%s)" % (mat, which))
+            pts += list(zip(g.sigma1, g.sigma_c))
+    if rst is not None and len(rst):
+        for k, (mat, g) in enumerate(rst.groupby("material")):
+            g = g.sort_values("sigma_1_instrument")
+            ax.plot(g.sigma_1_instrument, g.sigma_c_instrument, "s", mfc="none", color="C%d" % (k % 10),
+                    label="%s (RST table)" % mat)
+            ax.plot(g.sigma_1, g.sigma_c, "+", color="C%d" % (k % 10), label="%s (recomputed)" % mat)
+            pts += list(zip(g.sigma_1, g.sigma_c))
+    if not pts:
+        plt.close(fig)
+        return None
+    xmax = 1.15 * max(p[0] for p in pts)
+    ymax = 1.25 * max(max(p[1] for p in pts), xmax / 10)
+    x = np.linspace(0, xmax, 10)
+    regions = [(1, "not flowing"), (2, "very cohesive"), (4, "cohesive"), (10, "easy-flowing")]
+    for k, (ffc, name) in enumerate(regions):
+        ax.plot(x, x / ffc, ":", color="0.4", lw=0.9)
+        xl = min(xmax * 0.97, ymax * ffc * (0.8 - 0.12 * k))
+        ax.text(xl, xl / ffc, " ffc = %g" % ffc, fontsize=7, color="0.3", ha="left", va="top", rotation=0)
+    ax.fill_between(x, x / 10, 0, color="C2", alpha=0.06)
+    ax.text(0.98 * xmax, 0.02 * ymax, "free-flowing (ffc > 10)", fontsize=7, ha="right", color="0.3")
+    ax.text(0.01 * xmax, 0.96 * ymax, "not flowing (ffc < 1)", fontsize=7, color="0.3", va="top")
+    ax.set_xlim(0, xmax)
+    ax.set_ylim(0, ymax)
+    ax.set_xlabel(r"major principal stress $\sigma_1$ (kPa)")
+    ax.set_ylabel(r"unconfined yield strength $\sigma_c$ (kPa)")
+    ax.set_title("flow function")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    return _save(fig, path, "Data: %s. Classes (Jenike, Schulze): ffc < 1 not flowing, 1-2 very cohesive, 2-4 cohesive,"
+                            " 4-10 easy-flowing, > 10 free-flowing." % source)

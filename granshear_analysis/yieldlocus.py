@@ -27,6 +27,10 @@ from scipy.optimize import brentq, curve_fit
 from .stats import ols
 
 PRORATE_METHODS = ("none", "efce")
+# A pre-shear point whose tangency discriminant A^2 - B is negative by at most this share of
+# A^2 lies on the locus within round-off (about 1e-11 relative when P is constructed on it):
+# the circle through it is tangent there, not a fallback.
+ON_LOCUS_REL_TOL = 1e-9
 
 
 def prorate(tau_shear, tau_pre, method="efce"):
@@ -121,6 +125,7 @@ def mps_circle(tau_c, mu_i, sigma_p, tau_p, fallback="end-point"):
     tangent point sigma_T = s - R sin(phi) lies at or left of P (the locus ends at P); the
     larger root would touch the extrapolated locus beyond P.
 
+    A discriminant below zero by at most ON_LOCUS_REL_TOL A^2 is round-off: P is on the locus.
     If P lies above the extrapolated locus (A^2 < B) no tangent circle exists.  That is never
     a silent NaN: with fallback='end-point' the circle tangent to the locus at sigma_p is
     returned (s = sigma_p + mu (c + mu sigma_p), R = (c + mu sigma_p) sqrt(1 + mu^2)) and
@@ -132,6 +137,8 @@ def mps_circle(tau_c, mu_i, sigma_p, tau_p, fallback="end-point"):
     B = k * (sigma_p ** 2 + tau_p ** 2) - c * c
     disc = A * A - B
     sin_phi = mu / math.sqrt(k)
+    if -ON_LOCUS_REL_TOL * A * A <= disc < 0:
+        disc = 0.0                           # P on the locus within round-off
     if disc >= 0:
         s = A - math.sqrt(disc)
         R = math.sqrt((sigma_p - s) ** 2 + tau_p ** 2)
@@ -174,12 +181,16 @@ def flowability(sigma1, sigma_c):
 def analyse_locus(sigma, tau, sigma_p, tau_p, fallback="end-point"):
     """Everything of one linear yield locus: fit, sigma_c, sigma_1, mu_e, ffc, with the
     uncertainties of tau_c and mu_i propagated by the delta method (numerical gradients
-    and the fit's covariance)."""
+    and the fit's covariance).  A negative least-squares cohesion is clamped to tau_c = 0,
+    the fitted slope kept, as instrument software does (sigma_c = 0, ffc infinite), and
+    flagged; tau_c_raw and se_tau_c keep the fit's own intercept and its SE."""
     fit = fit_linear(sigma, tau)
     if abs(fit.tau_c) <= 1e-12 * float(np.max(np.abs(tau))):
         fit.tau_c = 0.0                      # a cohesion at round-off level is no cohesion
+    tau_c_raw = fit.tau_c
 
     def derived(c, mu):
+        c = max(c, 0.0)                      # the clamp: a negative cohesion is no cohesion
         circ = mps_circle(c, mu, sigma_p, tau_p, fallback)
         mu_e, phi_e = effective_locus(circ.s, circ.R)
         sc = uys_circle(c, mu)
@@ -203,7 +214,8 @@ def analyse_locus(sigma, tau, sigma_p, tau_p, fallback="end-point"):
         se[key] = float(math.sqrt(max(g @ cov @ g, 0.0))) if np.all(np.isfinite(g)) else math.nan
     ffc, cls = flowability(circle.sigma1, base["sigma_c"])
     out = fit.as_dict()
-    out.update({"sigma_c": base["sigma_c"], "se_sigma_c": se["sigma_c"],
+    out.update({"tau_c": max(tau_c_raw, 0.0), "tau_c_raw": tau_c_raw,
+                "sigma_c": base["sigma_c"], "se_sigma_c": se["sigma_c"],
                 "sigma1": circle.sigma1, "se_sigma1": se["sigma1"], "sigma2": circle.sigma2,
                 "mps_centre": circle.s, "mps_radius": circle.R,
                 "tangent_sigma": circle.sigma_T, "tangent_tau": circle.tau_T,
@@ -211,7 +223,9 @@ def analyse_locus(sigma, tau, sigma_p, tau_p, fallback="end-point"):
                 "mu_e": base["mu_e"], "se_mu_e": se["mu_e"], "phi_e_deg": phi_e,
                 "phi_sf_deg": math.degrees(math.atan2(tau_p, sigma_p)),
                 "ffc": ffc, "se_ffc": se["ffc"], "flow_class": cls,
-                "cohesion_flag": "" if fit.tau_c > 0 else "tau_c <= 0: no cohesion, sigma_c = 0, ffc = inf",
+                "cohesion_flag": "" if tau_c_raw > 0 else (
+                    "tau_c = 0: no cohesion, sigma_c = 0, ffc = inf" if tau_c_raw == 0 else
+                    "negative cohesion %.3g clamped to 0 (slope kept): sigma_c = 0, ffc = inf" % tau_c_raw),
                 "sigma_p": sigma_p, "tau_p": tau_p})
     return out
 

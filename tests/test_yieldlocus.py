@@ -62,10 +62,27 @@ def test_no_cohesion_effective_equals_internal():
     assert r["sigma_c"] == 0 and "no cohesion" in r["cohesion_flag"]
 
 
-def test_negative_cohesion_handled():
+def test_negative_cohesion_clamped_as_instruments_do():
+    """A negative intercept: tau_c = 0 and the slope kept (sigma_c = 0, ffc infinite), flagged;
+    the raw intercept and its SE kept; the MPS circle is the one of the clamped locus."""
     sigma = np.array([3.0, 4, 5, 6, 7])
     r = yl.analyse_locus(sigma, -0.05 + 0.5 * sigma, 9.0, 4.3)
-    assert r["tau_c"] < 0 and r["sigma_c"] == 0 and r["ffc"] == math.inf
+    assert r["tau_c"] == 0 and r["tau_c_raw"] == pytest.approx(-0.05) and r["se_tau_c"] >= 0
+    assert r["mu_i"] == pytest.approx(0.5) and r["sigma_c"] == 0 and r["ffc"] == math.inf
+    assert "clamped" in r["cohesion_flag"]
+    c = yl.mps_circle(0.0, 0.5, 9.0, 4.3)
+    assert r["sigma1"] == pytest.approx(c.sigma1)
+
+
+def test_pre_shear_point_on_the_locus_is_not_a_fallback():
+    """P constructed on the locus itself (the end-point circle's touching point) is tangent
+    within round-off: no fallback, no flag (the discriminant came out about -1e-11 before)."""
+    c, mu = 0.4, 0.55
+    for sigma_p in (3.0, 6.1, 9.7, 15.3):
+        tau_p = c + mu * sigma_p
+        circ = yl.mps_circle(c, mu, sigma_p, tau_p)
+        assert circ.method == "tangent" and circ.flag == ""
+        assert circ.sigma_T == pytest.approx(sigma_p, rel=1e-6)
 
 
 def test_fit_errors_and_r2():

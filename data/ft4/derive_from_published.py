@@ -112,6 +112,7 @@ def derive(pub):
 
 
 HEADER = """# FT4 shear-test points, granshear schema 1 (data/ft4/SCHEMA.md).  Stresses in kPa.
+# source: DERIVED from the published fits of Persson & Frenning (2013) Tables 2 and 3 (data/ft4/derive_from_published.py), not measured
 # DERIVED FROM THE PUBLISHED FITS, NOT MEASURED: Persson & Frenning (2013) Tables 2 and 3
 # give only fitted means and standard deviations.  These points were constructed by
 # data/ft4/derive_from_published.py so that their analysis (EFCE prorating, linear locus,
