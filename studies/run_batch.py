@@ -172,6 +172,29 @@ def estimate(todo, results_dir, jobs, bench, kind):
         len(resumed), ", ".join(resumed)) if resumed else "")
 
 
+class BatchProgress:
+    """The batch's own progress line beside yade-batch's per-job lines: k of n lines done,
+    the elapsed time, and an ETA from the work done so far (each line weighted by its
+    estimated cost, so a long line counts for more), printed every EVERY_S seconds."""
+    EVERY_S = 300.0
+
+    def __init__(self, todo, results, jobs, bench, kind):
+        self.todo, self.results, self.t0 = todo, results, time.time()
+        tp, _ = profiles.throughput(bench)
+        law = (lambda p: "lammps") if kind == "lammps" else (lambda p: p["contact_law"])
+        k = "lebc" if kind == "lammps" else kind
+        self.work = {d: profiles.steps(p, k) * p["N"] / tp[law(p)] for _, d, p in todo}
+
+    def line(self):
+        done = [d for _, d, p in self.todo if line_status(self.results, d, p)[0] == "complete"]
+        el = time.time() - self.t0
+        w_done, w_all = sum(self.work[d] for d in done), sum(self.work.values())
+        eta = el * (w_all - w_done) / w_done if w_done > 0 else float("nan")
+        return "batch: %d of %d lines done, %s elapsed, ETA %s%s" % (
+            len(done), len(self.todo), harness._hms(el), harness._hms(eta),
+            "" if w_done > 0 else " (after the first line completes)")
+
+
 def plan(rows, results_dir, table, verb):
     """The lines (lineno, description, params) still to run: neither complete nor running
     in another process (those are named, not started again).  Prints the count."""
@@ -274,18 +297,27 @@ def main(argv=None):
     if todo and not a.dry_run:
         logs = os.path.join(a.results, "logs")
         os.makedirs(logs, exist_ok=True)
-        cmd = ["yade-batch", "-j", str(a.jobs), "--job-threads", "1",
+        # --plot-update 0: no periodic plot thread (it printed a ConnectionRefusedError traceback
+        # when a job's XMLRPC server had gone); the scenes make no yade plots
+        cmd = ["yade-batch", "-j", str(a.jobs), "--job-threads", "1", "--plot-update", "0", "--disable-pynotify",
                "--lines", ",".join(str(ln) for ln, _, _ in todo),
                "--log", os.path.join(logs, "@.log"), a.table, a.scene]
         env = dict(os.environ, GRANSHEAR_RESULTS=os.path.abspath(a.results), OMP_NUM_THREADS="1")
         env.pop("DISPLAY", None)
         print("granshear: " + " ".join(cmd), flush=True)
         proc = subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL)
-        try:
-            proc.wait(timeout=None if limit_s is None else max(0.0, limit_s - (time.time() - t_start)))
-        except subprocess.TimeoutExpired:
-            print("granshear: time limit %s reached" % a.time_limit, flush=True)
-            stop_batch(proc, a.grace)
+        progress = BatchProgress(todo, a.results, a.jobs, a.bench, a.scene_kind)
+        while True:
+            left = None if limit_s is None else limit_s - (time.time() - t_start)
+            try:
+                proc.wait(timeout=progress.EVERY_S if left is None else max(0.0, min(left, progress.EVERY_S)))
+                break
+            except subprocess.TimeoutExpired:
+                if left is not None and left <= progress.EVERY_S:
+                    print("granshear: time limit %s reached" % a.time_limit, flush=True)
+                    stop_batch(proc, a.grace)
+                    break
+                print("granshear: " + progress.line(), flush=True)
     if a.dry_run:
         return 0
     return 1 if summary(rows, a.results) else 0

@@ -123,3 +123,18 @@ def test_make_study_cut_by_its_time_limit_still_writes_the_report(tmp_path):
     index = (rep / "index.md").read_text()
     assert "No complete runs yet" in index
     assert ("Skipped (not complete" in index) == bool(m.group(1))     # the interrupted runs are named
+
+
+def test_batch_progress_line(tmp_path):
+    """k of n lines done, and an ETA from the estimated work of the lines done."""
+    import json
+    import run_batch
+    import parameters as P
+    ps = [P.validate(dict(N=250, phi=phi, mu_r=0.0, strain_end=1.0, window_start=0.5, window_end=1.0))
+          for phi in (0.56, 0.60)]
+    todo = [(k + 2, P.run_name(p), p) for k, p in enumerate(ps)]
+    prog = run_batch.BatchProgress(todo, str(tmp_path), 2, None, "lebc")
+    assert "0 of 2 lines done" in prog.line() and "after the first line completes" in prog.line()
+    (tmp_path / (P.run_name(ps[0]) + ".json")).write_text(json.dumps({"status": "complete", "params": ps[0]}))
+    line = prog.line()
+    assert "1 of 2 lines done" in line and "ETA ?" not in line
