@@ -36,7 +36,7 @@ MAIN_WINDOW = "3-12"
 BLOCK_STRAIN = 0.25
 TENSOR = ("s_xx", "s_xy", "s_xz", "s_yx", "s_yy", "s_yz", "s_zx", "s_zy", "s_zz")
 KINETIC = ("k_xx", "k_yy", "k_zz", "k_xy", "k_xz", "k_yz")
-BLOCK_COLUMNS = TENSOR + KINETIC + ("Z", "overlap_mean_d")
+BLOCK_COLUMNS = TENSOR + KINETIC + ("Z", "overlap_mean_d")          # and q6 where the run sampled it
 # the parameters a design line and a row must agree on (all but run control)
 PARAM_KEYS = ("mu_s", "mu_r", "phi", "gamma", "N", "dt_frac", "strain_end", "sample_strain", "seed",
               "contact_law", "rolling_law", "pack_rate", "pack_v_rms", "stiffness_scale", "kr_scale")
@@ -82,22 +82,25 @@ def window_stats(series, w):
             "cov_tau_sigma_Pa2": _g(mean_cov(tau, sig)),
             "stress_Pa": {c: _g(np.mean(col[c])) for c in TENSOR},
             "kinetic_Pa": {c: _g(np.mean(col[c])) for c in KINETIC},
-            "Z": _g(np.mean(col["Z"])), "overlap_mean_d": _g(np.mean(col["overlap_mean_d"]))}
+            "Z": _g(np.mean(col["Z"])), "overlap_mean_d": _g(np.mean(col["overlap_mean_d"])),
+            "q6": _g(np.nanmean(np.asarray(series["q6"], dtype=float)[sel])) if "q6" in series and
+            np.isfinite(np.asarray(series["q6"], dtype=float)[sel]).any() else None}
 
 
 def block_means(series, every=BLOCK_STRAIN):
     """Means over consecutive strain blocks [k every, (k+1) every) of BLOCK_COLUMNS."""
     strain = np.asarray(series["strain"], dtype=float)
     k = np.floor(strain / every + 1e-9).astype(int)
+    cols = BLOCK_COLUMNS + (("q6",) if "q6" in series else ())
     out = {"strain_from": [], "n": []}
-    out.update({c: [] for c in BLOCK_COLUMNS})
+    out.update({c: [] for c in cols})
     for b in range(int(k.max()) + 1 if k.size else 0):
         sel = k == b
         if not sel.any():
             continue
         out["strain_from"].append(_g(b * every))
         out["n"].append(int(sel.sum()))
-        for c in BLOCK_COLUMNS:
+        for c in cols:
             out[c].append(_g(np.mean(np.asarray(series[c], dtype=float)[sel]), 6))
     return out
 
@@ -161,7 +164,7 @@ def flatten(row):
                 out[c + "_Pa"] = v
             for c, v in w["kinetic_Pa"].items():
                 out[c + "_Pa"] = v
-            out["Z"], out["overlap_mean_d"] = w["Z"], w["overlap_mean_d"]
+            out["Z"], out["overlap_mean_d"], out["q6"] = w["Z"], w["overlap_mean_d"], w.get("q6")
     for k in ("inertial_number", "sigma_dkn", "phi_end", "structure_end"):
         out[k] = row.get(k)
     out.update({"wall_s": row["cost"]["wall_s"], "particle_steps": row["cost"]["particle_steps"],

@@ -180,8 +180,11 @@ class Guards:
     def __init__(self, max_overlap_d, max_ke_factor, ke_ref_J):
         self.max_overlap_d, self.max_ke_factor, self.ke_ref_J = max_overlap_d, max_ke_factor, ke_ref_J
 
+    UNDEFINED_WITHOUT_CONTACTS = ("q6",)     # NaN while no contact exists (the packing's start)
+
     def check(self, row):
-        bad = [k for k, v in row.items() if isinstance(v, float) and not math.isfinite(v)]
+        bad = [k for k, v in row.items() if isinstance(v, float) and not math.isfinite(v)
+               and not (k in self.UNDEFINED_WITHOUT_CONTACTS and row.get("n_contacts", 1) == 0)]
         if bad:
             raise GuardTripped("NaN or infinite value in %s" % ", ".join(bad))
         if row["overlap_max_d"] > self.max_overlap_d:

@@ -13,18 +13,20 @@ Stresses are compressive-positive: s = -sigma with sigma the tension-positive te
 * Kinetic (streaming) stress, separately: k = (1/V) sum_b m v' (x) v', with v' the velocity
   minus the mean shear flow (utils.getTotalDynamicStress returns +sum m v'v'/V, notes 2.2).
 * Coordination number Z = 2 n_contacts / N, mean and maximum overlap over d, the sliding
-  fraction (|Fs| >= mu |Fn|), the translational fluctuation kinetic energy.
+  fraction (|Fs| >= mu |Fn|), the translational fluctuation kinetic energy, and the global
+  bond-orientational order Q6 of the contact normals (granshear_analysis.structure).
 """
 import math
 
 import numpy as np
 
 import viscel_fix
+from granshear_analysis.structure import q_global
 
 COLUMNS = ("strain", "time_s", "iter",
            "s_xx", "s_xy", "s_xz", "s_yx", "s_yy", "s_yz", "s_zx", "s_zy", "s_zz",
            "k_xx", "k_yy", "k_zz", "k_xy", "k_xz", "k_yz",
-           "Z", "n_contacts", "overlap_mean_d", "overlap_max_d", "sliding_frac", "ke_fluct_J")
+           "Z", "n_contacts", "overlap_mean_d", "overlap_max_d", "sliding_frac", "ke_fluct_J", "q6")
 
 
 class Sampler:
@@ -69,17 +71,19 @@ class Sampler:
         return True
 
     def contact_stats(self):
-        over, slide = [], 0
+        """(overlaps / d, the number sliding, the contact normals)."""
+        over, slide, normals = [], 0, []
         for i in self.O.interactions:
             if not i.isReal or not self.counted(i):
                 continue
             ph = i.phys
             over.append(i.geom.penetrationDepth)
+            normals.append(tuple(i.geom.normal))
             fn = ph.normalForce.norm()
             tan = viscel_fix.friction(ph)        # the true one, also on viscel_fixed's boundary contacts
             if fn > 0 and ph.shearForce.norm() >= fn * tan * (1 - 1e-9):
                 slide += 1
-        return np.asarray(over) / self.d, slide
+        return np.asarray(over) / self.d, slide, normals
 
     def kinetic_volume(self):
         return self.O.cell.volume
@@ -93,14 +97,14 @@ class Sampler:
         s = self.contact_stress()
         k = self.kinetic_stress()
         ke = 0.5 * self.kinetic_volume() * float(np.trace(k))
-        over, slide = self.contact_stats()
+        over, slide, normals = self.contact_stats()
         nc = over.size
         row = (strain, O.time, O.iter,
                s[0, 0], s[0, 1], s[0, 2], s[1, 0], s[1, 1], s[1, 2], s[2, 0], s[2, 1], s[2, 2],
                k[0, 0], k[1, 1], k[2, 2], k[0, 1], k[0, 2], k[1, 2],
                2.0 * nc / self.N, nc,
                float(over.mean()) if nc else 0.0, float(over.max()) if nc else 0.0,
-               slide / nc if nc else 0.0, ke)
+               slide / nc if nc else 0.0, ke, q_global(normals) if nc else float("nan"))
         out = dict(zip(COLUMNS, row))
         out.update(self.extra())
         return out
@@ -111,8 +115,9 @@ class Sampler:
         return row
 
     def series(self):
-        """{column: [values]} of everything sampled."""
-        return {c: [r[c] for r in self.rows] for c in self.columns}
+        """{column: [values]} of everything sampled; a column added since a checkpoint's rows
+        were taken (q6) is NaN in them, so an older checkpoint resumes."""
+        return {c: [r.get(c, math.nan) for r in self.rows] for c in self.columns}
 
 
 WALL_COLUMNS = COLUMNS + ("lid_fx_N", "lid_fy_N", "lid_fz_N", "base_fx_N", "base_fy_N", "base_fz_N",
@@ -181,6 +186,7 @@ def steady_state(series, window_start, window_end):
            "kinetic_yz_Pa": mean_se(col["k_yz"]), "kinetic_zz_Pa": mean_se(col["k_zz"]),
            "Z": mean_se(col["Z"]), "overlap_mean_d": mean_se(col["overlap_mean_d"]),
            "overlap_max_d": {"max": float(col["overlap_max_d"].max()) if sel.any() else math.nan},
+           **({"q6": mean_se(col["q6"])} if "q6" in col else {}),
            "sliding_frac": mean_se(col["sliding_frac"]), "ke_fluct_J": mean_se(col["ke_fluct_J"])}
     if "tau_lid_Pa" in col:
         for q in ("tau_lid_Pa", "sigma_lid_Pa", "tau_base_Pa", "sigma_base_Pa"):

@@ -1,0 +1,35 @@
+"""The global bond-orientational order Q6 against its known values."""
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from granshear_analysis.structure import q_global
+
+
+def fcc_bonds():
+    """The 12 nearest-neighbour vectors of FCC, (+-1, +-1, 0) and permutations."""
+    out = []
+    for i, j in itertools.combinations(range(3), 2):
+        for si, sj in itertools.product((1, -1), repeat=2):
+            v = [0, 0, 0]
+            v[i], v[j] = si, sj
+            out.append(v)
+    return np.array(out, dtype=float)
+
+
+def test_q6_of_perfect_lattices():
+    assert q_global(fcc_bonds()) == pytest.approx(0.5745, abs=5e-4)
+    sc = np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], dtype=float)
+    assert q_global(sc) == pytest.approx(0.3536, abs=5e-4)
+    rot = np.linalg.qr(np.random.default_rng(1).normal(size=(3, 3)))[0]     # any orientation
+    assert q_global(fcc_bonds() @ rot.T) == pytest.approx(0.5745, abs=5e-4)
+
+
+def test_q6_of_a_random_gas_is_near_zero():
+    rng = np.random.default_rng(2)
+    for n in (1000, 10000):
+        q = q_global(rng.normal(size=(n, 3)))
+        assert q < 4.0 / math.sqrt(n)
+    assert math.isnan(q_global(np.zeros((0, 3))))
