@@ -28,7 +28,7 @@ SLURM_MARGIN ?= 1.5
 TIME_LIMIT ?=
 LIMIT := $(if $(TIME_LIMIT),--time-limit $(TIME_LIMIT))
 
-.PHONY: setup setup-slurm setup-lammps crosscheck law-comparison test-slurm study runs report test bench cost ft4 params stability error-vs-runtime reproduce attribution clean
+.PHONY: setup setup-slurm setup-lammps crosscheck law-comparison test-slurm study runs report test bench cost ft4 params stability error-vs-runtime reproduce attribution calibrate calibrate-runs clean
 
 # install the Debian packages of $(1) that are missing (apt-get options $(2)); nothing when all are there
 define install_missing
@@ -64,13 +64,16 @@ study: | setup
 $(STUDY)/study.table: studies/profiles.py yade_scripts/parameters.py | setup
 	$(PYTHON) studies/profiles.py table $(STUDY_NAME) $@
 
-## runs: run the lines of the study table that have no complete result yet
-runs: $(STUDY)/study.table | setup
-	@$(PYTHON) studies/profiles.py expected-error $(STUDY_NAME)
+## runs: run the lines of the study table that have no complete result yet; TABLE=path runs that
+##       table instead (its results beside it), e.g. the calibration's next runs
+RUN_TABLE := $(if $(TABLE),$(TABLE),$(STUDY)/study.table)
+RUN_DIR   := $(if $(TABLE),$(dir $(TABLE)),$(STUDY))
+runs: $(RUN_TABLE) | setup
+	@$(if $(TABLE),,$(PYTHON) studies/profiles.py expected-error $(STUDY_NAME))
 ifeq ($(BACKEND),slurm)
-	$(PYTHON) studies/slurm.py submit $< $(STUDY) --scene-kind $(SCENE) --margin $(SLURM_MARGIN) --wait
+	$(PYTHON) studies/slurm.py submit $< $(RUN_DIR) --scene-kind $(SCENE) --margin $(SLURM_MARGIN) --wait
 else
-	$(PYTHON) studies/run_batch.py $< $(STUDY) --jobs $(JOBS) --scene $(SCRIPT) --scene-kind $(SCENE) $(LIMIT)
+	$(PYTHON) studies/run_batch.py $< $(RUN_DIR) --jobs $(JOBS) --scene $(SCRIPT) --scene-kind $(SCENE) $(LIMIT)
 endif
 
 ## report: figures and tables from whatever results exist (Lees-Edwards, and the baffled
@@ -153,6 +156,17 @@ attribution: | setup
 	-$(PYTHON) studies/run_batch.py $(RESULTS)/attribution/study.table $(RESULTS)/attribution --jobs $(JOBS) --pinned $(LIMIT)
 	$(PYTHON) studies/attribution.py collect $(RESULTS)/attribution
 	$(PYTHON) studies/attribution.py analyse
+
+## calibrate: which (mu_s, mu_r) match MATERIAL's measured mu_i (and solid fraction) in DATA, against the
+##            committed campaign table (granshear_analysis calibrate) -> report/calibrate; calibrate-runs:
+##            its proposed next series as a study table with their cost (make runs TABLE=... runs them)
+MATERIAL ?= C200
+DATA ?= data/ft4
+calibrate: | setup
+	$(PYTHON) -m granshear_analysis calibrate $(DATA) --material $(MATERIAL) --out report/calibrate
+
+calibrate-runs: report/calibrate/next_runs.csv | setup
+	$(PYTHON) studies/campaign.py next-runs $< $(RESULTS)/calibrate/study.table --jobs $(JOBS)
 
 ## cost: the estimated cost of every profile on this machine
 cost: | setup

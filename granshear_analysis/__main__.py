@@ -58,8 +58,30 @@ def main(argv=None):
     r.add_argument("--sbc", default=None, help="folder of baffled-box results, for Fig. 9 (results/sbc_<profile>)")
     r.add_argument("--out", default=None, help="output folder (default report/<profile>)")
     r.add_argument("--profile", default=None, help="profile name shown on every figure (default: folder name)")
+    c = sub.add_parser("calibrate", help="which (mu_s, mu_r) match a measured material's mu_i (and solid fraction)")
+    c.add_argument("data", help="the material's shear-cell data (as for ft4)")
+    c.add_argument("--material", required=True)
+    c.add_argument("--which", default="steady", help="steady (default: the simulations are steady flow) or incipient")
+    c.add_argument("--runs", default=os.path.join("studies", "reference", "table5_runs.jsonl"),
+                   help="the committed run table of one setting (default: the Table 5 campaign's)")
+    c.add_argument("--law", default="cohfrict", help="the contact law of the series (default cohfrict: one law at"
+                   " every mu_r; frictvisco has mu_r 0 only)")
+    c.add_argument("--granules", default=os.path.join("data", "ft4", "table1_granules.csv"),
+                   help="bulk, tapped and particle densities (Table 1 layout) for the solid-fraction target")
+    c.add_argument("--k", type=int, default=3, help="how many next series to propose")
+    c.add_argument("--out", default=os.path.join("report", "calibrate"))
     a = ap.parse_args(argv)
 
+    if a.cmd == "calibrate":
+        from . import calibrate, calibrate_report, shearcell_io
+        try:
+            lines = calibrate_report.run(a)
+        except (calibrate.CalibrationError, shearcell_io.InputError) as exc:
+            print("granshear_analysis: calibrate refused: %s" % exc, file=sys.stderr)
+            return 2
+        for line in lines:
+            print("granshear_analysis: " + line)
+        return 0
     from . import ft4_io, report
     if a.cmd == "ft4":
         return ft4_command(a)

@@ -88,9 +88,10 @@ def write(screen, out, setting, phi, se_target, z_counts, source, stress=None, s
                "campaign's LAMMPS column at mu_r 0 measures it at full size (not yet run).", "",
                _md(law_rows), ""]
     md += ["## Causes not yet measured", "",
-           "- **7, order in the monodisperse cell** at phi 0.61-0.62: the global Q6 over the window and a "
-           "polydisperse (+-5 %) control are not built yet; the structure indicator after packing and at the "
-           "end (simple-cubic order only) is in every result file.",
+           "- **7, order in the monodisperse cell** at phi 0.61-0.62: every run made from revision 7d6c1aa on "
+           "samples the global Q6 of its contact normals (0.575 for FCC, about 1/sqrt(bonds) when disordered; "
+           "the run table keeps its window means and blocks); the campaign's earlier rows lack it. The "
+           "polydisperse (+-5 %) control is not built yet.",
            "- **8, other two-way readings of the text**: SPEC.md lists those chosen so far; none new found.", "",
            "## What remains unexplained", ""]
     counted = screen[screen.counts] if len(screen) and "counts" in screen else pd.DataFrame()

@@ -422,3 +422,24 @@ def flow_function(summary, path, source, rst=None):
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     return _save(fig, path, "Data: %s. Classes (Jenike, Schulze): ffc < 1 not flowing, 1-2 very cohesive, 2-4 cohesive,"
                             " 4-10 easy-flowing, > 10 free-flowing." % source)
+
+
+def calibration_map(points, shape, post, region, gp, col, target, path, label):
+    """The posterior over (mu_s, mu_r), its 95 % region, the surrogate's mu_i contours with
+    the target's, and the simulated series as points."""
+    S, R = points[:, 0].reshape(shape), points[:, 1].reshape(shape)
+    fig, ax = plt.subplots(figsize=(7.0, 4.8))
+    im = ax.pcolormesh(S, R, post.reshape(shape), shading="auto", cmap="Blues")
+    fig.colorbar(im, ax=ax, label="posterior (per grid cell)")
+    ax.contour(S, R, region.reshape(shape).astype(float), levels=[0.5], colors="C3", linewidths=1.2)
+    m, _ = gp.predict(points)
+    cs = ax.contour(S, R, m.reshape(shape), levels=8, colors="0.4", linewidths=0.6)
+    ax.clabel(cs, fontsize=6, fmt="%.3f")
+    ax.contour(S, R, m.reshape(shape), levels=[target[0]], colors="C1", linewidths=1.5, linestyles="--")
+    ax.plot(col.mu_s, col.mu_r, "ko", ms=5, label="simulated series")
+    ax.plot([], [], "-", color="C3", label="95 % credible region")
+    ax.plot([], [], "--", color="C1", label=r"target $\mu_i$ = %.3f" % target[0])
+    ax.set_xlabel(r"sliding friction $\mu_s$")
+    ax.set_ylabel(r"rolling friction $\mu_r$")
+    ax.legend(fontsize=7, loc="upper left")
+    return _save(fig, path, label + "  Grey: the surrogate's mu_i.")

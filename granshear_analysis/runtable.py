@@ -150,6 +150,7 @@ def flatten(row):
     out = {"key": row["key"], "scene": row["scene"]}
     out.update(row["params"])
     main = row.get("main_window", MAIN_WINDOW)
+    out["main_window"] = main
     for name, w in row["windows"].items():
         suffix = "" if name == main else "_w" + name.replace("-", "_")
         for q in ("tau_Pa", "sigma_Pa", "p_Pa", "tau_zy_Pa", "mu_app"):

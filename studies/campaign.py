@@ -134,14 +134,14 @@ def throughput_here(results):
     return tp, source
 
 
-def write_table(path, lines, results):
-    """The yade-batch table of `lines` (named by parameters.run_name)."""
+def write_table(path, lines, results, what=None):
+    """The yade-batch table of `lines` (named by parameters.run_name); `what` says what they are."""
     cols = ["mu_s", "mu_r", "contact_law", "phi", "gamma", "seed"] + sorted(SETTING)
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     tmp = path + ".tmp"
     with open(tmp, "w") as f:
-        f.write("# granshear Table 5 campaign (studies/campaign.py): what %s lacks, whole series first\n"
-                % os.path.relpath(RUN_TABLE, ROOT))
+        f.write("# granshear Table 5 campaign (studies/campaign.py): %s\n" % (
+            what or "what %s lacks, whole series first" % os.path.relpath(RUN_TABLE, ROOT)))
         f.write(" ".join(["description"] + cols) + "\n")
         for p in lines:
             f.write(" ".join([P.run_name(p)] + [repr(p[c]) for c in cols]) + "\n")
@@ -241,6 +241,27 @@ def report(out, jobs=2):
                                  os.path.relpath(RUN_TABLE, ROOT), SE_TARGET)
 
 
+def next_runs(proposals, path, law="cohfrict", jobs=2):
+    """The calibration's proposals (mu_s, mu_r) as whole series at the campaign's setting
+    (the seven phi, seed 1), written as a study table, with their cost; `make runs
+    TABLE=path` runs them.  Exit 2 on a proposal outside the parameters' ranges."""
+    import pandas as pd
+    try:
+        t = pd.read_csv(proposals)
+        lines = [line(float(r.mu_s), float(r.mu_r), law, phi, 1) for r in t.itertuples() for phi in PHI]
+    except (OSError, ValueError, AttributeError) as exc:
+        print("granshear: %s: %s; nothing was written" % (proposals, exc))
+        return 2
+    write_table(path, lines, os.path.dirname(os.path.abspath(path)),
+                "the calibration's proposed series (%s) at the campaign's setting" % proposals)
+    tp, source = throughput_here(os.path.dirname(os.path.abspath(path)))
+    hours = sum(estimate_s(p, tp) for p in lines) / 3600.0
+    print("granshear: wrote %s: %d series, %d runs at the campaign's setting, about %.1f core-hours (%.1f h on %d"
+          " cores) at %s; run them with `make runs TABLE=%s`" % (path, len(t), len(lines), hours, hours / jobs, jobs,
+                                                                source, path))
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -262,6 +283,11 @@ def main(argv=None):
     r.add_argument("--jobs", type=int, default=2)
     k = sub.add_parser("collect")
     k.add_argument("results")
+    nr = sub.add_parser("next-runs", help="the calibration's proposed series as a study table at the campaign's setting")
+    nr.add_argument("proposals", help="next_runs.csv of `python3 -m granshear_analysis calibrate`")
+    nr.add_argument("path")
+    nr.add_argument("--law", default="cohfrict")
+    nr.add_argument("--jobs", type=int, default=2)
     rp = sub.add_parser("report")
     rp.add_argument("--out", default=os.path.join(ROOT, "report", "reproduce"))
     rp.add_argument("--jobs", type=int, default=2)
@@ -281,6 +307,8 @@ def main(argv=None):
     if a.cmd == "collect":
         collect(a.results)
         return 0
+    if a.cmd == "next-runs":
+        return next_runs(a.proposals, a.path, a.law, a.jobs)
     if a.cmd == "report":
         print("granshear: " + report(a.out, a.jobs))
         return 0
