@@ -95,7 +95,7 @@ def to_rows(names, table):
         row = dict(strain=p["gamma"] * dt * done, time_s=dt * done, iter=done, Z=2.0 * nc / p["N"],
                    n_contacts=nc, overlap_mean_d=(P.DIAMETER_M - g("c_dmean")) / P.DIAMETER_M if nc else 0.0,
                    overlap_max_d=(P.DIAMETER_M - g("c_dmin")) / P.DIAMETER_M if nc else 0.0,
-                   sliding_frac=nan, ke_fluct_J=nan, k_xx=nan, k_yy=nan, k_zz=nan, k_xy=nan, k_xz=nan, k_yz=nan,
+                   sliding_frac=nan, ke_fluct_J=nan, q6=nan, k_xx=nan, k_yy=nan, k_zz=nan, k_xy=nan, k_xz=nan, k_yz=nan,
                    **s)
         out.append(row)
     return out
