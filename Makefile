@@ -28,7 +28,7 @@ SLURM_MARGIN ?= 1.5
 TIME_LIMIT ?=
 LIMIT := $(if $(TIME_LIMIT),--time-limit $(TIME_LIMIT))
 
-.PHONY: setup setup-slurm setup-lammps crosscheck law-comparison test-slurm study runs report test bench cost ft4 params stability error-vs-runtime reproduce attribution calibrate calibrate-runs clean
+.PHONY: setup setup-slurm setup-lammps crosscheck law-comparison test-slurm study runs report test bench cost ft4 params stability error-vs-runtime reproduce reproduce-lammps attribution calibrate calibrate-runs clean
 
 # install the Debian packages of $(1) that are missing (apt-get options $(2)); nothing when all are there
 define install_missing
@@ -146,6 +146,11 @@ STAGES ?= 1
 reproduce: | setup
 	$(PYTHON) studies/campaign.py run $(RESULTS)/reproduce --stages $(STAGES) --jobs $(JOBS) $(LIMIT)
 	$(PYTHON) studies/campaign.py report --out report/reproduce
+
+## reproduce-lammps: stage 1's mu_r 0 lines in the LAMMPS reference scene (the paper's model), into
+##                   studies/reference/table5_lammps_runs.jsonl
+reproduce-lammps: | setup setup-lammps
+	$(PYTHON) studies/campaign.py run $(RESULTS)/reproduce_lammps --engine lammps --jobs $(JOBS) $(LIMIT)
 
 ## attribution: the screen of the candidate causes of the gap to the paper (studies/attribution.py,
 ##              issue 20): runs what studies/reference/attribution_runs.jsonl lacks for SEEDS, from a

@@ -21,7 +21,8 @@ from . import runtable as rt
 from .simulation import critical_phi
 
 LABEL_LAW = {"frictvisco": "frictvisco (normal dashpot, no tangential dashpot)",
-             "cohfrict": "cohfrict (no dashpots; elastic-plastic rolling)"}
+             "cohfrict": "cohfrict (no dashpots; elastic-plastic rolling)",
+             "lammps_paper": "LAMMPS reference: hooke + linear_history, both dashpots (the paper's model at mu_r 0)"}
 
 
 def paper_column(col, paper, gamma=100.0):

@@ -149,6 +149,8 @@ def flatten(row):
     sub-windows' with a _w<from>_<to> suffix, cost and provenance."""
     out = {"key": row["key"], "scene": row["scene"]}
     out.update(row["params"])
+    if row["scene"] == "lammps_shear":          # the series is the engine's model, not its packing law
+        out["contact_law"] = row["contact"]["law"]
     main = row.get("main_window", MAIN_WINDOW)
     out["main_window"] = main
     for name, w in row["windows"].items():

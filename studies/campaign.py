@@ -48,6 +48,12 @@ STAGES = {1: [(0.0, "frictvisco"), (0.0, "cohfrict")], 2: [(0.1, "cohfrict")], 4
 SE_TARGET = {0.0: 0.004, 0.1: 0.01, 0.2: 0.01}
 START_FACTOR = 1.3                        # start a run only if the time left is 1.3 x its estimate
 RUN_TABLE = os.path.join(HERE, "reference", "table5_runs.jsonl")
+# The engines a line can run in: YADE's scene, and the LAMMPS reference scene (packed in YADE,
+# sheared in LAMMPS with hooke + linear_history and both dashpots: the paper's model at
+# mu_r = 0), which runs stage 1's frictvisco lines (its packing law) into a table of its own.
+ENGINES = {"yade": dict(table=RUN_TABLE, scene="lebc_shear.py", kind="lebc", results="reproduce"),
+           "lammps": dict(table=os.path.join(HERE, "reference", "table5_lammps_runs.jsonl"),
+                          scene="lammps_shear.py", kind="lammps", results="reproduce_lammps")}
 
 
 def line(mu_s, mu_r, law, phi, seed):
@@ -78,8 +84,11 @@ def extra_seeds(rows, mu_r, law):
     return out
 
 
-def design(stages, rows=None):
-    """The campaign's lines for `stages`, in the order they run: whole series first."""
+def design(stages, rows=None, engine="yade"):
+    """The campaign's lines for `stages`, in the order they run: whole series first.  The
+    LAMMPS engine runs stage 1's frictvisco lines only."""
+    if engine == "lammps":
+        return [p for p in design([1], rows) if p["contact_law"] == "frictvisco"] if 1 in stages else []
     out = []
     for st in sorted(stages):
         if st == 3:
@@ -99,11 +108,11 @@ def missing(lines, held):
     return [p for p in lines if P.run_name(p) not in held]
 
 
-def estimate_s(p, throughput, done=0.0):
+def estimate_s(p, throughput, done=0.0, engine="yade"):
     """Estimated wall seconds of one run at this machine's throughput (particle-steps/s of
-    its law), what is left of it if a checkpoint holds `done` of its shear."""
+    its law, or LAMMPS's), what is left of it if a checkpoint holds `done` of its shear."""
     steps = profiles.steps(p) if not done else P.shear_schedule(p, P.contact_values(p)["dt_s"])[0] * (1 - done)
-    return steps * p["N"] / throughput[p["contact_law"]]
+    return steps * p["N"] / throughput["lammps" if engine == "lammps" else p["contact_law"]]
 
 
 def fit(lines, seconds, jobs, time_left_s, factor=START_FACTOR):
@@ -148,23 +157,26 @@ def write_table(path, lines, results, what=None):
     os.replace(tmp, path)
 
 
-def plan(stages, results, jobs, time_left_s, table_path=RUN_TABLE):
-    """(lines to run now, every line still missing, throughput source): what the run table
-    lacks for `stages`, resumed runs first (their checkpoints are here), sized to the time."""
-    rows = runtable.read(table_path)
+def plan(stages, results, jobs, time_left_s, engine="yade"):
+    """(lines to run now, every line still missing, throughput source): what the engine's run
+    table lacks for `stages`, resumed runs first (their checkpoints are here), sized to the time."""
+    rows = runtable.read(ENGINES[engine]["table"])
     held = set(rows.key) if len(rows) else set()
-    todo = missing(design(stages, rows if len(rows) else None), held)
+    yade_rows = runtable.read(RUN_TABLE)
+    todo = missing(design(stages, yade_rows if len(yade_rows) else None, engine), held)
     done = [run_batch.checkpoint_share(results, P.run_name(p), p) for p in todo]
     order = sorted(range(len(todo)), key=lambda i: (done[i] == 0, i))
     todo, done = [todo[i] for i in order], [done[i] for i in order]
     tp, source = throughput_here(results)
-    secs = [estimate_s(p, tp, f) for p, f in zip(todo, done)]
+    secs = [estimate_s(p, tp, f, engine) for p, f in zip(todo, done)]
     return fit(todo, secs, jobs, time_left_s), todo, secs, source
 
 
-def collect(results, table_path=RUN_TABLE):
-    """Append the complete runs of `results` that the run table lacks; returns the keys added."""
-    design_lines = {P.run_name(p): p for p in design((1, 2, 4))}
+def collect(results, engine="yade"):
+    """Append the complete runs of `results` that the engine's run table lacks; returns the
+    keys added."""
+    table_path = ENGINES[engine]["table"]
+    design_lines = {P.run_name(p): p for p in design((1, 2, 4), engine=engine)}
     added = runtable.collect(results, table_path, design_lines)
     for key in added:
         print("granshear: run table + %s" % key)
@@ -175,18 +187,20 @@ def collect(results, table_path=RUN_TABLE):
 
 def cost_lines(stages, results, jobs):
     """The campaign's cost: every stage's lines, what the run table lacks, at this machine's
-    throughput and at the default one."""
+    throughput and at the default one; the LAMMPS column of stage 1 too."""
     rows = runtable.read(RUN_TABLE)
-    held = set(rows.key) if len(rows) else set()
     tp, source = throughput_here(results)
     out = []
-    for st in sorted(stages):
-        lines = design([st], rows if len(rows) else None)
+    for engine, st in [("yade", s) for s in sorted(stages)] + ([("lammps", 1)] if 1 in stages else []):
+        held_rows = runtable.read(ENGINES[engine]["table"])
+        held = set(held_rows.key) if len(held_rows) else set()
+        lines = design([st], rows if len(rows) else None, engine)
         todo = missing(lines, held)
-        here = sum(estimate_s(p, tp) for p in todo) / 3600.0
-        dflt = sum(estimate_s(p, profiles.DEFAULT_THROUGHPUT) for p in todo) / 3600.0
-        out.append("stage %d: %d lines, %d in the run table, %d to run: %.1f core-hours here (%.1f h on %d cores),"
-                   " %.1f at the default throughput" % (st, len(lines), len(lines) - len(todo), len(todo),
+        here = sum(estimate_s(p, tp, 0.0, engine) for p in todo) / 3600.0
+        dflt = sum(estimate_s(p, profiles.DEFAULT_THROUGHPUT, 0.0, engine) for p in todo) / 3600.0
+        out.append("stage %d%s: %d lines, %d in the run table, %d to run: %.1f core-hours here (%.1f h on %d cores),"
+                   " %.1f at the default throughput" % (st, " (LAMMPS, --engine lammps)" if engine == "lammps" else "",
+                                                         len(lines), len(lines) - len(todo), len(todo),
                                                          here, here / jobs, jobs, dflt))
     out.append("throughput: " + source)
     return out
@@ -236,7 +250,11 @@ def report(out, jobs=2):
     paper = pd.read_csv(os.path.join(ROOT, "data", "paper", "table5_mu_i.csv"), comment="#")
     setting = "N = %d, dt = tc/%g, gamma*t to %g, window %g-%g, %g 1/s" % (
         SETTING["N"], 1 / SETTING["dt_frac"], SETTING["strain_end"], SETTING["window_start"], SETTING["window_end"], GAMMA)
-    return campaign_report.write(runtable.read(RUN_TABLE), out, paper, paper_rel_sd(), setting,
+    rows = runtable.read(RUN_TABLE)
+    lmp = runtable.read(ENGINES["lammps"]["table"])
+    if len(lmp):
+        rows = pd.concat([rows, lmp], ignore_index=True)
+    return campaign_report.write(rows, out, paper, paper_rel_sd(), setting,
                                  cost_lines([1, 2, 3, 4], os.path.join(ROOT, "results", "reproduce"), jobs) + rest_cost(jobs),
                                  os.path.relpath(RUN_TABLE, ROOT), SE_TARGET)
 
@@ -276,13 +294,16 @@ def main(argv=None):
     t.add_argument("--stages", **stages)
     t.add_argument("--time-left", default=None)
     t.add_argument("--jobs", type=int, default=2)
+    t.add_argument("--engine", default="yade", choices=sorted(ENGINES))
     r = sub.add_parser("run")
     r.add_argument("results")
+    r.add_argument("--engine", default="yade", choices=sorted(ENGINES))
     r.add_argument("--stages", **stages)
     r.add_argument("--time-limit", default=None)
     r.add_argument("--jobs", type=int, default=2)
     k = sub.add_parser("collect")
     k.add_argument("results")
+    k.add_argument("--engine", default="yade", choices=sorted(ENGINES))
     nr = sub.add_parser("next-runs", help="the calibration's proposed series as a study table at the campaign's setting")
     nr.add_argument("proposals", help="next_runs.csv of `python3 -m granshear_analysis calibrate`")
     nr.add_argument("path")
@@ -305,7 +326,7 @@ def main(argv=None):
         print("\n".join("granshear: " + s for s in cost_lines(a.stages, a.results, a.jobs)))
         return 0
     if a.cmd == "collect":
-        collect(a.results)
+        collect(a.results, a.engine)
         return 0
     if a.cmd == "next-runs":
         return next_runs(a.proposals, a.path, a.law, a.jobs)
@@ -313,7 +334,7 @@ def main(argv=None):
         print("granshear: " + report(a.out, a.jobs))
         return 0
     results = a.results if a.cmd == "run" else os.path.dirname(os.path.abspath(a.path))
-    now, todo, secs, source = plan(a.stages, results, a.jobs, left_s)
+    now, todo, secs, source = plan(a.stages, results, a.jobs, left_s, a.engine)
     print("granshear: campaign stages %s: %d lines missing from the run table (%.1f core-hours at %s);"
           " %d fit %s" % (",".join(map(str, a.stages)), len(todo), sum(secs) / 3600.0, source, len(now),
                           "the time left (%s, each started with %.1f x its estimate to spare)" % (left, START_FACTOR)
@@ -322,16 +343,18 @@ def main(argv=None):
         write_table(a.path, now, results)
         return 0
     if a.cmd == "run":
-        collect(a.results)
+        collect(a.results, a.engine)
         if not now:
             return 0
         path = os.path.join(a.results, "study.table")
         write_table(path, now, a.results)
-        cmd = [sys.executable, os.path.join(HERE, "run_batch.py"), path, a.results, "--jobs", str(a.jobs), "--pinned"]
+        eng = ENGINES[a.engine]
+        cmd = [sys.executable, os.path.join(HERE, "run_batch.py"), path, a.results, "--jobs", str(a.jobs), "--pinned",
+               "--scene", os.path.join(ROOT, "yade_scripts", eng["scene"]), "--scene-kind", eng["kind"]]
         if left:
             cmd += ["--time-limit", str(left_s)]
         rc = subprocess.call(cmd)
-        collect(a.results)
+        collect(a.results, a.engine)
         return rc
     return 0
 

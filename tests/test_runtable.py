@@ -225,3 +225,16 @@ def test_report_column_and_effects_on_synthetic_rows(tmp_path):
     assert "3 series fitted" in line and "## The column" in text and "fig7_mu_i_column.png" in text
     for name in ("fig7_mu_i_column.png", "fig4_tau_vs_phi_cohfrict.png", "fig10_loci_frictvisco_mus0.5.png"):
         assert os.path.getsize(os.path.join(out, name)) > 10000
+
+
+def test_lammps_column_design_and_rows():
+    """The LAMMPS engine runs stage 1's frictvisco lines (its packing law); its rows are the
+    series of the engine's model, lammps_paper, not of the packing law."""
+    lines = campaign.design([1], engine="lammps")
+    assert len(lines) == 45 and {p["contact_law"] for p in lines} == {"frictvisco"}
+    assert campaign.design([2], engine="lammps") == []
+    p = lines[0]
+    r = fake_result(p)
+    r["scene"] = "lammps_shear"
+    r["contact"]["law"] = "lammps_paper"
+    assert rt.flatten(rt.run_row(r, P.run_name(p)))["contact_law"] == "lammps_paper"
