@@ -55,8 +55,7 @@ CASES = {
     "c3": dict(mu_s=0.5, mu_r=0.0, phi=0.60, gamma=100.0),
     "c4": dict(mu_s=0.5, mu_r=0.1, phi=0.60, gamma=10.0),
 }
-FINEST = dict(N=2000, dt_frac=1.0 / 50.0, strain_end=12.0, window_start=6.0, window_end=12.0,
-              sample_strain=0.01)
+FINEST = dict(profiles.PAPER_SETTING)      # the paper's setting: the reference of every case
 # Quick-profile candidates: settings whose work per run (N x strain / dt_frac) is at most the
 # first quick profile's (q-t3: 250 x 3 x 25), so that `make study` still takes minutes.  Each
 # is run as a whole with QUICK_SEEDS seeds and compared with the finest reference only: a

@@ -39,11 +39,14 @@ import packing                       # noqa: E402  (pure-Python helpers only)
 import parameters as P               # noqa: E402
 
 PHI_PAPER = (0.56, 0.57, 0.58, 0.59, 0.60, 0.61, 0.62)
+# The paper's setting (section 2.3.2), the one source for every profile, study and frontier
+# reference that uses it: N = 2000, dt = tc/50, gamma*t to 12, averages over 6..12
+PAPER_SETTING = dict(N=2000, dt_frac=1.0 / 50.0, strain_end=12.0, window_start=6.0, window_end=12.0,
+                     sample_strain=0.01)
 PROFILES = {
     "paper": dict(grid=dict(mu_s=(0.1, 0.3, 0.5, 0.7, 0.9), mu_r=(0.0, 0.1, 0.2), phi=PHI_PAPER,
                             gamma=(10.0, 100.0)),
-                  fixed=dict(N=2000, dt_frac=1.0 / 50.0, strain_end=12.0, window_start=6.0,
-                             window_end=12.0, sample_strain=0.01)),
+                  fixed=dict(PAPER_SETTING)),
     # the quick candidate whose single run is nearest the paper's setting (make error-vs-runtime,
     # studies/reference/frontier_quick.csv; tests/test_frontier.py holds this to it)
     "quick": dict(grid=dict(mu_s=(0.3, 0.7), mu_r=(0.0, 0.1), phi=(0.56, 0.58, 0.60, 0.62),
@@ -56,14 +59,12 @@ PROFILES = {
     # not yet at 10 1/s (c4); tc/10 until c3 was measured on 2026-12-15
     "paper_equivalent": dict(grid=dict(mu_s=(0.1, 0.3, 0.5, 0.7, 0.9), mu_r=(0.0, 0.1, 0.2), phi=PHI_PAPER,
                                        gamma=(10.0, 100.0)),
-                             fixed=dict(N=2000, dt_frac=1.0 / 15.0, strain_end=12.0, window_start=6.0,
-                                        window_end=12.0, sample_strain=0.01)),
+                             fixed=dict(PAPER_SETTING, dt_frac=1.0 / 15.0)),
     # the baffled box (sbc_shear.py): H/L = 1, 2, 4 with N = 2000, 4000, 8000 (section 2.3.2)
     "sbc_paper": dict(scene="sbc",
                       grid=dict(size=((1.0, 2000), (2.0, 4000), (4.0, 8000)), mu_s=(0.5,), mu_r=(0.1,),
                                 phi=PHI_PAPER, gamma=(10.0, 100.0)),
-                      fixed=dict(dt_frac=1.0 / 50.0, strain_end=12.0, window_start=6.0,
-                                 window_end=12.0, sample_strain=0.01)),
+                      fixed={k: v for k, v in PAPER_SETTING.items() if k != "N"}),
     "sbc_quick": dict(scene="sbc",
                       grid=dict(size=((1.0, 250), (2.0, 500)), mu_s=(0.5,), mu_r=(0.1,),
                                 phi=(0.56, 0.58, 0.60, 0.62), gamma=(100.0,)),

@@ -191,8 +191,7 @@ def param_diff(old, new):
             if k not in RUN_CONTROL and a.get(k) != b.get(k)]
 
 
-class ParameterError(ValueError):
-    """A parameter value outside its allowed range, of the wrong type, or unknown."""
+from errors import ParameterError  # noqa: E402,F401  (re-exported: parameters.ParameterError)
 
 
 def _fmt_range(name):

@@ -86,7 +86,7 @@ def resolve(contact_law, rolling_law, mu_r, scene="lebc", accept_lebc_defect=Fal
     A law that fails the boundary-pair test is refused under Lees-Edwards unless
     accept_lebc_defect (a measurement of the defect itself, issue 3).
     """
-    from parameters import ParameterError
+    from errors import ParameterError
     if contact_law not in ("auto",) + tuple(LAWS):
         raise ParameterError("contact_law=%r: unknown; allowed: auto, %s"
                              % (contact_law, ", ".join(LAWS)))
