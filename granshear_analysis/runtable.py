@@ -346,17 +346,20 @@ def scatter_factors(rows, series=SERIES, pool_by=POOL_BY):
 def series_points(g, k2_tau, k2_sigma, suffix=""):
     """The points of one series' locus: per phi the mean of its seeds' tau and sigma, with
     the covariance of those means, each run's own SEs scaled by the scatter factors and
-    divided by the number of seeds.  A DataFrame: phi, n_seeds, sigma_Pa, tau_Pa,
-    var_sigma, var_tau, cov_Pa2 (Pa^2)."""
+    divided by the number of seeds; the covariance held to a correlation of at most 1 (the
+    SEs are the larger of two estimators, the covariance the autocorrelation one's).  A
+    DataFrame: phi, n_seeds, sigma_Pa, tau_Pa, var_sigma, var_tau, cov_Pa2 (Pa^2)."""
     pts = []
     for phi, h in g.groupby("phi"):
         n = len(h)
         st = np.maximum(h["tau_se_Pa" + suffix], h["tau_se_iat_Pa" + suffix]).to_numpy(float)
         ss = np.maximum(h["sigma_se_Pa" + suffix], h["sigma_se_iat_Pa" + suffix]).to_numpy(float)
+        vs, vt = k2_sigma * float(np.mean(ss ** 2)) / n, k2_tau * float(np.mean(st ** 2)) / n
+        cov = math.sqrt(k2_tau * k2_sigma) * float(np.nanmean(h["cov_tau_sigma_Pa2" + suffix].astype(float))) / n
+        lim = math.sqrt(vs * vt)             # the SEs and the covariance come from different windows
         pts.append({"phi": phi, "n_seeds": n, "sigma_Pa": h["sigma_Pa" + suffix].mean(),
-                    "tau_Pa": h["tau_Pa" + suffix].mean(),
-                    "var_sigma": k2_sigma * float(np.mean(ss ** 2)) / n, "var_tau": k2_tau * float(np.mean(st ** 2)) / n,
-                    "cov_Pa2": math.sqrt(k2_tau * k2_sigma) * float(np.mean(h["cov_tau_sigma_Pa2" + suffix])) / n})
+                    "tau_Pa": h["tau_Pa" + suffix].mean(), "var_sigma": vs, "var_tau": vt,
+                    "cov_Pa2": min(max(cov, -lim), lim) if math.isfinite(cov) else 0.0})
     return pd.DataFrame(pts)
 
 
