@@ -64,6 +64,8 @@ def main(argv=None):
     c.add_argument("--which", default="steady", help="steady (default: the simulations are steady flow) or incipient")
     c.add_argument("--runs", default=os.path.join("studies", "reference", "table5_runs.jsonl"),
                    help="the committed run table of one setting (default: the Table 5 campaign's)")
+    c.add_argument("--local", default=None, help="also the complete result files of this folder that the run table"
+                   " lacks (this machine's own runs, e.g. results/reproduce)")
     c.add_argument("--law", default="cohfrict", help="the contact law of the series (default cohfrict: one law at"
                    " every mu_r; frictvisco has mu_r 0 only)")
     c.add_argument("--granules", default=os.path.join("data", "ft4", "table1_granules.csv"),

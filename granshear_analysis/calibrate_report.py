@@ -21,6 +21,8 @@ from . import calibrate as cal, runtable, sheartest, shearcell_io as io
 
 
 def _sha(path):
+    if not os.path.isfile(path):
+        return None
     with open(path, "rb") as f:
         return hashlib.sha256(f.read()).hexdigest()[:16]
 
@@ -53,13 +55,25 @@ def targets(path, material, which="steady", granules=None):
     return out
 
 
-def simulations(runs_path, law="cohfrict"):
+def local_rows(folder, held):
+    """The run-table rows of the complete result files in `folder` that the table does not
+    hold (a machine's own runs not yet committed), as a tidy table."""
+    rows = [runtable.flatten(runtable.run_row(r, key)) for key, r in runtable._complete_results(folder)
+            if key not in held]
+    return pd.DataFrame(rows)
+
+
+def simulations(runs_path, law="cohfrict", local=None):
     """(series table with mu_i, mu_i_se, phi_c, phi_c_se, the rows used): runtable.column of
-    the run table's rows of one law, and the critical phi of each series by the
-    campaign report's points (phi_c_se: the bootstrap's robust SD)."""
+    the run table's rows of one law (with the complete local results of `local` it lacks),
+    and the critical phi of each series by the campaign report's points (phi_c_se: the
+    bootstrap's robust SD)."""
     from .campaign_report import as_points
     from .simulation import critical_phi
     rows = runtable.read(runs_path)
+    if local:
+        extra = local_rows(local, set(rows.key) if len(rows) else set())
+        rows = pd.concat([rows, extra], ignore_index=True) if len(extra) else rows
     if not len(rows):
         raise cal.CalibrationError("%s holds no runs yet" % runs_path)
     rows = rows[rows.contact_law == law]
@@ -77,7 +91,7 @@ def simulations(runs_path, law="cohfrict"):
 def run(a):
     """The calibrate command; returns the lines to print."""
     t = targets(a.data, a.material, a.which, a.granules)
-    col, rows = simulations(a.runs, a.law)
+    col, rows = simulations(a.runs, a.law, a.local)
     results = {}
     answers = [("mu_i alone", None)] + [("mu_i and the %s solid fraction" % k, v) for k, v in sorted(t["phi"].items())]
     for name, phi in answers:
@@ -119,7 +133,8 @@ def run(a):
     record = {"inputs": {"data": {"path": a.data, "sha256_16": _sha(a.data if os.path.isfile(a.data) else
                                                                    os.path.join(a.data, "points.csv")),
                                   "source": t["source"]},
-                         "runs": {"path": a.runs, "sha256_16": _sha(a.runs), "rows": len(rows)},
+                         "runs": {"path": a.runs, "sha256_16": _sha(a.runs), "rows": len(rows),
+                                  "local_results": a.local},
                          "granules": a.granules, "material": a.material, "which": a.which, "law": a.law},
               "derived_data": any("DERIVED" in s for s in t["source"]),
               "targets": {"mu_i": t["mu_i"], "phi": t["phi"]},

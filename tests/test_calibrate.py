@@ -95,3 +95,7 @@ def test_the_command_end_to_end_on_a_synthetic_run_table(tmp_path, capsys):
     rec = json.load(open(out / "calibration.json"))
     assert rec["derived_data"] and len(rec["inputs"]["runs"]["sha256_16"]) == 16 and len(rec["next_runs"]) == 2
     assert os.path.getsize(out / "calibration_map.png") > 10000 and (out / "next_runs.csv").exists()
+    # this machine's own result files, not in any committed table, are read too (--local)
+    rc = cli.main(["calibrate", "data/ft4", "--material", "C200", "--runs", str(tmp_path / "none.jsonl"),
+                   "--local", str(tmp_path / "res"), "--out", str(tmp_path / "cal2"), "--k", "1"])
+    assert rc == 0 and "simulated series: 6" in capsys.readouterr().out
