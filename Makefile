@@ -28,7 +28,7 @@ SLURM_MARGIN ?= 1.5
 TIME_LIMIT ?=
 LIMIT := $(if $(TIME_LIMIT),--time-limit $(TIME_LIMIT))
 
-.PHONY: setup setup-slurm setup-lammps crosscheck law-comparison test-slurm study runs report test bench cost ft4 params stability error-vs-runtime reproduce reproduce-lammps attribution calibrate calibrate-runs clean
+.PHONY: setup setup-slurm setup-lammps crosscheck law-comparison test-slurm study runs report test bench cost ft4 params stability error-vs-runtime reproduce reproduce-lammps attribution calibrate calibrate-runs render-check clean
 
 # install the Debian packages of $(1) that are missing (apt-get options $(2)); nothing when all are there
 define install_missing
@@ -177,6 +177,13 @@ calibrate-runs: report/calibrate/next_runs.csv | setup
 cost: | setup
 	$(PYTHON) studies/profiles.py cost --jobs $(JOBS) --bench $(RESULTS)/bench.json
 	$(PYTHON) studies/campaign.py cost --jobs $(JOBS) --results $(RESULTS)/reproduce
+
+## render-check: the FT4 page (make ft4's report/ft4/index.html) opened in headless Chromium (installs Debian's
+##               chromium): every figure must load and show; CI runs it
+render-check: | setup
+	$(call install_missing,chromium,--no-install-recommends)
+	$(PYTHON) -m granshear_analysis ft4 data/ft4/points.csv --compare data/ft4/published_tables.csv --out report/ft4
+	$(PYTHON) studies/render_check.py report/ft4/index.html --screenshot report/ft4/screenshot.png
 
 ## params: the run parameters, their defaults and allowed ranges
 params:

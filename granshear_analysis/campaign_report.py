@@ -17,7 +17,7 @@ import os
 import numpy as np
 import pandas as pd
 
-from . import runtable as rt
+from . import html, runtable as rt
 from .simulation import critical_phi
 
 LABEL_LAW = {"frictvisco": "frictvisco (normal dashpot, no tangential dashpot)",
@@ -232,4 +232,5 @@ def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), so
         md += ["## What the rest would cost", ""] + ["- " + c for c in cost_text] + [""]
     with open(os.path.join(out, "index.md"), "w") as f:
         f.write("\n".join(md))
+    html.write_beside(os.path.join(out, "index.md"))
     return "wrote %s (%d runs, %d series fitted, %d figures)" % (os.path.join(out, "index.md"), len(rows), len(col), len(figs))

@@ -329,7 +329,7 @@ def shear_test_locus(res, points, material, level, which, path, source):
     if sub.empty:
         return None
     col = "tau_incipient" if which == "incipient" else "tau_steady"
-    fig, ax = plt.subplots(figsize=(8.0, 6.4))
+    fig, ax = plt.subplots(figsize=(8.0, 5.4))
     shown = sub.replicate.min()
     for _, r in sub.iterrows():
         g = points[(points.material == material) & (points.level == level) & (points.replicate == r.replicate)]

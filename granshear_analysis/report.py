@@ -8,7 +8,7 @@ import os
 
 import pandas as pd
 
-from . import frontier, ft4, ft4_io, plots, simulation as sim
+from . import frontier, ft4, ft4_io, html, plots, simulation as sim
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PAPER = os.path.join(ROOT, "data", "paper")
@@ -207,4 +207,5 @@ def build(study_dir, ft4_dir, out, profile=None, sbc_dir=None):
     with open(path + ".tmp", "w") as f:
         f.write("\n".join(parts) + "\n")
     os.replace(path + ".tmp", path)
+    html.write_beside(path)
     return path

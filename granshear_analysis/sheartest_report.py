@@ -10,7 +10,7 @@ import os
 
 import pandas as pd
 
-from . import plots, sheartest, shearcell_io as io
+from . import html, plots, sheartest, shearcell_io as io
 
 
 def _md(df, floatfmt=4):
@@ -134,6 +134,7 @@ def write(prep, out):
     md += ["## Figures", ""] + ["![%s](%s)" % (n, os.path.basename(f)) for n, f in figs if f]
     with open(os.path.join(out, "index.md"), "w") as fh:
         fh.write("\n".join(md) + "\n")
+    html.write_beside(os.path.join(out, "index.md"))
     return terminal_lines(prep)
 
 

@@ -178,6 +178,10 @@ def test_warnings_and_the_page(tmp_path, capsys):
     for line in page.splitlines():
         if line.startswith("!["):
             assert (out / line.split("(")[1].rstrip(")")).exists()
+    # the same page in HTML for a browser: every figure it names is there (make render-check opens it)
+    from granshear_analysis import html
+    figs = html.figures(str(out / "index.html"))
+    assert len(figs) >= 2 and html.missing_figures(str(out / "index.html")) == []
 
 
 MUTATIONS = ("empty a cell", "text in a number", "drop a column", "duplicate a column", "cut a row", "change a unit",
@@ -251,3 +255,14 @@ def test_the_documented_examples_run(tmp_path, capsys):
     rc, msg = run_cli([os.path.join(ex, "tidy_points.csv"), "--columns", cols, "--out", str(tmp_path / "tidy")], capsys)
     assert rc == 0 and "Example level 3 steady (2 rep.)" in msg and "Example level 9 steady (2 rep.)" in msg
     assert (tmp_path / "tidy" / "flow_function.png").exists()
+
+
+def test_html_of_markdown_and_missing_figures(tmp_path):
+    from granshear_analysis import html
+    md = tmp_path / "index.md"
+    md.write_text("# Title\n\nA *b* **c** `d`.\n\n| a | b |\n|---|---|\n| 1 | 2 |\n\n- x\n- y\n\n![fig](a.png)\n![gone](b.png)\n")
+    (tmp_path / "a.png").write_bytes(b"x")
+    page = html.write_beside(str(md))
+    text = open(page).read()
+    assert "<h1>Title</h1>" in text and "<td>1</td>" in text and "<li>x</li>" in text and "<strong>c</strong>" in text
+    assert html.figures(page) == ["a.png", "b.png"] and html.missing_figures(page) == ["b.png"]
