@@ -435,10 +435,14 @@ def calibration_map(points, shape, post, region, gp, col, target, path, label):
     m, _ = gp.predict(points)
     cs = ax.contour(S, R, m.reshape(shape), levels=8, colors="0.4", linewidths=0.6)
     ax.clabel(cs, fontsize=6, fmt="%.3f")
-    ax.contour(S, R, m.reshape(shape), levels=[target[0]], colors="C1", linewidths=1.5, linestyles="--")
+    reachable = m.min() <= target[0] <= m.max()
+    if reachable:
+        ax.contour(S, R, m.reshape(shape), levels=[target[0]], colors="C1", linewidths=1.5, linestyles="--")
     ax.plot(col.mu_s, col.mu_r, "ko", ms=5, label="simulated series")
     ax.plot([], [], "-", color="C3", label="95 % credible region")
-    ax.plot([], [], "--", color="C1", label=r"target $\mu_i$ = %.3f" % target[0])
+    ax.plot([], [], "--", color="C1", label=r"target $\mu_i$ = %.3f%s" % (
+        target[0], "" if reachable else " (out of reach: above every simulated value)"
+        if target[0] > m.max() else " (out of reach: below every simulated value)"))
     ax.set_xlabel(r"sliding friction $\mu_s$")
     ax.set_ylabel(r"rolling friction $\mu_r$")
     ax.legend(fontsize=7, loc="upper left")
