@@ -29,6 +29,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 import parameters as P  # noqa: E402
+import profiles  # noqa: E402
 from granshear_analysis import runtable  # noqa: E402
 
 SETTING = dict(N=500, dt_frac=1.0 / 15.0, strain_end=8.0, window_start=3.0, window_end=8.0, sample_strain=0.01,
@@ -173,14 +174,8 @@ def main(argv=None):
         held = set(runtable.read(RUN_TABLE).key) if os.path.exists(RUN_TABLE) else set()
         lines = [p for _, p in design(seeds, wanted) if P.run_name(p) not in held]
         cols = sorted(set().union(*[set(dict(dict(SETTING, **BASE), **VARIANTS[v][2])) for v in VARIANTS])) + ["phi", "seed"]
-        os.makedirs(os.path.dirname(os.path.abspath(a.path)), exist_ok=True)
-        with open(a.path + ".tmp", "w") as f:
-            f.write("# granshear attribution screen (studies/attribution.py): what %s lacks\n"
-                    % os.path.relpath(RUN_TABLE, ROOT))
-            f.write(" ".join(["description"] + cols) + "\n")
-            for p in lines:
-                f.write(" ".join([P.run_name(p)] + [repr(p[c]) for c in cols]) + "\n")
-        os.replace(a.path + ".tmp", a.path)
+        profiles.write_lines(a.path, lines, cols, "granshear attribution screen (studies/attribution.py): what %s lacks"
+                             % os.path.relpath(RUN_TABLE, ROOT))
         print("granshear: wrote %s (%d lines)" % (a.path, len(lines)))
         return 0
     if a.cmd == "collect":

@@ -146,15 +146,8 @@ def throughput_here(results):
 def write_table(path, lines, results, what=None):
     """The yade-batch table of `lines` (named by parameters.run_name); `what` says what they are."""
     cols = ["mu_s", "mu_r", "contact_law", "phi", "gamma", "seed"] + sorted(SETTING)
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        f.write("# granshear Table 5 campaign (studies/campaign.py): %s\n" % (
-            what or "what %s lacks, whole series first" % os.path.relpath(RUN_TABLE, ROOT)))
-        f.write(" ".join(["description"] + cols) + "\n")
-        for p in lines:
-            f.write(" ".join([P.run_name(p)] + [repr(p[c]) for c in cols]) + "\n")
-    os.replace(tmp, path)
+    profiles.write_lines(path, lines, cols, "granshear Table 5 campaign (studies/campaign.py): %s" % (
+        what or "what %s lacks, whole series first" % os.path.relpath(RUN_TABLE, ROOT)))
 
 
 def plan(stages, results, jobs, time_left_s, engine="yade"):
