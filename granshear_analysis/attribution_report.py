@@ -91,7 +91,9 @@ def write(screen, out, setting, phi, se_target, z_counts, source, stress=None, s
            "- **7, order in the monodisperse cell** at phi 0.61-0.62: every run made from revision 7d6c1aa on "
            "samples the global Q6 of its contact normals (0.575 for FCC, about 1/sqrt(bonds) when disordered; "
            "the run table keeps its window means and blocks); the campaign's earlier rows lack it. The "
-           "polydisperse (+-5 %) control is not built yet.",
+           "polydisperse control (`polydispersity=0.05`: diameters uniform in d (1 +- 5 %), the lattice cell "
+           "sized to their total volume so the shrink still ends at phi exactly; kn = E R then varies by +-5 % "
+           "as YADE combines the radii) is the screen's `poly5` variant, not yet run.",
            "- **8, other two-way readings of the text**: SPEC.md lists those chosen so far; none new found.", "",
            "## What remains unexplained", ""]
     counted = screen[screen.counts] if len(screen) and "counts" in screen else pd.DataFrame()

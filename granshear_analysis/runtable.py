@@ -39,8 +39,8 @@ KINETIC = ("k_xx", "k_yy", "k_zz", "k_xy", "k_xz", "k_yz")
 BLOCK_COLUMNS = TENSOR + KINETIC + ("Z", "overlap_mean_d")          # and q6 where the run sampled it
 # the parameters a design line and a row must agree on (all but run control)
 PARAM_KEYS = ("mu_s", "mu_r", "phi", "gamma", "N", "dt_frac", "strain_end", "sample_strain", "seed",
-              "contact_law", "rolling_law", "pack_rate", "pack_v_rms", "stiffness_scale", "kr_scale")
-PARAM_DEFAULTS = {"kr_scale": 1.0}       # parameters added since the first rows: the value they had
+              "contact_law", "rolling_law", "pack_rate", "pack_v_rms", "stiffness_scale", "kr_scale", "polydispersity")
+PARAM_DEFAULTS = {"kr_scale": 1.0, "polydispersity": 0.0}       # parameters added since the first rows: the value they had
 
 
 SERIES = ["mu_s", "mu_r", "gamma", "contact_law"]

@@ -13,6 +13,7 @@ changed at a time from the base (cohfrict's elastic-plastic rolling, the default
 * kr0.1, kr10       the rolling spring's stiffness x0.1 and x10 (cause 3; x10 needs tc/50)
 * R/2               the effective radius R/2 in eq. 5, i.e. mu_r 0.05 with R (cause 4)
 * mu_r0             no rolling friction (the scale of the rolling effect at this setting)
+* poly5             diameters uniform within +-5 % (cause 7: order in the monodisperse cell)
 Decision rule, fixed before the screen: every variant's SE(mu_i) <= 0.01 (seeds added until
 it is); an effect counts at |z| >= 3; the number of causes tried is stated beside the table.
 """
@@ -47,6 +48,8 @@ VARIANTS = {
     "own_spin_literal": ("2", "eq. 5 on the particle's own spin as written (reverses spins)",
                          {"rolling_law": "own_spin_literal"}),
     "kr10": ("3", "rolling spring kr x 10 (dt tc/50 to resolve it)", {"kr_scale": 10.0, "dt_frac": 0.02}),
+    "poly5": ("7", "diameters uniform in d (1 +- 5 %): a control for order in the monodisperse cell",
+              {"polydispersity": 0.05}),
 }
 SE_TARGET = 0.01
 Z_COUNTS = 3.0

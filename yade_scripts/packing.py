@@ -13,29 +13,41 @@ import math
 import numpy as np
 
 
-def lattice(O, N, phi0, R, material, rng, v_rms):
+def radii(N, R, polydispersity, rng):
+    """N radii: all R (monodisperse, the paper's), or uniform in R (1 +- polydispersity),
+    drawn after the lattice's own draws so that a monodisperse run draws exactly as before."""
+    if polydispersity == 0:
+        return np.full(N, R)
+    return R * (1.0 + polydispersity * rng.uniform(-1.0, 1.0, size=N))
+
+
+def lattice(O, N, phi0, R, material, rng, v_rms, polydispersity=0.0):
     """Put N spheres on a simple-cubic lattice in a periodic cube at filling fraction phi0.
 
     The lattice has n = ceil(N^(1/3)) sites a side; the n^3 - N vacancies are drawn at
     random.  Velocities are Gaussian with rms speed v_rms and zero mean; spins are zero.
+    With polydispersity w the radii are uniform in R (1 +- w) (radii()) and the cell holds
+    their total volume at phi0, so that the shrink still ends at phi exactly.
     Returns the cell side L.
     """
     from yade import utils
     from yade._minieigenHP import Vector3
     n = int(math.ceil(N ** (1.0 / 3.0) - 1e-9))
-    L = (N * 4.0 / 3.0 * math.pi * R ** 3 / phi0) ** (1.0 / 3.0)
-    a = L / n
-    if a < 2 * R:
-        raise ValueError("lattice spacing %.3g smaller than the diameter; phi0=%g too high" % (a, phi0))
-    O.periodic = True
-    O.cell.setBox(L, L, L)
     sites = np.sort(rng.choice(n ** 3, size=N, replace=False))
     vel = rng.normal(0.0, v_rms / math.sqrt(3.0), size=(N, 3))
     vel -= vel.mean(axis=0)
+    r = radii(N, R, polydispersity, rng)
+    volume = N * 4.0 / 3.0 * math.pi * R ** 3 if polydispersity == 0 else float(np.sum(4.0 / 3.0 * math.pi * r ** 3))
+    L = (volume / phi0) ** (1.0 / 3.0)
+    a = L / n
+    if a < 2 * r.max():
+        raise ValueError("lattice spacing %.3g smaller than the largest diameter; phi0=%g too high" % (a, phi0))
+    O.periodic = True
+    O.cell.setBox(L, L, L)
     mat_id = O.materials.append(material)
-    for s, v in zip(sites, vel):
+    for s, v, rad in zip(sites, vel, r):
         i, j, k = s // (n * n), (s // n) % n, s % n
-        b = utils.sphere(((i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a), R, material=mat_id,
+        b = utils.sphere(((i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a), float(rad), material=mat_id,
                          color=(0.6, 0.6, 0.6))
         b.state.vel = Vector3(*v)
         O.bodies.append(b)

@@ -105,7 +105,8 @@ def run_name(p):
     `p` is a validated parameter set (validate), so replicates and laws never collide."""
     own = species.resolve(p["contact_law"], "auto", p["mu_r"])[1]
     variant = ("_" + p["rolling_law"] if p["rolling_law"] != own else "") + \
-        ("_kr%g" % p["kr_scale"] if p["kr_scale"] != 1.0 else "")
+        ("_kr%g" % p["kr_scale"] if p["kr_scale"] != 1.0 else "") + \
+        ("_pd%g" % p["polydispersity"] if p["polydispersity"] else "")
     return ("A%g_" % p["aspect"] if p["aspect"] != 1.0 else "") + \
         "mus%g_mur%g_phi%.2f_g%g_N%d_%s%s_s%d" % (p["mu_s"], p["mu_r"], p["phi"], p["gamma"], p["N"],
                                                   p["contact_law"], variant, p["seed"])
@@ -164,6 +165,9 @@ SPEC = {
                "H/L of the baffled box (sbc only; the Lees-Edwards cell is cubic)"),
     "stiffness_scale": (float, 1.0, "-", 0.0, 1.0e4, True, False,
                         "multiplies kn and kt (stiff cases); dt follows from the new tc"),
+    "polydispersity": (float, 0.0, "-", 0.0, 0.3, False, True,
+                       "diameters uniform in d (1 +- polydispersity); 0: monodisperse, the paper's (Lees-Edwards"
+                       " cell only; a control for order in the monodisperse cell)"),
     "kr_scale": (float, 1.0, "-", 0.0, 1.0e3, True, False,
                  "multiplies cohfrict's rolling stiffness kr = 2 R^2 kt (rolling_law elastic_plastic);"
                  " the rotational spring must stay resolved: omega_r dt <= %g" % MAX_ROTATION_STEP),
@@ -281,6 +285,9 @@ def validate(given, scene="lebc"):
                                  " (omega_r dt), above the %g allowed; use dt_frac <= %.3g"
                                  % (p["kr_scale"], p["dt_frac"], step, MAX_ROTATION_STEP,
                                     p["dt_frac"] * MAX_ROTATION_STEP / step))
+    if p["polydispersity"] and scene != "lebc":
+        raise ParameterError("polydispersity=%g: the Lees-Edwards cell only (the baffled box packs monodisperse"
+                             " spheres)" % p["polydispersity"])
     if rolling.startswith("own_spin") and scene != "lebc":
         raise ParameterError("rolling_law=%r: the own-spin reference torque is for the Lees-Edwards cell"
                              " only (its wall contacts would need the 60 %% rule)" % rolling)

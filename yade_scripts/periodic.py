@@ -18,7 +18,7 @@ def build(O, p, cv, lattice_phi, extra_engines=()):
     mat = species.material(p["contact_law"], p["rolling_law"], p["mu_s"], p["mu_r"],
                            cv["kn_target_N_m"], cv["kt_target_N_m"], P.DAMPING_RATIO, cv["mass_kg"],
                            P.DENSITY_KG_M3, cv["R_m"], p["kr_scale"])
-    packing.lattice(O, p["N"], lattice_phi, cv["R_m"], mat, rng, p["pack_v_rms"])
+    packing.lattice(O, p["N"], lattice_phi, cv["R_m"], mat, rng, p["pack_v_rms"], p["polydispersity"])
     O.engines = [ForceResetter(),
                  InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.1 * cv["R_m"]),
                  species.interaction_loop(p["contact_law"])] + list(extra_engines) + [NewtonIntegrator(damping=0.0)]
