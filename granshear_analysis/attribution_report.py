@@ -30,7 +30,8 @@ def attribution_rows(screen, setting_text):
                         r.seeds, "s" if r.seeds > 1 else ""),
                     "effect on tau/sigma (phi 0.60)": "%s +- %s" % (_f(r.d_mu_app_060), _f(r.d_mu_app_060_se, "%.3f")),
                     "effect on mu_i": _f(r.d_mu_i), "SE": _f(r.d_mu_i_se, "%.3f"), "z": _f(r.z_mu_i, "%+.1f"),
-                    "counts": "yes" if r.counts else ("no" if r.meets_se_target else "not yet (SE above %s)" % "0.01"),
+                    "counts": "yes" if r.counts else ("no" if getattr(r, "rule_met", r.meets_se_target)
+                                                      else "not yet: SE above 0.01 (this variant's or the base's)"),
                     "cost": "%.1f x the base per run" % r.cost_x_base})
     return pd.DataFrame(out, columns=COLUMNS)
 
@@ -41,7 +42,7 @@ def _md(df, floatfmt=4):
 
 
 def write(screen, out, setting, phi, se_target, z_counts, source, stress=None, stress_source="", law_rows=None,
-          campaign_col=None):
+          campaign_col=None, paper_mu_i=None):
     """docs/PAPER_COMPARISON.md from the committed rows; returns a one-line summary."""
     setting_text = "mu_s %g, N %d, tc/%g, gamma*t to %g, window %g-%g, phi %s" % (
         setting["mu_s"], setting["N"], 1 / setting["dt_frac"], setting["strain_end"], setting["window_start"],
@@ -70,7 +71,11 @@ def write(screen, out, setting, phi, se_target, z_counts, source, stress=None, s
         md += [_md(attribution_rows(screen, "N %d, tc/%g" % (setting["N"], 1 / setting["dt_frac"]))), "",
                "Per variant (the measured values):", "",
                _md(screen[[c for c in ("variant", "seeds", "runs", "mu_app_060", "mu_app_060_se", "mu_i", "mu_i_se",
-                                       "meets_se_target", "wall_s_per_run", "particle_steps_per_s") if c in screen]]), ""]
+                                       "scatter_from", "meets_se_target", "wall_s_per_run", "particle_steps_per_s")
+                           if c in screen]]), "",
+               "`scatter_from` none: one seed per phi, so each point's SE is its run's own (block or autocorrelation) "
+               "SE, which understates the seed scatter by about 1.3x at this length: provisional until the seeds "
+               "come in.", ""]
     else:
         md += ["_(no screen rows committed yet)_", ""]
     md += ["## Cause 5: the stress reading", ""]
@@ -103,6 +108,15 @@ def write(screen, out, setting, phi, se_target, z_counts, source, stress=None, s
                ""]
     else:
         md += ["No screened cause counts yet under the rule.", ""]
+    large = screen[(screen.variant != "base") & (screen.z_mu_i.abs() >= z_counts) & ~screen.counts] \
+        if len(screen) and "z_mu_i" in screen else pd.DataFrame()
+    if len(large):
+        md += ["Provisional, short of the rule's SE%s: " % (
+            " (Table 5 at the screen's mu_s %g, mu_r 0.1, 100 1/s: %.3f)" % (setting["mu_s"], paper_mu_i)
+            if paper_mu_i is not None else "") + "; ".join(
+            "%s (%s): mu_i %.3f +- %.3f against the base's %.3f, %+.3f (z %+.1f, %d seed%s)" % (
+                r.variant, r.reading, r.mu_i, r.mu_i_se, r.mu_i - r.d_mu_i, r.d_mu_i, r.z_mu_i, r.seeds,
+                "s" if r.seeds > 1 else "") for r in large.itertuples()), ""]
     md += ["- **mu_r 0:** no cause screened here acts at mu_r 0 (causes 1-4 are readings of eq. 5); the "
            "+0.026 gap stands until the campaign's mu_r 0 column and the causes 5-7 are measured.",
            "- **mu_r 0.1:** the gap is what Table 5 minus the campaign's mu_r 0.1 column leaves after the "

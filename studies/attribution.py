@@ -101,6 +101,7 @@ def analyse(rows):
         out.append({"variant": v, "cause": cause, "reading": reading, "seeds": int(g.seed.nunique()),
                     "runs": len(g), "mu_app_060": float(mid.mu_app.mean()), "mu_app_060_se": float(se_mid),
                     "mu_i": c.mu_i, "mu_i_se": c.mu_i_se, "meets_se_target": bool(c.mu_i_se <= SE_TARGET),
+                    "scatter_from": c.scatter_from,
                     "wall_s_per_run": float(g.wall_s.median()),
                     "particle_steps_per_s": float(g.particle_steps_per_s.median())})
     t = pd.DataFrame(out)
@@ -112,7 +113,9 @@ def analyse(rows):
     t["d_mu_i"] = t.mu_i - b.mu_i
     t["d_mu_i_se"] = np.hypot(t.mu_i_se, b.mu_i_se)
     t["z_mu_i"] = t.d_mu_i / t.d_mu_i_se
-    t["counts"] = (t.z_mu_i.abs() >= Z_COUNTS) & t.meets_se_target & (t.variant != "base")
+    # the rule: both the variant and the base at SE(mu_i) <= SE_TARGET, and |z| >= Z_COUNTS
+    t["counts"] = (t.z_mu_i.abs() >= Z_COUNTS) & t.meets_se_target & bool(b.meets_se_target) & (t.variant != "base")
+    t["rule_met"] = t.meets_se_target & bool(b.meets_se_target)
     t["cost_x_base"] = t.wall_s_per_run / b.wall_s_per_run
     t.loc[t.variant == "base", ["d_mu_app_060_se", "d_mu_i_se", "z_mu_i"]] = np.nan
     return t
@@ -201,9 +204,12 @@ def write_doc(out=DOC):
     laws = pd.read_csv(os.path.join(HERE, "reference", "lawcompare_summary.csv"))
     laws = laws[laws.law.isin(["frictvisco", "cohfrict"])][["law", "mu_r", "cases", "mu_app_median_rel",
                                                             "mu_app_chi2_per_case"]]
+    paper = pd.read_csv(os.path.join(ROOT, "data", "paper", "table5_mu_i.csv"), comment="#")
+    pm = paper[(paper.mu_s == SETTING["mu_s"]) & (paper.mu_r == BASE["mu_r"]) & (paper.gamma_1_s == SETTING["gamma"])]
     return attribution_report.write(analyse(rows_with_variant()), out, SETTING, PHI, SE_TARGET, Z_COUNTS,
                                     os.path.relpath(RUN_TABLE, ROOT), stress_readings(camp),
-                                    "%s, %d runs" % (os.path.relpath(campaign.RUN_TABLE, ROOT), len(camp)), laws, col)
+                                    "%s, %d runs" % (os.path.relpath(campaign.RUN_TABLE, ROOT), len(camp)), laws, col,
+                                    float(pm.mu_i.iloc[0]) if len(pm) else None)
 
 
 if __name__ == "__main__":
