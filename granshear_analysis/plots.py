@@ -84,7 +84,7 @@ def ft4_loci_all(res, points, which, path):
             gg = g[g.replicate == r.replicate]
             ax.plot(gg["sigma"], yl.prorate(gg[col].to_numpy(), gg["tau_pre"].to_numpy(), r.prorating),
                     "o", color="C%d" % k, alpha=0.6, ms=4)
-        x = np.linspace(0, 9.5, 50)
+        x = np.linspace(0, 1.05 * float(res.sigma_p.max()), 50)        # up to the pre-shear: axes from the data
         ax.plot(x, sub.tau_c.mean() + sub.mu_i.mean() * x, "-", color="C%d" % k,
                 label="%s: mu_i = %.2f, tau_c = %.2f kPa" % (mat, sub.mu_i.mean(), sub.tau_c.mean()))
     ax.set_xlabel("normal stress (kPa)")
