@@ -94,3 +94,21 @@ def test_accept_lebc_defect_is_explicit_and_narrow():
         P.validate({"contact_law": "frictvisco", "mu_r": 0, "accept_lebc_defect": 1})
     with pytest.raises(P.ParameterError, match="accept_lebc_defect=1: only for"):
         P.validate({"contact_law": "viscel", "mu_r": 0, "accept_lebc_defect": 1}, scene="sbc")
+
+
+def test_derived_against_hand_values():
+    """parameters.derived: dt = tc/50 = 5.03e-8 s (SPEC), L of 2000 spheres of 0.425 mm at
+    phi 0.6, the schedule, the guard's reference and the stress scale, by hand."""
+    import math
+    p = P.validate({"N": 2000, "phi": 0.6, "mu_r": 0.0})
+    d = P.derived(p)
+    m = 1450.0 * math.pi * 0.425e-3 ** 3 / 6
+    tc = math.pi / (math.sqrt(5e4 / (m / 2)) * math.sqrt(1 - 0.09))
+    L = (2000 * math.pi * 0.425e-3 ** 3 / 6 / 0.6) ** (1 / 3)
+    assert d["dt_s"] == pytest.approx(tc / 50, rel=1e-12) and d["dt_s"] == pytest.approx(5.03e-8, rel=1e-3)
+    assert d["L_m"] == pytest.approx(L, rel=1e-12) and d["H_m"] == d["L_m"]
+    assert d["shear_steps"] == round(12.0 / (100 * tc / 50)) and d["sample_every_steps"] == round(0.01 / (100 * tc / 50))
+    assert d["ke_ref_J"] == pytest.approx(0.5 * 2000 * m * ((100 * L) ** 2 + 0.5 ** 2), rel=1e-12)
+    assert d["stress_scale_Pa"] == pytest.approx(5e4 / 0.425e-3) and d["strain_per_step"] == pytest.approx(100 * tc / 50)
+    s = P.derived(P.validate({"N": 2000, "phi": 0.6, "mu_r": 0.1, "aspect": 2.0}, "sbc"), "sbc")
+    assert s["H_m"] == pytest.approx(2 * s["L_m"]) and s["v_shear_m_s"] == pytest.approx(100 * s["H_m"])

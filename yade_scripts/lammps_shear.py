@@ -52,10 +52,9 @@ import math
 
 from yade import O
 
-cv = P.contact_values(p)
+cv = P.derived(p)                  # dt, the cell, the schedule: computed once (parameters.derived)
 m, dt, R = cv["mass_kg"], cv["dt_s"], cv["R_m"]
-L = P.cell_side(p["N"], p["phi"])
-shear_steps, sample_every = P.shear_schedule(p, dt)
+L, shear_steps, sample_every = cv["L_m"], cv["shear_steps"], cv["sample_every_steps"]
 cn = P.damping_coefficient(cv["kn_target_N_m"], m / 2.0)
 coeff = lx.pair_coeff("paper", cv["kn_target_N_m"], cv["kt_target_N_m"], cn, p["mu_s"], p["mu_r"], R,
                       species.ALPHA_KR)

@@ -35,23 +35,19 @@ p, description, explicit = harness.read_params("lebc")     # refused here if inv
 
 from yade import O
 
-cv = P.contact_values(p)
-m, dt = cv["mass_kg"], cv["dt_s"]
-L = P.cell_side(p["N"], p["phi"])
-shear_steps, sample_every = P.shear_schedule(p, dt)
+dv = P.derived(p)                  # dt, the cell, the schedule, the guard's reference: computed once
+cv, dt, shear_steps = dv, dv["dt_s"], dv["shear_steps"]
 law = species.LAWS[p["contact_law"]]
 
 run = harness.Run("lebc_shear", p, description, explicit)
 checkpoint = harness.Checkpoint(run)
-run.result["derived"] = dict(cv, L_m=L, H_m=L, lattice_phi=min(P.LATTICE_PHI, p["phi"]),
-                             shear_steps=shear_steps, sample_every_steps=sample_every)
+run.result["derived"] = dict(dv, lattice_phi=min(P.LATTICE_PHI, p["phi"]))
 run.result["contact"] = {"law": p["contact_law"], "rolling_law": p["rolling_law"],
                          "deviation_from_paper": law["deviation"], "dashpots": law["dashpots"],
                          "fails_boundary_pair_test": not law["lebc_ok"],
                          "measured_deviation": species.measured_deviation(p["contact_law"], p["mu_r"])}
 sampler = sampling.Sampler(O, p["contact_law"], law["stored_force_is_total"], P.DIAMETER_M, p["N"])
-ke_ref = 0.5 * p["N"] * m * ((p["gamma"] * L) ** 2 + p["pack_v_rms"] ** 2)
-guards = harness.Guards(p["max_overlap"], p["max_ke_factor"], ke_ref)
+guards = harness.Guards(p["max_overlap"], p["max_ke_factor"], dv["ke_ref_J"])
 run.series_fn = sampler.series
 extra = species.extra_engines(p["contact_law"], O, p["mu_s"]) + species.rolling_engines(p, O, cv)  # re-armed after a restore
 

@@ -75,6 +75,26 @@ def shear_schedule(p, dt):
             max(1, int(round(p["sample_strain"] / (p["gamma"] * dt)))))
 
 
+def derived(p, scene="lebc"):
+    """The values a run derives from its parameters, computed once for every consumer: the
+    contact values (contact_values: d, R, m, kn, kt, tc, dt), the cell side L and height H
+    (a cube for the Lees-Edwards cell, sbc_geometry for the baffled box), the shear speed
+    across the cell v = gamma H (the image velocity, or the lid's), the shear schedule
+    (shear_schedule) with the strain per step gamma dt, the kinetic-energy guard's reference
+    1/2 N m (v^2 + v_rms^2), and the stress scale kn/d."""
+    cv = contact_values(p)
+    if scene == "sbc":
+        L, H = sbc_geometry(p["N"], p["phi"], p["aspect"])
+    else:
+        L = H = cell_side(p["N"], p["phi"])
+    v = p["gamma"] * H
+    steps, every = shear_schedule(p, cv["dt_s"])
+    return dict(cv, L_m=L, H_m=H, v_shear_m_s=v, shear_steps=steps, sample_every_steps=every,
+                strain_per_step=p["gamma"] * cv["dt_s"],
+                ke_ref_J=0.5 * p["N"] * cv["mass_kg"] * (v ** 2 + p["pack_v_rms"] ** 2),
+                stress_scale_Pa=cv["kn_target_N_m"] / cv["d_m"])
+
+
 BAFFLE_HEIGHT_D = 2.0            # baffles of height h = 2 d on base and lid (sec. 2.3.2)
 BAFFLE_THICKNESS_D = 1.0         # their thickness along the flow, one diameter (not given in the paper)
 

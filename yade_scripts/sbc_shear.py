@@ -38,23 +38,20 @@ from yade import O, utils
 from yade._minieigenHP import Vector3
 from yade.wrapper import ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, Bo1_Box_Aabb, NewtonIntegrator
 
-cv = P.contact_values(p)
+dv = P.derived(p, "sbc")           # dt, the box, the lid's speed, the schedule, the guard's reference
+cv = dv
 R, m, kn, kt, dt = cv["R_m"], cv["mass_kg"], cv["kn_target_N_m"], cv["kt_target_N_m"], cv["dt_s"]
-L, H = P.sbc_geometry(p["N"], p["phi"], p["aspect"])
-v_lid = p["gamma"] * H
-shear_steps, _ = P.shear_schedule(p, dt)
+L, H, v_lid, shear_steps = dv["L_m"], dv["H_m"], dv["v_shear_m_s"], dv["shear_steps"]
 law = species.LAWS[p["contact_law"]]
 
 run = harness.Run("sbc_shear", p, description, explicit)
 checkpoint = harness.Checkpoint(run)
-run.result["derived"] = dict(cv, L_m=L, H_m=H, lid_speed_m_s=v_lid, lattice_phi=min(P.LATTICE_PHI, p["phi"]),
-                             shear_steps=shear_steps)
+run.result["derived"] = dict(dv, lid_speed_m_s=v_lid, lattice_phi=min(P.LATTICE_PHI, p["phi"]))
 run.result["contact"] = {"law": p["contact_law"], "rolling_law": p["rolling_law"],
                          "deviation_from_paper": law["deviation"], "dashpots": law["dashpots"],
                          "wall_friction_share": species.WALL_FRICTION_SHARE,
                          "measured_deviation": species.measured_deviation(p["contact_law"], p["mu_r"])}
-ke_ref = 0.5 * p["N"] * m * (v_lid ** 2 + p["pack_v_rms"] ** 2)
-guards = harness.Guards(p["max_overlap"], p["max_ke_factor"], ke_ref)
+guards = harness.Guards(p["max_overlap"], p["max_ke_factor"], dv["ke_ref_J"])
 args = (p["contact_law"], p["rolling_law"], p["mu_s"], p["mu_r"], kn, kt, P.DAMPING_RATIO, m, P.DENSITY_KG_M3, R,
         p["kr_scale"])
 box = None
