@@ -156,7 +156,7 @@ def figures(points, col, crit, paper, out, label):
         made["fig4_%s" % law] = plots.fig4_tau_vs_phi(g, os.path.join(out, "fig4_tau_vs_phi_%s.png" % law), lab)
         made["fig5_%s" % law] = plots.fig5_friction_vs_phi(
             g, crit[crit.scene == "lebc:" + law] if len(crit) else crit, os.path.join(out, "fig5_friction_vs_phi_%s.png" % law), lab)
-        lc = col[col.contact_law == law].assign(r2=np.nan)
+        lc = col[col.contact_law == law]
         for mu_s in sorted(g.mu_s.unique()):
             made["fig10_%s_mus%g" % (law, mu_s)] = plots.fig10_sim_loci(
                 g, lc, os.path.join(out, "fig10_loci_%s_mus%g.png" % (law, mu_s)), lab, mu_s=mu_s)

@@ -282,7 +282,7 @@ def locus_fit(sigma, tau, var_sigma, var_tau, cov):
         var(mu_i) = sum_i g_i^T C_i g_i,  g_i = (d mu_i/d sigma_i, d mu_i/d tau_i).
     Also the residual SE of the slope (what the scatter about the line says) and the chi^2
     of the residuals against the propagated point variances (about n - 2 for a straight locus).
-    Returns {'mu_i', 'mu_i_se', 'tau0_Pa', 'mu_i_se_resid', 'chi2', 'n'}."""
+    Returns {'mu_i', 'mu_i_se', 'tau0_Pa', 'mu_i_se_resid', 'r2', 'chi2', 'n'}."""
     from .stats import ols
     sigma, tau = np.asarray(sigma, float), np.asarray(tau, float)
     b, a, gx, gy = locus_gradient(sigma, tau)
@@ -290,7 +290,7 @@ def locus_fit(sigma, tau, var_sigma, var_tau, cov):
     resid = tau - a - b * sigma
     var_r = np.asarray(var_tau) + b ** 2 * np.asarray(var_sigma) - 2 * b * np.asarray(cov)
     f = ols(sigma, tau)
-    return {"mu_i": b, "mu_i_se": math.sqrt(var), "tau0_Pa": a, "mu_i_se_resid": f["se_b"],
+    return {"mu_i": b, "mu_i_se": math.sqrt(var), "tau0_Pa": a, "mu_i_se_resid": f["se_b"], "r2": f["r2"],
             "chi2": float(np.sum(resid ** 2 / var_r)), "n": int(sigma.size)}
 
 
