@@ -25,7 +25,6 @@ picks up half-made edits, and its row's revision is the code that made it: run_b
 --pinned), and collects.
 """
 import argparse
-import math
 import os
 import subprocess
 import sys
