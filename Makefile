@@ -144,8 +144,8 @@ $(RESULTS)/lawcompare/yade.table: studies/lawcompare.py yade_scripts/parameters.
 ##            worktree of HEAD; each complete run's row goes into the run table; then its report
 STAGES ?= 1
 reproduce: | setup
-	$(PYTHON) studies/campaign.py run $(RESULTS)/reproduce --stages $(STAGES) --jobs $(JOBS) $(LIMIT)
-	$(PYTHON) studies/campaign.py report --out report/reproduce
+	@$(PYTHON) studies/campaign.py run $(RESULTS)/reproduce --stages $(STAGES) --jobs $(JOBS) $(LIMIT); rc=$$?; \
+	$(PYTHON) studies/campaign.py report --out report/reproduce || exit $$?; exit $$rc
 
 ## reproduce-lammps: stage 1's mu_r 0 lines in the LAMMPS reference scene (the paper's model), into
 ##                   studies/reference/table5_lammps_runs.jsonl
