@@ -23,11 +23,11 @@ of every BLOCK_STRAIN of strain (all tensor components, Z, overlap).
 import json
 import math
 import os
-import tempfile
 
 import numpy as np
 import pandas as pd
 
+from .files import write_atomic
 from .stats import block_se, iat_se, mean_cov, ratio_se
 
 FORMAT = "granshear-runrow/1"
@@ -213,21 +213,8 @@ def append(path, new_rows, design=None):
             added.append(r["key"])
     if not added:
         return []
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-", suffix=".jsonl")
-    os.chmod(tmp, 0o644)
-    try:
-        with os.fdopen(fd, "w") as f:
-            for k in sorted(rows):
-                f.write(json.dumps(rows[k], sort_keys=True, separators=(",", ":")) + "\n")
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
+    write_atomic(path, "".join(json.dumps(rows[k], sort_keys=True, separators=(",", ":")) + "\n"
+                               for k in sorted(rows)), mode=0o644)
     return added
 
 

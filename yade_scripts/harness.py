@@ -37,7 +37,6 @@ import signal
 import socket
 import subprocess
 import sys
-import tempfile
 import time
 import traceback
 
@@ -148,20 +147,10 @@ def run_is_live(result_path):
 
 
 def write_json_atomic(path, data):
-    """Write JSON to a temporary file in the target folder, fsync it, rename it over path."""
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".json", dir=folder)
-    try:
-        with os.fdopen(fd, "w") as f:
-            json.dump(data, f, allow_nan=True, separators=(",", ":"))
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    """JSON written atomically (granshear_analysis.files.write_atomic: temporary file, fsync,
+    rename over path); NaN allowed, as the result files have it."""
+    from granshear_analysis.files import write_atomic
+    write_atomic(path, json.dumps(data, allow_nan=True, separators=(",", ":")))
 
 
 class GuardTripped(Exception):
