@@ -112,3 +112,10 @@ def test_derived_against_hand_values():
     assert d["stress_scale_Pa"] == pytest.approx(5e4 / 0.425e-3) and d["strain_per_step"] == pytest.approx(100 * tc / 50)
     s = P.derived(P.validate({"N": 2000, "phi": 0.6, "mu_r": 0.1, "aspect": 2.0}, "sbc"), "sbc")
     assert s["H_m"] == pytest.approx(2 * s["L_m"]) and s["v_shear_m_s"] == pytest.approx(100 * s["H_m"])
+
+
+def test_run_name_of_a_baffled_box_with_a_law_refused_under_lees_edwards():
+    """viscel fails the boundary-pair test, so only the Lees-Edwards cell refuses it; naming an
+    sbc run with it must not (it ended the sbc scene with a traceback before its first step)."""
+    p = P.validate(dict(contact_law="viscel", mu_r=0.0, aspect=2.0), "sbc")
+    assert P.run_name(p) == "A2_mus0.5_mur0_phi0.60_g100_N2000_viscel_s1"

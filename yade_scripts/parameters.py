@@ -123,7 +123,7 @@ def run_name(p):
     A rolling law other than the contact law's own at that mu_r (species.resolve's 'auto') and
     a scaled rolling stiffness are named too: ..._cohfrict_own_spin_s1, ..._cohfrict_kr10_s1.
     `p` is a validated parameter set (validate), so replicates and laws never collide."""
-    own = species.resolve(p["contact_law"], "auto", p["mu_r"])[1]
+    own = species.resolve(p["contact_law"], "auto", p["mu_r"], scene="sbc")[1]   # the law's own: no scene check
     variant = ("_" + p["rolling_law"] if p["rolling_law"] != own else "") + \
         ("_kr%g" % p["kr_scale"] if p["kr_scale"] != 1.0 else "") + \
         ("_pd%g" % p["polydispersity"] if p["polydispersity"] else "")
