@@ -228,3 +228,20 @@ def test_a_checkpoint_keeps_the_whole_state(tmp_path):
     assert r["compared"] > 50 * r["n_interactions"]
     assert set(r["kinds"]) <= RECOMPUTED, r["differences"][:10]
     assert r["rel_diff_motion"] < 1e-8 and r["rel_diff_forces"] < 1e-8 and r["interactions_only_one"] == 0
+
+
+def test_scene_hooks_run_in_order_and_resume_skips_build_and_pack(tmp_path):
+    """harness.run calls build, pack, shear, sample..., finish for a new run; a run resumed
+    from its checkpoint calls restore instead of build and pack."""
+    args = ARGS[:4] + ["strain_end=0.2", "window_start=0.1", "window_end=0.2", "checkpoint_strain=0.1",
+                       "keep_checkpoint=1", "seed=5"]
+    probe = os.path.join(PROBES, "hook_order.py")
+    run_yade(probe, args, env={"GRANSHEAR_RESULTS": str(tmp_path)})
+    first = only_result(tmp_path)
+    assert first["hooks"] == ["build", "pack", "shear", "sample", "finish"]
+    assert [f for f in os.listdir(tmp_path) if f.endswith(".ckpt.json")]          # kept
+    p = run_yade(probe, args, env={"GRANSHEAR_RESULTS": str(tmp_path)})
+    assert "resumed from its checkpoint" in p.stdout
+    second = only_result(tmp_path)
+    assert second["hooks"] == ["restore", "shear", "sample", "finish"]
+    assert second["steady"] == first["steady"]          # the same run's last stretch, bitwise

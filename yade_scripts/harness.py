@@ -1,5 +1,9 @@
-"""What every granshear scene shares around its physics: parameters in, guards, progress,
-and one result file out.
+"""What every granshear scene shares around its physics: parameters in, the run's loop,
+guards, progress, checkpoints, and one result file out.
+
+* Scene and run(scene): the framework a scene file plugs its hooks into (build, pack,
+  restore, shear, sample, finish); run() owns start-or-resume, the shear loop, the
+  checkpoints, the stop signals and the result file.
 
 * read_params(): the run's parameters from its yade-batch table line (YADE_BATCH) or the
   command line (`yade -n -x scene.py mu_s=0.3 N=500`), validated by parameters.validate
@@ -451,71 +455,144 @@ def advance(O, steps, every, on_chunk=None, start=0):
     return done
 
 
-def start_or_resume(O, run, checkpoint, p, build, pack, restore):
+class Scene:
+    """One run of a scene, after MercuryDPM's drivers: a scene file subclasses this and gives
+    the physics in named hooks; run(scene) owns the rest (parameters in, start or resume, the
+    shear loop with its samples, guards, checkpoints and stop signals, the result file).
+
+    Attributes for the hooks: O; p, the validated parameters (read_params); dv, the derived
+    values computed once (parameters.derived: dt, the cell or box, the step schedule, the
+    guard's reference, the stress scale); run (Run); checkpoint (Checkpoint); guards (Guards);
+    sampler, which the scene sets (in __init__, or in build and restore).
+
+    Hooks, in the order run() calls them:
+      build()         a new run: the bodies, O.engines and O.dt
+      pack()          a new run: to phi exactly; puts pack_steps and shear_iter0 (O.iter at the
+                      shear's start) into run.result["derived"]
+      restore(state)  a resumed run, instead of build and pack: the Python-side objects
+                      (sampler rows, walls) reattached to the loaded scene
+      shear()         before the shear steps, new or resumed run (the lid's speed, say)
+      sample(strain)  one sample row, which the guards check (default: sampler.sample)
+      finish()        after the last shear step: end-of-run values into run.result
+    """
+    name = None          # the result's scene name: "lebc_shear"
+    kind = None          # the parameter set (parameters.validate): "lebc" or "sbc"
+
+    def __init__(self):
+        from yade import O
+        self.p, description, explicit = read_params(self.kind)     # refused here (exit 2) if invalid
+        self.O = O
+        self.dv = parameters.derived(self.p, self.kind)
+        self.run = Run(self.name, self.p, description, explicit)
+        self.checkpoint = Checkpoint(self.run)
+        self.guards = Guards(self.p["max_overlap"], self.p["max_ke_factor"], self.dv["ke_ref_J"])
+        self.sampler = None
+        self.run.series_fn = lambda: self.sampler.series() if self.sampler is not None else None
+
+    def build(self):
+        raise NotImplementedError
+
+    def pack(self):
+        raise NotImplementedError
+
+    def restore(self, state):
+        pass
+
+    def shear(self):
+        pass
+
+    def sample(self, strain):
+        return self.sampler.sample(strain)
+
+    def finish(self):
+        pass
+
+
+def run(scene):
+    """The life of one run of `scene` (Scene): build and pack, or resume from the checkpoint;
+    the shear loop to dv["shear_steps"]; finish; the steady-state means, the cost and the
+    complete result file (Run's context gives each other ending its file and exit status)."""
+    r, shear_steps = scene.run, scene.dv["shear_steps"]
+    with r:
+        start = start_or_resume(scene)
+        r.phase("shear", start)
+        scene.shear()
+        shear_loop(scene, start)
+        r.end_phase("shear", shear_steps - start)
+        scene.finish()
+        _finish(scene, start)
+
+
+def start_or_resume(scene):
     """Build and pack a new run, or restore one from its checkpoint (refused, exit 2, if it
     was made with other parameters).  Returns the number of shear steps already done."""
+    r = scene.run
     try:
-        state = checkpoint.load(p)
+        state = scene.checkpoint.load(scene.p)
     except parameters.ParameterError as exc:
         refuse(exc)
     if state is None:
-        run.phase("build")
-        build()
-        run.end_phase("build", 0)
-        run.phase("pack")
-        pack()
-        run.end_phase("pack", run.result["derived"]["pack_steps"])
+        r.phase("build")
+        scene.build()
+        r.end_phase("build", 0)
+        r.phase("pack")
+        scene.pack()
+        r.end_phase("pack", r.result["derived"]["pack_steps"])
         return 0
-    checkpoint.restore(O, state)
-    restore(state)
-    run.resumed(state)
+    scene.checkpoint.restore(scene.O, state)
+    scene.restore(state)
+    r.resumed(state)
     return state["done"]
 
 
-def finish(run, checkpoint, p, sampler, steps, shear_steps, start):
+def _finish(scene, start):
     """Steady-state averages, the cost figures, and the checkpoint removed (unless kept)."""
     import sampling
-    run.result["structure"]["indicator"] = "<max_i |n_i|> of contact normals: 1 crystal, 0.83 isotropic"
-    run.result["steady"] = sampling.steady_state(sampler.series(), p["window_start"], p["window_end"])
-    run.result["cost"].update({"steps": steps, "particle_steps": p["N"] * steps,
-                               "shear_particle_steps_per_s":
-                                   p["N"] * (shear_steps - start) / run.result["cost"]["phases_s"]["shear"]})
+    r, p, d = scene.run, scene.p, scene.run.result["derived"]
+    shear_steps = scene.dv["shear_steps"]
+    r.result["structure"]["indicator"] = "<max_i |n_i|> of contact normals: 1 crystal, 0.83 isotropic"
+    r.result["steady"] = sampling.steady_state(scene.sampler.series(), p["window_start"], p["window_end"])
+    steps = d["shear_iter0"] + shear_steps          # the packing's steps (and the one switching the shear on)
+    r.result["cost"].update({"steps": steps, "particle_steps": p["N"] * steps,
+                             "shear_particle_steps_per_s":
+                                 p["N"] * (shear_steps - start) / r.result["cost"]["phases_s"]["shear"]})
     if not p["keep_checkpoint"]:
-        checkpoint.remove()
+        scene.checkpoint.remove()
 
 
-def shear_loop(O, run, checkpoint, sampler, guards, p, dt, shear_steps, start):
-    """The shear phase shared by the scenes: from `start` steps to shear_steps, sampling
-    every sample_strain, checking the guards at every sample, checkpointing every
-    checkpoint_strain (with the reload discipline of Checkpoint).  A stop signal received
-    (Run.stop_signal) checkpoints at the next sample and raises Interrupted."""
-    sample_every = parameters.shear_schedule(p, dt)[1]
+def shear_loop(scene, start):
+    """The shear steps from `start` to dv["shear_steps"], in chunks of one sample interval:
+    a sample at every sample_strain (Scene.sample, checked by the guards), progress, a
+    checkpoint every checkpoint_strain (with the reload discipline of Checkpoint).  A stop
+    signal received (Run.stop_signal) checkpoints at the next sample and raises Interrupted."""
+    O, r, p, dv = scene.O, scene.run, scene.p, scene.dv
+    dt, shear_steps, sample_every = dv["dt_s"], dv["shear_steps"], dv["sample_every_steps"]
     ckpt_every = int(round(p["checkpoint_strain"] / p["sample_strain"])) if p["checkpoint_strain"] > 0 else 0
 
     def save(done):
-        checkpoint.save(O, {"params": p, "done": done, "rows": sampler.rows,
-                            "result": {k: run.result[k] for k in ("derived", "contact", "structure", "cost", "geometry")
-                                       if k in run.result},
-                            "wall_s": run.elapsed()})
+        scene.checkpoint.save(O, {"params": p, "done": done, "rows": scene.sampler.rows,
+                                  "result": {k: r.result[k] for k in ("derived", "contact", "structure", "cost",
+                                                                      "geometry") if k in r.result},
+                                  "wall_s": r.elapsed()})
 
     def on_sample(done):
         strain = p["gamma"] * dt * done
-        run.where = "shear, gamma*t = %.4f" % strain
+        r.where = "shear, gamma*t = %.4f" % strain
         inject_fault(O, strain)
-        guards.check(sampler.sample(strain))
-        run.tick(strain, p["strain_end"], done, shear_steps, sampler.N)
+        scene.guards.check(scene.sample(strain))
+        r.tick(strain, p["strain_end"], done, shear_steps, p["N"])
         if done >= shear_steps:
             return
-        if run.stop_signal is not None:
+        if r.stop_signal is not None:
             if ckpt_every:
                 save(done)
-            raise Interrupted("%s; %s" % (run.stop_signal, "checkpoint at shear step %d: start the run again"
+            raise Interrupted("%s; %s" % (r.stop_signal, "checkpoint at shear step %d: start the run again"
                                           " to resume" % done if ckpt_every else "no checkpoint (checkpoint_strain=0)"))
         if ckpt_every and (done // sample_every) % ckpt_every == 0:
             save(done)
 
     if start == 0:
-        sampler.sample(0.0)
+        scene.sample(0.0)
     advance(O, shear_steps, sample_every, on_sample, start=start)
 
 

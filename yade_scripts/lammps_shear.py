@@ -4,7 +4,7 @@
     yade-batch ... <table> yade_scripts/lammps_shear.py
 
 Phases:
-1. build, pack  in YADE, exactly as the Lees-Edwards scene (periodic.py) with the run's
+1. build, pack  in YADE, exactly as the Lees-Edwards scene (its LeesEdwardsShear hooks) with the run's
                 contact_law, so both engines start from the same packed state;
 2. export       the packed cell to a LAMMPS data file (lammps_export.wrapped_state);
 3. shear        in LAMMPS (Debian's lmp): pair_style granular with the paper-like model
@@ -25,6 +25,7 @@ the samples logged so far (LAMMPS flushes each to its log); with no checkpoint o
 part, started again it reruns from the packing.  If the scene is killed outright (SIGKILL),
 the kernel ends LAMMPS too (harness.dies_with_this_process).
 """
+import math
 import os
 import shutil
 import subprocess
@@ -37,49 +38,49 @@ sys.path[:0] = [os.path.dirname(os.path.abspath(sys.argv[0])),
 import harness
 import lammps_export as lx
 import parameters as P
-import periodic
 import sampling
 import species
+from lebc_shear import LeesEdwardsShear
 
 STOP_POLL_S = 0.5          # how often the shear phase looks for a stop signal (SIGTERM, SIGINT)
-p, description, explicit = harness.read_params("lebc")     # refused here if invalid
-lmp = shutil.which("lmp")
-if not lmp:
-    harness.refuse(P.ParameterError("lammps_shear needs LAMMPS (lmp): `make setup-lammps` installs"
-                                    " Debian's lammps"))
-
-import math
-
-from yade import O
-
-cv = P.derived(p)                  # dt, the cell, the schedule: computed once (parameters.derived)
-m, dt, R = cv["mass_kg"], cv["dt_s"], cv["R_m"]
-L, shear_steps, sample_every = cv["L_m"], cv["shear_steps"], cv["sample_every_steps"]
-cn = P.damping_coefficient(cv["kn_target_N_m"], m / 2.0)
-coeff = lx.pair_coeff("paper", cv["kn_target_N_m"], cv["kt_target_N_m"], cn, p["mu_s"], p["mu_r"], R,
-                      species.ALPHA_KR)
-
-run = harness.Run("lammps_shear", p, description, explicit)
-run.result["derived"] = dict(cv, L_m=L, H_m=L, lattice_phi=min(P.LATTICE_PHI, p["phi"]),
-                             shear_steps=shear_steps, sample_every_steps=sample_every)
-run.result["contact"] = {"engine": "lammps", "law": "lammps_paper", "packing_law": p["contact_law"],
-                         "pair_coeff": coeff, "cn_N_s_m": cn,
-                         "deviation_from_paper": "LAMMPS pair_style granular: the paper's springs and dashpots"
-                         " (tangential dashpot = normal, total normal force clipped at 0); rolling sds is an"
-                         " elastic-plastic rolling spring k_roll = %g kt on the relative rolling displacement,"
-                         " capped at the eq. 5 magnitude mu_r R abs(Fn), not eq. 5's constant torque along the"
-                         " spin; no twisting resistance" % (4 * species.ALPHA_KR),
-                         "dashpots": "normal+tangential", "fails_boundary_pair_test": False}
-sampler = sampling.Sampler(O, p["contact_law"], species.LAWS[p["contact_law"]]["stored_force_is_total"],
-                           P.DIAMETER_M, p["N"])
-guards = harness.Guards(p["max_overlap"], p["max_ke_factor"],
-                        0.5 * p["N"] * m * ((p["gamma"] * L) ** 2 + p["pack_v_rms"] ** 2))
-rows = []
-run.series_fn = lambda: {c: [r[c] for r in rows] for c in sampling.COLUMNS} if rows else None
-work = os.path.splitext(run.path)[0] + ".lammps"
 
 
-def to_rows(names, table):
+class LammpsShear(LeesEdwardsShear):
+    """The Lees-Edwards scene's build and pack (its engines, with the run's contact_law but no
+    own-spin torque: LAMMPS has its own rolling), then export and shear in LAMMPS (main)."""
+    name = "lammps_shear"
+
+    def __init__(self):
+        super().__init__()                    # the parameters: refused first (exit 2) if invalid
+        if not shutil.which("lmp"):
+            harness.refuse(P.ParameterError("lammps_shear needs LAMMPS (lmp): `make setup-lammps` installs"
+                                            " Debian's lammps"))
+        p, dv = self.p, self.dv
+        self.cn = P.damping_coefficient(dv["kn_target_N_m"], dv["mass_kg"] / 2.0)
+        self.coeff = lx.pair_coeff("paper", dv["kn_target_N_m"], dv["kt_target_N_m"], self.cn, p["mu_s"], p["mu_r"],
+                                   dv["R_m"], species.ALPHA_KR)
+        self.run.result["contact"] = {
+            "engine": "lammps", "law": "lammps_paper", "packing_law": p["contact_law"], "pair_coeff": self.coeff,
+            "cn_N_s_m": self.cn,
+            "deviation_from_paper": "LAMMPS pair_style granular: the paper's springs and dashpots"
+            " (tangential dashpot = normal, total normal force clipped at 0); rolling sds is an"
+            " elastic-plastic rolling spring k_roll = %g kt on the relative rolling displacement,"
+            " capped at the eq. 5 magnitude mu_r R abs(Fn), not eq. 5's constant torque along the"
+            " spin; no twisting resistance" % (4 * species.ALPHA_KR),
+            "dashpots": "normal+tangential", "fails_boundary_pair_test": False}
+        self.rows = []
+        self.run.series_fn = lambda: {c: [r[c] for r in self.rows] for c in sampling.COLUMNS} if self.rows else None
+        self.work = os.path.splitext(self.run.path)[0] + ".lammps"
+
+    def extra_engines(self):
+        return species.extra_engines(self.p["contact_law"], self.O, self.p["mu_s"])
+
+    def pack(self):
+        super().pack()
+        del self.run.result["contact"]["yade_values"]     # the packing law's, not the shear's (pair_coeff)
+
+
+def to_rows(names, table, p, dt):
     """Result rows (sampling.COLUMNS) from the LAMMPS thermo table."""
     col = {n: k for k, n in enumerate(names)}
     nan = float("nan")
@@ -100,62 +101,73 @@ def to_rows(names, table):
     return out
 
 
-with run:
-    run.phase("build")
-    periodic.build(O, p, cv, run.result["derived"]["lattice_phi"], species.extra_engines(p["contact_law"], O, p["mu_s"]))
-    run.end_phase("build", 0)
-    run.phase("pack")
-    periodic.pack(O, p, cv, run, guards, sampler)
-    run.end_phase("pack", run.result["derived"]["pack_steps"])
+def main(scene):
+    """Build and pack in YADE (the Lees-Edwards scene's hooks), export, shear in LAMMPS, read
+    its samples back; the result file and exit status as harness.Run gives them."""
+    O, p, dv, run, rows, work = scene.O, scene.p, scene.dv, scene.run, scene.rows, scene.work
+    dt, shear_steps, sample_every = dv["dt_s"], dv["shear_steps"], dv["sample_every_steps"]
+    lmp = shutil.which("lmp")
+    assert lmp, "checked in LammpsShear()"
+    with run:
+        run.phase("build")
+        scene.build()
+        run.end_phase("build", 0)
+        run.phase("pack")
+        scene.pack()
+        run.end_phase("pack", run.result["derived"]["pack_steps"])
 
-    run.phase("export")
-    at_export = sampler.measure(0.0)
-    run.result["derived"]["yade_at_export"] = {k: at_export[k] for k in ("Z", "n_contacts", "overlap_mean_d",
-                                                                         "overlap_max_d", "s_zz")}
-    os.makedirs(work, exist_ok=True)
-    h, pos, vel, spin, rad, mass = lx.wrapped_state(O, p["gamma"])
-    lx.write_data(os.path.join(work, "state.data"), h, pos, vel, spin, rad, mass)
-    lx.write_input(os.path.join(work, "in.shear"), "state.data", "lammps.log", dt, p["gamma"], shear_steps,
-                   sample_every, coeff, skin=0.1 * R, thermo=lx.THERMO_SHEAR)
-    run.end_phase("export", 0)
+        run.phase("export")
+        at_export = scene.sampler.measure(0.0)
+        run.result["derived"]["yade_at_export"] = {k: at_export[k] for k in ("Z", "n_contacts", "overlap_mean_d",
+                                                                             "overlap_max_d", "s_zz")}
+        os.makedirs(work, exist_ok=True)
+        h, pos, vel, spin, rad, mass = lx.wrapped_state(O, p["gamma"])
+        lx.write_data(os.path.join(work, "state.data"), h, pos, vel, spin, rad, mass)
+        lx.write_input(os.path.join(work, "in.shear"), "state.data", "lammps.log", dt, p["gamma"], shear_steps,
+                       sample_every, scene.coeff, skin=0.1 * dv["R_m"], thermo=lx.THERMO_SHEAR)
+        run.end_phase("export", 0)
 
-    run.phase("shear")
-    run.where = "LAMMPS shear (%s)" % work
-    with open(os.path.join(work, "lammps.screen"), "w") as screen:
-        cmd = harness.dies_with_this_process([lmp, "-in", "in.shear", "-screen", "none"])
-        proc = subprocess.Popen(cmd, cwd=work, stdout=screen,
-                                stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                                env=dict(os.environ, OMP_NUM_THREADS="1"))
-        try:
-            while proc.poll() is None and run.stop_signal is None:
-                time.sleep(STOP_POLL_S)
-        finally:                                  # stopped (or a second signal): LAMMPS goes too
-            if proc.poll() is None:
-                proc.terminate()
-                proc.wait()
-    run.end_phase("shear", shear_steps)
-    names, table = lx.read_thermo_table(os.path.join(work, "lammps.log")) if \
-        os.path.exists(os.path.join(work, "lammps.log")) else (None, [])
-    rows[:] = to_rows(names, table) if table else []
-    if run.stop_signal is not None:                # its samples so far are kept
-        raise harness.Interrupted("%s: LAMMPS stopped after %d samples (it has no checkpoint here:"
-                                  " the run starts again from the packing)" % (run.stop_signal, len(rows)))
-    if proc.returncode != 0:
-        with open(os.path.join(work, "lammps.screen")) as f:
-            tail = f.read()[-1500:]
-        raise RuntimeError("LAMMPS exited with status %d after %d samples: %s" % (proc.returncode, len(rows), tail))
-    bad = [r["strain"] for r in rows if not all(math.isfinite(r[c]) for c in ("s_zz", "s_yz", "overlap_max_d"))]
-    if bad:
-        raise harness.GuardTripped("NaN in the LAMMPS samples from gamma*t = %g" % bad[0])
-    over = [r["strain"] for r in rows if r["overlap_max_d"] > p["max_overlap"]]
-    if over:
-        raise harness.GuardTripped("maximum overlap exceeds max_overlap=%g d at gamma*t = %g" % (p["max_overlap"], over[0]))
-    expected = -(-shear_steps // sample_every) + 1          # every sample_every steps, and the last
-    if len(rows) != expected:
-        raise RuntimeError("LAMMPS logged %d samples, expected %d" % (len(rows), expected))
-    d = run.result["derived"]
-    d.update(strain_from_steps=p["gamma"] * dt * shear_steps, lammps_version=lx.lammps_version(os.path.join(work, "log.lammps")))
-    run.result["steady"] = sampling.steady_state(run.series_fn(), p["window_start"], p["window_end"])
-    run.result["cost"].update({"steps": d["pack_steps"] + 1 + shear_steps,
-                               "particle_steps": p["N"] * (d["pack_steps"] + 1 + shear_steps),
-                               "shear_particle_steps_per_s": p["N"] * shear_steps / run.result["cost"]["phases_s"]["shear"]})
+        run.phase("shear")
+        run.where = "LAMMPS shear (%s)" % work
+        with open(os.path.join(work, "lammps.screen"), "w") as screen:
+            cmd = harness.dies_with_this_process([lmp, "-in", "in.shear", "-screen", "none"])
+            proc = subprocess.Popen(cmd, cwd=work, stdout=screen,
+                                    stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                                    env=dict(os.environ, OMP_NUM_THREADS="1"))
+            try:
+                while proc.poll() is None and run.stop_signal is None:
+                    time.sleep(STOP_POLL_S)
+            finally:                                  # stopped (or a second signal): LAMMPS goes too
+                if proc.poll() is None:
+                    proc.terminate()
+                    proc.wait()
+        run.end_phase("shear", shear_steps)
+        names, table = lx.read_thermo_table(os.path.join(work, "lammps.log")) if \
+            os.path.exists(os.path.join(work, "lammps.log")) else (None, [])
+        rows[:] = to_rows(names, table, p, dt) if table else []
+        if run.stop_signal is not None:                # its samples so far are kept
+            raise harness.Interrupted("%s: LAMMPS stopped after %d samples (it has no checkpoint here:"
+                                      " the run starts again from the packing)" % (run.stop_signal, len(rows)))
+        if proc.returncode != 0:
+            with open(os.path.join(work, "lammps.screen")) as f:
+                tail = f.read()[-1500:]
+            raise RuntimeError("LAMMPS exited with status %d after %d samples: %s" % (proc.returncode, len(rows), tail))
+        bad = [r["strain"] for r in rows if not all(math.isfinite(r[c]) for c in ("s_zz", "s_yz", "overlap_max_d"))]
+        if bad:
+            raise harness.GuardTripped("NaN in the LAMMPS samples from gamma*t = %g" % bad[0])
+        over = [r["strain"] for r in rows if r["overlap_max_d"] > p["max_overlap"]]
+        if over:
+            raise harness.GuardTripped("maximum overlap exceeds max_overlap=%g d at gamma*t = %g" % (p["max_overlap"], over[0]))
+        expected = -(-shear_steps // sample_every) + 1          # every sample_every steps, and the last
+        if len(rows) != expected:
+            raise RuntimeError("LAMMPS logged %d samples, expected %d" % (len(rows), expected))
+        d = run.result["derived"]
+        d.update(strain_from_steps=p["gamma"] * dt * shear_steps, lammps_version=lx.lammps_version(os.path.join(work, "log.lammps")))
+        run.result["steady"] = sampling.steady_state(run.series_fn(), p["window_start"], p["window_end"])
+        run.result["cost"].update({"steps": d["pack_steps"] + 1 + shear_steps,
+                                   "particle_steps": p["N"] * (d["pack_steps"] + 1 + shear_steps),
+                                   "shear_particle_steps_per_s": p["N"] * shear_steps / run.result["cost"]["phases_s"]["shear"]})
+
+
+if __name__ == "__main__":
+    main(LammpsShear())

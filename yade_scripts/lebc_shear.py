@@ -4,79 +4,103 @@
     yade-batch ... studies/<table> yade_scripts/lebc_shear.py    # one table line per job
 
 A fully periodic cubic cell, no walls, no gravity.  Flow along y, velocity gradient along z.
-Phases, as in the paper's method section:
+The run, in the order harness.run calls the hooks:
 
 1. build   N spheres with random velocities on a simple-cubic lattice at filling fraction 0.25;
 2. pack    shrink the cell isotropically to the target phi (exactly);
 3. shear   at constant volume with the velocity gradient v_y = gamma z (Lees-Edwards images
            move with v = gamma L), up to gamma*t = strain_end, the cell flipped as needed;
 4. sample  every sample_strain: the contact stress tensor of eq. 6 and the kinetic stress,
-           coordination, overlap, sliding fraction; steady-state means over the window.
+           coordination, overlap, sliding fraction, Q6; steady-state means over the window.
 
-The shear phase checkpoints every checkpoint_strain; started again with the same
-parameters, the run resumes from its last checkpoint (bitwise identical at one thread).
+The framework (harness.Scene, harness.run) owns the loop, the guards, the checkpoints every
+checkpoint_strain (started again with the same parameters, the run resumes from its last
+one, bitwise identical at one thread), the stop signals and the result file.
 Parameters: yade_scripts/parameters.py (`make params`).  Contact law: species.py.
 Result file: docs/RESULT_FORMAT.md; it goes to $GRANSHEAR_RESULTS/<description>.json.
 """
 import os
 import sys
 
-sys.path[:0] = [os.path.dirname(os.path.abspath(sys.argv[0])),
+sys.path[:0] = [os.path.dirname(os.path.abspath(sys.argv[0])),          # yade -x: __file__ is yade's own
                 os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0])))]
+
+import numpy as np
 
 import harness
 import packing
 import parameters as P
-import periodic
 import sampling
 import species
 
-p, description, explicit = harness.read_params("lebc")     # refused here if invalid
 
-from yade import O
+class LeesEdwardsShear(harness.Scene):
+    name, kind = "lebc_shear", "lebc"
 
-dv = P.derived(p)                  # dt, the cell, the schedule, the guard's reference: computed once
-cv, dt, shear_steps = dv, dv["dt_s"], dv["shear_steps"]
-law = species.LAWS[p["contact_law"]]
+    def __init__(self):
+        super().__init__()
+        p, dv = self.p, self.dv
+        law = species.LAWS[p["contact_law"]]
+        self.lattice_phi = min(P.LATTICE_PHI, p["phi"])
+        self.run.result["derived"] = dict(dv, lattice_phi=self.lattice_phi)
+        self.run.result["contact"] = {
+            "law": p["contact_law"], "rolling_law": p["rolling_law"], "deviation_from_paper": law["deviation"],
+            "dashpots": law["dashpots"], "fails_boundary_pair_test": not law["lebc_ok"],
+            "measured_deviation": species.measured_deviation(p["contact_law"], p["mu_r"])}
+        self.sampler = sampling.Sampler(self.O, p["contact_law"], law["stored_force_is_total"], P.DIAMETER_M, p["N"])
+        self.extra = self.extra_engines()          # made again for a resumed run: registers their Python state
 
-run = harness.Run("lebc_shear", p, description, explicit)
-checkpoint = harness.Checkpoint(run)
-run.result["derived"] = dict(dv, lattice_phi=min(P.LATTICE_PHI, p["phi"]))
-run.result["contact"] = {"law": p["contact_law"], "rolling_law": p["rolling_law"],
-                         "deviation_from_paper": law["deviation"], "dashpots": law["dashpots"],
-                         "fails_boundary_pair_test": not law["lebc_ok"],
-                         "measured_deviation": species.measured_deviation(p["contact_law"], p["mu_r"])}
-sampler = sampling.Sampler(O, p["contact_law"], law["stored_force_is_total"], P.DIAMETER_M, p["N"])
-guards = harness.Guards(p["max_overlap"], p["max_ke_factor"], dv["ke_ref_J"])
-run.series_fn = sampler.series
-extra = species.extra_engines(p["contact_law"], O, p["mu_s"]) + species.rolling_engines(p, O, cv)  # re-armed after a restore
+    def extra_engines(self):
+        """The law's engines beside YADE's: viscel_fixed's boundary correction, the own-spin
+        rolling torque of rolling_ref (both between the InteractionLoop and NewtonIntegrator)."""
+        p = self.p
+        return species.extra_engines(p["contact_law"], self.O, p["mu_s"]) + species.rolling_engines(p, self.O, self.dv)
+
+    def build(self):
+        """N spheres on the lattice at 0.25 with random velocities; the engines of the law."""
+        from yade.wrapper import ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, NewtonIntegrator
+        O, p, dv = self.O, self.p, self.dv
+        rng = np.random.default_rng(p["seed"])
+        packing.lattice(O, p["N"], self.lattice_phi, dv["R_m"], species.material(*species.material_args(p, dv)), rng,
+                        p["pack_v_rms"], p["polydispersity"])
+        O.engines = [
+            ForceResetter(),                                   # forces and torques to zero
+            InsertionSortCollider([Bo1_Sphere_Aabb()],         # pairs whose boxes overlap, across the
+                                  verletDist=0.1 * dv["R_m"]),  # periodic (Lees-Edwards) images too
+            species.interaction_loop(p["contact_law"]),        # geometry, contact physics, the law (species.LAWS)
+        ] + self.extra + [                                     # the law's own engines (extra_engines)
+            NewtonIntegrator(damping=0.0),                     # leapfrog, no numerical damping; the cell's
+        ]                                                      # velocity gradient adds the mean flow
+        O.dt = dv["dt_s"]
+
+    def pack(self):
+        """Shrink isotropically to phi exactly (the guards checked between chunks), then switch
+        the shear on: homoDeform adds the mean flow from the next step on."""
+        O, p, run = self.O, self.p, self.run
+        d = run.result["derived"]
+
+        def check(done):
+            run.where = "packing, step %d" % done
+            self.guards.check(self.sampler.measure(0.0))
+
+        K = packing.shrink(O, self.lattice_phi, p["phi"], p["pack_rate"], self.dv["dt_s"], on_chunk=check)
+        packing.start_shear(O, p["gamma"])      # takes effect at the next step (the K-th shrink update)
+        O.run(1, True)
+        d.update(pack_steps=K, shear_iter0=O.iter, phi_after_pack=packing.solid_fraction(O))
+        run.result["structure"]["after_pack"] = packing.structure_indicator(O)
+        run.result["contact"]["yade_values"] = species.read_back(O)
+
+    def restore(self, state):
+        self.sampler.rows = state["rows"]
+
+    def finish(self):
+        O, d = self.O, self.run.result["derived"]
+        trsf = O.cell.trsf
+        d.update(cell_strain=trsf[1, 2] / trsf[2, 2],
+                 strain_from_steps=self.p["gamma"] * d["dt_s"] * (O.iter - d["shear_iter0"]),
+                 phi_end=packing.solid_fraction(O))
+        self.run.result["structure"]["end"] = packing.structure_indicator(O)
 
 
-def build():
-    """N spheres on the lattice at 0.25 with random velocities; the engines of the law."""
-    periodic.build(O, p, cv, run.result["derived"]["lattice_phi"], extra)
-
-
-def pack():
-    """Shrink to phi exactly, then switch the shear on (homoDeform adds the mean flow)."""
-    periodic.pack(O, p, cv, run, guards, sampler)
-    run.result["contact"]["yade_values"] = species.read_back(O)
-
-
-def restore(state):
-    sampler.rows = state["rows"]
-
-
-with run:
-    start = harness.start_or_resume(O, run, checkpoint, p, build, pack, restore)
-    run.phase("shear", start)
-    harness.shear_loop(O, run, checkpoint, sampler, guards, p, dt, shear_steps, start)
-    run.end_phase("shear", shear_steps - start)
-
-    d = run.result["derived"]
-    trsf = O.cell.trsf
-    d.update(cell_strain=trsf[1, 2] / trsf[2, 2],
-             strain_from_steps=p["gamma"] * dt * (O.iter - d["shear_iter0"]),
-             phi_end=packing.solid_fraction(O))
-    run.result["structure"]["end"] = packing.structure_indicator(O)
-    harness.finish(run, checkpoint, p, sampler, d["pack_steps"] + 1 + shear_steps, shear_steps, start)
+if __name__ == "__main__":
+    harness.run(LeesEdwardsShear())

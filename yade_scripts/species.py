@@ -123,6 +123,14 @@ def resolve(contact_law, rolling_law, mu_r, scene="lebc", accept_lebc_defect=Fal
     return contact_law, rolling_law
 
 
+def material_args(p, dv):
+    """The arguments of material() and wall_material() for run parameters p and their
+    derived values dv (parameters.derived): the law, the frictions, the target stiffnesses,
+    the damping ratio, the particle's mass, density and radius, the rolling-stiffness scale."""
+    return (p["contact_law"], p["rolling_law"], p["mu_s"], p["mu_r"], dv["kn_target_N_m"], dv["kt_target_N_m"],
+            dv["damping_ratio"], dv["mass_kg"], dv["density_kg_m3"], dv["R_m"], p["kr_scale"])
+
+
 def material(law, rolling_law, mu_s, mu_r, kn, kt, zeta, m, rho, R, kr_scale=1.0):
     """The YADE material giving a particle-particle contact of stiffness kn, kt, damping
     ratio zeta (reduced mass m/2, as SPEC.md asks) and friction mu_s, for two identical
