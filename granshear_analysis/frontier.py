@@ -9,12 +9,25 @@ combined statistical uncertainty sqrt(se^2 + se_ref^2).
                                and combined-SE units
 * select_cheapest(table, ...)  the cheapest setting whose error stays within a bound
 * reference_value(values, ses) a reference measured in one run or in several realizations
+
+The frontier study's analysis (make error-vs-runtime; studies/frontier.py is its CLI) is
+here as functions of the measured table and of the study's design (Design: its cases, quick
+candidates, reference order, pairs; studies/settings.py fills it in):
+
+* compare(df, design)          every setting against its case's reference
+* quick_table, recommend_quick the quick profile's candidates and the pick
+* recommend                    the paper-equivalent and quick settings per case
+* mu_i_table, rate_table, provisional_table   the two-point mu_i, the shear rate's effect,
+                               the cases without a reference against their proxy
 """
+import dataclasses
 import math
 import os
 
 import numpy as np
 import pandas as pd
+
+from .stats import slope_two_series
 
 # the committed per-case recommendations (make error-vs-runtime), read by the report and by
 # `make study` for the expected error of a profile
@@ -144,3 +157,371 @@ def expected_error_text(profile, recommended):
 
 def _list(values):
     return ", ".join("%.3f" % v for v in values)
+
+
+@dataclasses.dataclass(frozen=True)
+class Design:
+    """What the frontier's analysis needs of the study's design (studies/settings.py).
+
+    Attributes
+    ----------
+    cases : dict
+        {case: dict(mu_s, mu_r, phi, gamma)}.
+    quick_candidates : tuple of str
+        The quick profile's candidates ('q-t7.5', ...); a run named '<candidate>_seed<k>' is
+        one of its seeds.
+    quick_first : str
+        The quick candidate used while none is recommended.
+    reference_order : tuple of str
+        The settings that may be a case's reference, the finest first.
+    mu_i_pair, rate_pair : tuple of str
+        The cases of the two-point yield locus (phi 0.58, 0.60) and of the rate effect (slow first).
+    proxy : str or None
+        The run variant of the paper_equivalent profile, set against the cases without a reference.
+    csv_cols : tuple of str
+        The columns of frontier.csv.
+    """
+    cases: dict
+    quick_candidates: tuple
+    quick_first: str
+    reference_order: tuple
+    mu_i_pair: tuple
+    rate_pair: tuple
+    proxy: object
+    csv_cols: tuple
+
+    def candidate(self, setting):
+        """The quick candidate a setting is a seed of ('q-t6_seed3' -> 'q-t6'), or None."""
+        base = setting.split("_seed")[0]
+        return base if base in self.quick_candidates else None
+
+    def setting_group(self, setting):
+        """The setting a run is a realization of: a quick candidate of its seeds, 'fin' of the
+        reference's seeds, else the setting itself."""
+        return self.candidate(setting) or ("fin" if is_realization(setting, "fin") else setting)
+
+    def finest(self, names):
+        """The reference a case's runs allow: the first of reference_order among `names`, or None."""
+        return next((n for n in self.reference_order if n in names), None)
+
+
+def is_realization(setting, ref_name):
+    """True for the reference run itself and its other seeds ('fin', 'fin_seed2' of 'fin')."""
+    return setting == ref_name or (isinstance(ref_name, str) and setting.startswith(ref_name + "_seed"))
+
+
+def compare(df, design):
+    """Every row against its case's reference, the finest setting of design.reference_order among
+    the case's runs: diff = x - x_ref, rel = diff / x_ref and |diff| / sqrt(se^2 + se_ref^2)
+    (granshear_analysis.frontier.errors) for tau/sigma and tau d/kn, the combined SEs, and the
+    error a user of the setting makes in one run, its bias and its noise: sqrt(diff^2 + se^2).
+    The reference's value is the mean of its realizations (the run and its other seeds
+    measured, fin_seed2, ...; ref_runs of them) with the SE of that mean (ref_mean_se_*); a
+    realization itself is compared with the mean of the others (its diff_mu_app; ref_mu_app is
+    the mean of all), and
+    ref_se_mu_app, the bound's unit, is the uncertainty of one run of it
+    (granshear_analysis.frontier.reference_value: its block SE while it has one realization).
+    One setting at a time: a run is compared only if it differs from the reference in at most
+    one of N and dt (a cut-short study may lack 'fin'), a quick candidate (compared as a
+    whole) only with 'fin'.  Rows without tau_dkn (the oldest committed ones) keep their
+    tau d/kn differences.  A case without a reference run keeps its rows, uncompared
+    (reference NaN), until one is measured.  Pareto front per compared case."""
+    out = df.copy()
+    for c in design.csv_cols:
+        if c not in out.columns:
+            out[c] = math.nan
+    out["reference"], out["pareto"] = out["reference"].astype(object), False
+    for case, g in out.groupby("case"):
+        ref_name = design.finest(set(g.setting[g.kind == "run"]))
+        if ref_name is None:
+            out.loc[g.index, "reference"] = math.nan
+            continue
+        ref = g[g.setting == ref_name].iloc[0]
+        reals = g[(g.kind == "run") & [is_realization(st, ref_name) for st in g.setting]]
+        mu_all, mu_all_se, mu_run_se = reference_value(reals.mu_app, reals.mu_app_se)
+        t_reals = reals[np.isfinite(reals.tau_dkn.astype(float))]
+        t_all, t_all_se, _ = reference_value(t_reals.tau_dkn, t_reals.tau_dkn_se) if len(t_reals) else \
+            (math.nan,) * 3
+        for i, r in g.iterrows():
+            if r.kind == "quick":
+                ok = ref_name == "fin"
+            else:
+                ok = (r.N != ref.N) + (r.dt_frac != ref.dt_frac) <= 1
+            mu_ref, mu_ref_se = mu_all, mu_all_se
+            others = reals[reals.setting != r.setting]
+            if r.setting in set(reals.setting) and len(others):
+                # a realization against the mean of the others, never against a mean holding itself
+                mu_ref, mu_ref_se, _ = reference_value(others.mu_app, others.mu_app_se)
+            dm, rel, nse = errors(r.mu_app, r.mu_app_se, mu_ref, mu_ref_se) if ok else (math.nan,) * 3
+            new = {"reference": ref_name, "diff_mu_app": dm, "rel_diff_mu_app": rel, "diff_mu_app_in_se": nse,
+                   "combined_se_mu_app": math.hypot(r.mu_app_se, mu_ref_se), "ref_se_mu_app": mu_run_se,
+                   "ref_mu_app": mu_all, "ref_mean_se_mu_app": mu_all_se, "ref_runs": len(reals),
+                   "rms_error_mu_app": math.hypot(dm, r.mu_app_se)}
+            t_ref, t_ref_se = t_all, t_all_se
+            t_others = t_reals[t_reals.setting != r.setting]
+            if r.setting in set(t_reals.setting) and len(t_others):
+                t_ref, t_ref_se, _ = reference_value(t_others.tau_dkn, t_others.tau_dkn_se)
+            if math.isfinite(r.tau_dkn) and math.isfinite(t_ref):
+                _, relt, nset = errors(r.tau_dkn, r.tau_dkn_se, t_ref, t_ref_se) if ok else (math.nan,) * 3
+                new.update(rel_diff_tau_dkn=relt, diff_tau_dkn_in_se=nset,
+                           combined_rel_se_tau_dkn=math.hypot(r.tau_dkn_se, t_ref_se) / t_ref,
+                           rms_rel_error_tau_dkn=math.hypot(relt, r.tau_dkn_se / t_ref))
+            for c, v in new.items():
+                out.at[i, c] = v
+        out.loc[g.index, "pareto"] = pareto(out.loc[g.index], design)
+    return out
+
+
+def pareto(rows, design):
+    """Per row of one case: on the Pareto front of error against wall time?  A run, window
+    or sampling is a point of its own (rms_error_mu_app); a quick candidate is one point, its
+    seeds' rms difference at their mean wall time (quick_table), and all its seeds share
+    its answer."""
+    plain, qt = rows[rows.kind != "quick"], quick_points(rows, design)
+    on = pareto_front(np.r_[plain.wall_s, qt.wall_s], np.r_[plain.rms_error_mu_app, qt.rms_error])
+    flag, by_candidate = dict(zip(plain.index, on[:len(plain)])), dict(zip(qt.candidate, on[len(plain):]))
+    return [bool(flag[i] if k != "quick" else by_candidate.get(design.candidate(st), False))
+            for i, k, st in zip(rows.index, rows.kind, rows.setting)]
+
+
+def mu_i_table(df, selected, design):
+    """The internal friction coefficient mu_i of each setting that both cases of design.mu_i_pair
+    have (the slope of the two-point yield locus tau against sigma, phi 0.58 and 0.60 at
+    the same mu_s, mu_r and gamma), against the reference's: a setting compared in both
+    cases (finite diff_mu_app) with the same reference.  Cost: both runs."""
+    a, b = design.mu_i_pair
+    if a not in selected or b not in selected or selected[a][0] != selected[b][0]:
+        return as_frame([])
+    ref_name = selected[a][0]
+
+    def mu_i(setting):
+        sa, sb = selected[a][1][setting], selected[b][1][setting]
+        return slope_two_series(-np.asarray(sa["s_yz"]), sa["s_zz"], -np.asarray(sb["s_yz"]), sb["s_zz"])
+
+    ref = mu_i(ref_name)
+    ga, gb = (df[df.case == c].set_index("setting") for c in (a, b))
+    rows = []
+    for setting in ga.index.intersection(gb.index):
+        if setting != ref_name and not (math.isfinite(ga.at[setting, "diff_mu_app"]) and
+                                        math.isfinite(gb.at[setting, "diff_mu_app"])):
+            continue
+        m = mu_i(setting)
+        diff, rel, nse = errors(m["mean"], m["se"], ref["mean"], ref["se"])
+        rows.append({"cases": "%s+%s" % (a, b), "setting": setting, "kind": ga.at[setting, "kind"],
+                     "reference": ref_name, "mu_i": m["mean"], "mu_i_se": m["se"], "diff_mu_i": diff,
+                     "rel_diff_mu_i": rel, "diff_mu_i_in_se": nse,
+                     "wall_s": ga.at[setting, "wall_s"] + gb.at[setting, "wall_s"]})
+    return as_frame(rows).sort_values("wall_s").reset_index(drop=True) if rows else as_frame([])
+
+
+def mean_se_over_runs(values, ses):
+    """(mean, SE) of one setting's runs: a single run's own block SE; over seeds, their
+    standard deviation / sqrt(n), since a run's block SE understates the scatter from seed
+    to seed (quick_table, seed_sd_over_se)."""
+    v = np.asarray(values, dtype=float)
+    if v.size == 1:
+        return float(v[0]), float(np.asarray(ses, dtype=float)[0])
+    return float(v.mean()), float(v.std(ddof=1) / math.sqrt(v.size))
+
+
+def rate_table(every, design):
+    """The shear rate's effect, setting by setting, whether compared with a reference or not:
+    for each setting that both cases of design.rate_pair (the slow case first) have, a quick
+    candidate taken over its seeds, tau/sigma of the slow case minus the fast one's,
+    diff = x_slow - x_fast with SE sqrt(se_slow^2 + se_fast^2) (each from
+    _mean_se_over_runs), and tau d/kn's ratio r - 1 = t_slow/t_fast - 1 with SE
+    r sqrt((se_slow/t_slow)^2 + (se_fast/t_fast)^2) (NaN where a case's rows lack tau d/kn)."""
+    slow, fast = design.rate_pair
+    if every.empty:
+        return as_frame([])
+    pair = every[every.case.isin(design.rate_pair)]
+    rows = []
+    for setting, g in pair.groupby(pair.setting.map(design.setting_group), sort=False):
+        gs, gf = g[g.case == slow], g[g.case == fast]
+        if gs.empty or gf.empty:
+            continue
+        (ms, ss), (mf, sf) = (mean_se_over_runs(x["mu_app"], x["mu_app_se"]) for x in (gs, gf))
+        (ts, tss), (tf, tsf) = (mean_se_over_runs(x["tau_dkn"], x["tau_dkn_se"]) if "tau_dkn" in x else
+                                (math.nan, math.nan) for x in (gs, gf))
+        diff, _, nse = errors(ms, ss, mf, sf)
+        r = ts / tf if tf else math.nan
+        rows.append({"setting": setting, "kind": gs.kind.iloc[0], "runs_slow": len(gs), "runs_fast": len(gf),
+                     "mu_app_slow": ms, "mu_app_fast": mf, "diff_mu_app": diff, "diff_mu_app_se": math.hypot(ss, sf),
+                     "diff_mu_app_in_se": nse, "tau_dkn_slow": ts, "tau_dkn_fast": tf, "rel_diff_tau_dkn": r - 1,
+                     "rel_diff_tau_dkn_se": r * math.hypot(tss / ts, tsf / tf) if ts else math.nan})
+    return as_frame(rows)
+
+
+def rate_lines(rt, design):
+    """The Markdown section of rate_table(rt)."""
+    slow, fast = (design.cases[c] for c in design.rate_pair)
+    head = ["## The shear rate (%s against %s)" % design.rate_pair, "",
+            "%s (gamma %g 1/s) minus %s (gamma %g 1/s), both mu_s %g, mu_r %g, phi %.2f, per setting both have"
+            " (rate_table: over the seeds of a quick candidate, their SE from the seed scatter)."
+            % (design.rate_pair[0], slow["gamma"], design.rate_pair[1], fast["gamma"], slow["mu_s"], slow["mu_r"], slow["phi"]), ""]
+    if rt.empty:
+        return head + ["No setting measured in both yet."]
+    out = int((rt.diff_mu_app_in_se > 2).sum())
+    shown = [c for c in rt.columns if rt[c].notna().any()]
+    return head + ["tau/sigma: %d of %d settings differ by more than 2 SE (settings share runs: the window and"
+                   " sampling variants are the reference run's).%s" % (out, len(rt), "" if "rel_diff_tau_dkn" in shown else
+                   "  tau d/kn: not comparable yet, the rows of one case lack it (committed 2026-12-13 and before).")
+                   , "", table_markdown(rt, shown)]
+
+
+def provisional_table(every, design):
+    """The cases without a reference run (every row uncompared), against their run of the
+    paper_equivalent profile's setting instead (the proxy, profile_setting): per setting
+    (a quick candidate over its seeds, _mean_se_over_runs), tau/sigma minus the proxy's with
+    the combined SE, a single run's rms difference sqrt(mean (x_i - x_proxy)^2) and tau d/kn's
+    ratio - 1.  Provisional: the proxy carries its own error from the reference (measured
+    in the other cases: proxy_check) and one realization's noise."""
+    proxy = design.proxy
+    rows = []
+    for case, g in (every.groupby("case") if proxy and not every.empty else ()):
+        if g.reference.notna().any() or not (g.setting == proxy).any():
+            continue
+        p = g[g.setting == proxy].iloc[0]
+        rest = g[g.setting != proxy]
+        for setting, x in rest.groupby(rest.setting.map(design.setting_group), sort=False):
+            m, se = mean_se_over_runs(x.mu_app, x.mu_app_se)
+            diff, _, nse = errors(m, se, p.mu_app, p.mu_app_se)
+            t = mean_se_over_runs(x.tau_dkn, x.tau_dkn_se)[0]
+            rows.append({"case": case, "setting": setting, "kind": x.kind.iloc[0], "runs": len(x), "proxy": proxy,
+                         "mu_app": m, "mu_app_proxy": p.mu_app, "diff_mu_app": diff,
+                         "diff_mu_app_se": math.hypot(se, p.mu_app_se), "diff_mu_app_in_se": nse,
+                         "rms_error_mu_app": math.sqrt(float(((x.mu_app - p.mu_app) ** 2).mean())),
+                         "rel_diff_tau_dkn": t / p.tau_dkn - 1.0, "wall_s": float(x.wall_s.mean())})
+    return as_frame(rows)
+
+
+def proxy_check(df, design):
+    """How far the proxy of provisional_table is from the reference where both are measured:
+    (case, diff_mu_app, diff_mu_app_in_se) of its compared rows."""
+    proxy = design.proxy
+    r = df[(df.setting == proxy) & df.diff_mu_app.notna()] if not df.empty else df
+    return list(zip(r.case, r.diff_mu_app, r.diff_mu_app_in_se)) if len(r) else []
+
+
+def provisional_lines(pt, df, design):
+    """The Markdown section of provisional_table(pt), with proxy_check(df, design)."""
+    if pt.empty:
+        return []
+    check = ", ".join("%s %+.4f (%.1f SE)" % c for c in proxy_check(df, design))
+    return ["## Cases without their reference run: against the paper-equivalent run (provisional)", "",
+            "Case %s has no reference run yet; its settings are set here against its run of the paper_equivalent"
+            " profile's setting (%s), which differs from the reference by %s where both are measured.  A quick"
+            " candidate is taken over its seeds (SE from their scatter); rms_error_mu_app: a single run's rms"
+            " difference from the proxy." % (", ".join(sorted(set(pt.case))), pt.proxy.iloc[0],
+                                             check or "(not measured)"),
+            "", table_markdown(pt, [c for c in pt.columns if c != "proxy"])]
+
+
+def quick_points(rows, design):
+    """quick_table(rows, design), with its candidate, wall_s, rms_error and rms_rel_diff_tau_dkn
+    columns also when no candidate is compared: one point per candidate."""
+    qt = quick_table(rows, design)
+    return qt if not qt.empty else as_frame(
+        {"candidate": [], "wall_s": [], "rms_error": [], "rms_rel_diff_tau_dkn": []})
+
+
+def quick_table(df, design):
+    """Per (case, quick candidate): its seeds' tau/sigma against the finest reference: the
+    mean difference (bias) with its SE (seed scatter / sqrt(n) and the reference's SE; with one
+    seed, the run's own block SE and the reference's, which understate the scatter), the
+    seed-to-seed standard deviation, and the rms error of a single run, sqrt(mean (x_i - ref)^2),
+    which holds the bias, the scatter and the reference's own noise (rms_rel_diff_tau_dkn: the
+    same of tau d/kn, relative); cost per run.  Whether a
+    run's block SE tells its scatter: seed_sd_over_se (tau/sigma) and tau_dkn_sd_over_se
+    (tau d/kn), the seeds' standard deviation over their mean block SE (NaN where the rows
+    lack tau_dkn: the oldest committed ones)."""
+    q = df[(df.kind == "quick") & df["diff_mu_app"].notna()]
+    rows = []
+    for (case, cand), g in q.groupby([q.case, q.setting.map(design.candidate)]):
+        n = len(g)
+        sd = float(g["mu_app"].std(ddof=1)) if n > 1 else math.nan
+        ref_se, ref = g["ref_mean_se_mu_app"].iloc[0], (g["mu_app"] - g["diff_mu_app"]).iloc[0]
+        bias = float(g["diff_mu_app"].mean())
+        bias_se = math.hypot(mean_se_over_runs(g["mu_app"], g["mu_app_se"])[1], ref_se)
+        rows.append({"case": case, "candidate": cand, "seeds": n, "mu_app_mean": float(g["mu_app"].mean()),
+                     "bias": bias, "bias_se": bias_se,
+                     "rel_bias": bias / ref, "seed_sd": sd,
+                     "seed_sd_over_se": sd / float(g["mu_app_se"].mean()) if n > 1 else math.nan,
+                     "tau_dkn_sd_over_se": (float(g["tau_dkn"].std(ddof=1)) / float(g["tau_dkn_se"].mean())
+                                            if n > 1 and "tau_dkn" in g else math.nan),
+                     "rms_error": math.sqrt(float((g["diff_mu_app"] ** 2).mean())),
+                     "rms_rel_diff_tau_dkn": (math.sqrt(float((g["rel_diff_tau_dkn"] ** 2).mean()))
+                                              if "rel_diff_tau_dkn" in g else math.nan),
+                     "wall_s": float(g["wall_s"].mean()), "particle_steps": float(g["particle_steps"].mean())})
+    return as_frame(rows)
+
+
+def recommend_quick(qt, design, min_seeds=2):
+    """The quick profile's candidate: over the cases in which every candidate has at least
+    `min_seeds` seeds, the one whose worst rms error of a single run is least.  None while no
+    case has them all."""
+    if qt.empty:
+        return None
+    ok = qt[qt.seeds >= min_seeds]
+    full = [c for c, g in ok.groupby("case") if set(g.candidate) == set(design.quick_candidates)]
+    if not full:
+        return None
+    worst = ok[ok.case.isin(full)].groupby("candidate")["rms_error"].max()
+    return worst.idxmin()
+
+
+def equivalence_candidates(df):
+    """The rows that may be a paper-equivalent setting: runs, windows and samplings compared
+    with their case's reference, the reference's realizations and the quick candidates left out."""
+    other = [not is_realization(st, ref) for st, ref in zip(df.setting, df.reference)]
+    return df[df.kind.isin(["run", "window", "sampling"]) & df["diff_mu_app"].notna() & other]
+
+
+def paper_equivalent_all_cases(df):
+    """The setting for the paper_equivalent profile: of the settings measured (and compared)
+    in every case, the cheapest (summed wall time) whose error sqrt(diff^2 + se^2) is within
+    2 se_ref in each case; None if none is."""
+    cand = equivalence_candidates(df)
+    ok = cand.assign(inside=cand["rms_error_mu_app"] <= 2 * cand["ref_se_mu_app"])
+    ncases = df.case.nunique()
+    g = ok.groupby("setting").agg(cases=("case", "nunique"), inside=("inside", "all"), wall_s=("wall_s", "sum"))
+    g = g[(g.cases == ncases) & g.inside]
+    return g["wall_s"].idxmin() if len(g) else None
+
+
+def recommend(df, design, quick=None):
+    """Per case: the paper-equivalent setting of the case, the cheapest setting (a run, a shorter window
+    of the reference or a sparser sampling) whose error in tau/sigma stays within the
+    statistical uncertainty of the paper's setting at 95 %: its measured difference from the
+    reference and its own standard error together, sqrt(diff^2 + se^2), at most twice the
+    reference's standard error (so a noisy setting cannot pass by a lucky mean); the
+    paper_equivalent profile's setting (within the bound in every case) and its error; and the
+    measured error of the quick profile's candidate `quick` (default: the recommended one, else
+    the first quick profile's), over its seeds."""
+    qt = quick_table(df, design)
+    quick = quick or recommend_quick(qt, design) or design.quick_first
+    pe_all = paper_equivalent_all_cases(df)
+    out = []
+    for case, g in df.groupby("case"):
+        ref_se = g["ref_se_mu_app"].iloc[0]
+        pe = select_cheapest(equivalence_candidates(g), 2 * ref_se, error_col="rms_error_mu_app")
+        q = qt[(qt.case == case) & (qt.candidate == quick)] if not qt.empty else qt
+        q = q.iloc[0] if len(q) else None
+        ref_row = g[g.setting == g["reference"].iloc[0]]
+        out.append({"case": case, "reference": g["reference"].iloc[0], "reference_runs": int(g["ref_runs"].iloc[0]),
+                    "reference_mu_app": g["ref_mu_app"].iloc[0], "reference_se": ref_se,
+                    "reference_wall_s": ref_row["wall_s"].iloc[0] if len(ref_row) else math.nan,
+                    "paper_equivalent": pe["setting"] if pe is not None else "none measured",
+                    "paper_equivalent_error": pe["diff_mu_app"] if pe is not None else math.nan,
+                    "paper_equivalent_wall_s": pe["wall_s"] if pe is not None else math.nan,
+                    "profile_paper_equivalent": pe_all or "none measured",
+                    "profile_paper_equivalent_error": (g[g.setting == pe_all]["diff_mu_app"].iloc[0]
+                                                       if pe_all else math.nan),
+                    "quick_setting": quick,
+                    "quick_seeds": q["seeds"] if q is not None else 0,
+                    "quick_error": q["bias"] if q is not None else math.nan,
+                    "quick_error_se": q["bias_se"] if q is not None else math.nan,
+                    "quick_rel_error": q["rel_bias"] if q is not None else math.nan,
+                    "quick_rms_error": q["rms_error"] if q is not None else math.nan,
+                    "quick_wall_s": q["wall_s"] if q is not None else math.nan})
+    return as_frame(out)

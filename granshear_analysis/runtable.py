@@ -27,6 +27,7 @@ import os
 import numpy as np
 import pandas as pd
 
+from . import results
 from .files import write_atomic
 from .stats import block_se, iat_se, mean_cov, ratio_se
 
@@ -218,38 +219,65 @@ def append(path, new_rows, design=None):
     return added
 
 
-def _complete_results(folder):
-    """(key, result) of the complete result files of a folder."""
-    if not os.path.isdir(folder):
-        return
-    for name in sorted(os.listdir(folder)):
-        if not name.endswith(".json") or name.startswith(".") or name.endswith(".ckpt.json") or name == "bench.json":
-            continue
-        try:
-            with open(os.path.join(folder, name)) as f:
-                r = json.load(f)
-        except (OSError, ValueError):
-            continue
-        if r.get("status") == "complete" and str(r.get("format", "")).startswith("granshear-result/"):
-            yield name[:-5], r
-
-
 def collect(folder, path, design, windows=WINDOWS):
     """Append the rows of the complete runs of `folder` that the table at `path` lacks and
     the design holds; a run whose parameters differ from its line is refused (RunTableError)."""
     held = {r["key"] for r in read_rows(path)}
-    new = [run_row(r, key, windows) for key, r in _complete_results(folder) if key not in held and key in design]
+    new = [run_row(r, key, windows) for key, r in results.complete(folder) if key not in held and key in design]
     return append(path, new, design)
 
 
 def local_throughput(folder):
     """{law: median shear particle-steps/s} of the complete runs in `folder` (this machine's)."""
     seen = {}
-    for _, r in _complete_results(folder):
+    for _, r in results.complete(folder):
         rate = r.get("cost", {}).get("shear_particle_steps_per_s")
         if rate:
             seen.setdefault(r["params"]["contact_law"], []).append(rate)
     return {law: float(np.median(v)) for law, v in seen.items()}
+
+
+def phi_slowdown(rows):
+    """How much longer a run at each phi takes than its law's typical run, from the committed
+    rows: {(law, phi): median rate of the law's rows / median rate of its rows at phi}, the
+    rates being each row's shear particle-steps/s over the median of the rows of the same law
+    and CPU model (so that machines of different speed do not mix).  A jammed cell (phi >=
+    0.59) has about twice the contacts of a flowing one and runs several times slower; a
+    phi-blind estimate understates its runs.
+
+    Parameters
+    ----------
+    rows : DataFrame
+        read()'s table (columns contact_law, phi, cpu_model, particle_steps_per_s).
+
+    Returns
+    -------
+    dict of (str, float) -> float
+        Also ('*', phi): all laws pooled, for a law without rows at phi (the slowdown is the
+        contacts', much the same for every law).  slowdown_at() looks a run up.
+    """
+    if rows is None or not len(rows):
+        return {}
+    r = rows[["contact_law", "phi", "cpu_model", "particle_steps_per_s"]].dropna()
+    rel = r.particle_steps_per_s / r.groupby(["contact_law", "cpu_model"]).particle_steps_per_s.transform("median")
+    r = r.assign(rel=rel, phi=r.phi.round(4))
+    out = {}
+    for law, g in list(r.groupby("contact_law")) + [("*", r)]:
+        typical = float(g.rel.median())
+        for phi, h in g.groupby("phi"):
+            out[(law, float(phi))] = typical / float(h.rel.median())
+    return out
+
+
+def slowdown_at(slowdown, law, phi, reach=0.015):
+    """The factor of phi_slowdown for a run of `law` at `phi`: the law's own, else all laws'
+    at that phi, else all laws' at the nearest phi within `reach`, else 1."""
+    phi = round(float(phi), 4)
+    if (law, phi) in slowdown:
+        return slowdown[(law, phi)]
+    pooled = {f: v for (k, f), v in slowdown.items() if k == "*"}
+    near = min(pooled, key=lambda f: abs(f - phi), default=None)
+    return pooled[near] if near is not None and abs(near - phi) <= reach + 1e-9 else 1.0
 
 
 def locus_gradient(x, y):

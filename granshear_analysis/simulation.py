@@ -12,13 +12,12 @@
 Stresses in Pa; tau is the shear stress along the imposed shear, sigma the normal stress
 along the velocity gradient (compression positive), as the result files define them.
 """
-import glob
-import json
 import math
 import os
 
 import numpy as np
 import pandas as pd
+from . import results
 from .stats import ols
 
 REGIME_BOUNDARY_MU_I = 0.325      # paper section 3.2
@@ -93,29 +92,17 @@ def load_study(folder):
     rows, skipped = [], []
     table = os.path.join(folder, "study.table")
     wanted = table_descriptions(table) if os.path.exists(table) else None
-    for path in sorted(glob.glob(os.path.join(folder, "*.json"))):
-        if os.path.basename(path).startswith(".") or os.path.basename(path) == "bench.json":
+    for desc, status, r, reason in results.scan(folder):
+        name = desc + ".json"
+        if wanted is not None and desc not in wanted:
+            skipped.append((name, "not in study.table", "(left from an earlier table of this study; not used)"))
             continue
-        if wanted is not None and os.path.basename(path)[:-5] not in wanted:
-            skipped.append((os.path.basename(path), "not in study.table",
-                            "(left from an earlier table of this study; not used)"))
-            continue
-        try:
-            with open(path) as f:
-                r = json.load(f)
-        except (OSError, ValueError) as exc:
-            skipped.append((os.path.basename(path), "unreadable", str(exc)))
-            continue
-        if not str(r.get("format", "")).startswith("granshear-result/"):
-            skipped.append((os.path.basename(path), "not a result file", ""))
-            continue
-        status = r.get("status")
         if status != "complete":
-            reason = r.get("reason") or ("still running or died without a final write"
-                                          if status == "running" else "")
-            skipped.append((os.path.basename(path), status, reason))
+            if status == "running":
+                reason = reason or "still running or died without a final write"
+            skipped.append((name, status, reason))
             continue
-        rows.append(run_row(r, path))
+        rows.append(run_row(r, os.path.join(folder, name)))
     df = pd.DataFrame(rows)
     if not df.empty:
         df = df.sort_values(SERIES + ["phi"]).reset_index(drop=True)

@@ -107,11 +107,14 @@ def missing(lines, held):
     return [p for p in lines if P.run_name(p) not in held]
 
 
-def estimate_s(p, throughput, done=0.0, engine="yade"):
+def estimate_s(p, throughput, done=0.0, engine="yade", slowdown=None):
     """Estimated wall seconds of one run at this machine's throughput (particle-steps/s of
-    its law, or LAMMPS's), what is left of it if a checkpoint holds `done` of its shear."""
+    its law, or LAMMPS's), what is left of it if a checkpoint holds `done` of its shear,
+    times the committed rows' slowdown at its phi (runtable.phi_slowdown; 1 where none)."""
     steps = profiles.steps(p) if not done else P.shear_schedule(p, P.contact_values(p)["dt_s"])[0] * (1 - done)
-    return steps * p["N"] / throughput["lammps" if engine == "lammps" else p["contact_law"]]
+    law = "lammps" if engine == "lammps" else p["contact_law"]
+    factor = runtable.slowdown_at(slowdown or {}, "lammps_paper" if engine == "lammps" else law, p["phi"])
+    return steps * p["N"] / throughput[law] * factor
 
 
 def fit(lines, seconds, jobs, time_left_s, factor=START_FACTOR):
@@ -160,7 +163,8 @@ def plan(stages, results, jobs, time_left_s, engine="yade"):
     order = sorted(range(len(todo)), key=lambda i: (done[i] == 0, i))
     todo, done = [todo[i] for i in order], [done[i] for i in order]
     tp, source = throughput_here(results)
-    secs = [estimate_s(p, tp, f, engine) for p, f in zip(todo, done)]
+    slow = runtable.phi_slowdown(rows)
+    secs = [estimate_s(p, tp, f, engine, slow) for p, f in zip(todo, done)]
     return fit(todo, secs, jobs, time_left_s), todo, secs, source
 
 
@@ -188,13 +192,18 @@ def cost_lines(stages, results, jobs):
         held = set(held_rows.key) if len(held_rows) else set()
         lines = design([st], rows if len(rows) else None, engine)
         todo = missing(lines, held)
-        here = sum(estimate_s(p, tp, 0.0, engine) for p in todo) / 3600.0
-        dflt = sum(estimate_s(p, profiles.DEFAULT_THROUGHPUT, 0.0, engine) for p in todo) / 3600.0
+        slow = runtable.phi_slowdown(held_rows)
+        here = sum(estimate_s(p, tp, 0.0, engine, slow) for p in todo) / 3600.0
+        dflt = sum(estimate_s(p, profiles.DEFAULT_THROUGHPUT, 0.0, engine, slow) for p in todo) / 3600.0
         out.append("stage %d%s: %d lines, %d in the run table, %d to run: %.1f core-hours here (%.1f h on %d cores),"
                    " %.1f at the default throughput" % (st, " (LAMMPS, --engine lammps)" if engine == "lammps" else "",
                                                          len(lines), len(lines) - len(todo), len(todo),
                                                          here, here / jobs, jobs, dflt))
     out.append("throughput: " + source)
+    slow = runtable.phi_slowdown(rows)
+    if slow:
+        out.append("slowdown by phi (committed rows, runtable.phi_slowdown): " + ", ".join(
+            "%s %.2f x%.2f" % (law, phi, f) for (law, phi), f in sorted(slow.items()) if law != "*"))
     return out
 
 

@@ -27,7 +27,6 @@ This measures the effect of the dashpots without the boundary question.
 """
 import argparse
 import datetime
-import json
 import os
 import sys
 
@@ -39,6 +38,7 @@ import pandas as pd  # noqa: E402
 
 import parameters as P  # noqa: E402
 from granshear_analysis import lawcompare as lc  # noqa: E402
+from granshear_analysis import results  # noqa: E402
 from granshear_analysis.frontier import table_markdown  # noqa: E402
 
 MU_S, MU_R, PHI = (0.3, 0.5, 0.9), (0.0, 0.1), (0.58, 0.60, 0.62)
@@ -101,19 +101,10 @@ def write_tables(folder):
 def collect(folder):
     """The tidy table of the complete runs: case, law, quantities, cost, provenance."""
     rows = []
-    for f in sorted(os.listdir(folder)) if os.path.isdir(folder) else []:
-        if not f.endswith(".json") or ".ckpt" in f:
-            continue
-        with open(os.path.join(folder, f)) as fh:
-            try:
-                r = json.load(fh)
-            except ValueError:
-                continue
-        if r.get("status") != "complete":
-            continue
+    for desc, r in results.complete(folder):
         p = r["params"]
         law = "lammps" if r["scene"] == "lammps_shear" else p["contact_law"]
-        rows.append(dict(box=r["scene"] == "sbc_shear", mu_s=p["mu_s"], mu_r=p["mu_r"], phi=p["phi"], law=law, run=f[:-5],
+        rows.append(dict(box=r["scene"] == "sbc_shear", mu_s=p["mu_s"], mu_r=p["mu_r"], phi=p["phi"], law=law, run=desc,
                          wall_s=r["cost"]["wall_s"], yade=r["provenance"]["yade_version"],
                          git=r["provenance"]["git_revision"], lammps=r["derived"].get("lammps_version", ""),
                          **lc.quantities(r)))

@@ -11,10 +11,9 @@ Profiles
          mu_s {0.3,0.7} x mu_r {0,0.1} x phi {0.56,0.58,0.60,0.62}, gamma = 100 1/s only,
          N = 250, dt = tc/10, gamma*t to 7.5, averages over 3..7.5 (16 runs).  Its numbers
          are not the paper's: smaller cell, coarser step, shorter window.  The setting is the
-         error-against-run-time study's pick among its quick candidates (studies/frontier.py
+         error-against-run-time study's pick among its quick candidates (studies/settings.py
          QUICK_CANDIDATES, four seeds each): the least worst-case rms error of a single run
-         (candidate q-t7.5 since c1's reference has three realizations, 2026-12-16; q-n500,
-         N = 500 to gamma*t 3, before; until 2026-12-13 q-t3, N = 250, dt = tc/25).
+         (QUICK_PROFILE names it; docs/ACCURACY.md has the earlier picks).
 * paper_equivalent  The paper's grid at the cheapest setting whose measured error stays
          within the statistical uncertainty of the paper's setting (the error-against-run-time
          study, issue 7): dt = tc/15, otherwise the paper's.  Measured on three of the four
@@ -33,16 +32,14 @@ import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path[:0] = [os.path.join(HERE, "..", "yade_scripts")]
+sys.path[:0] = [HERE, os.path.join(HERE, ".."), os.path.join(HERE, "..", "yade_scripts")]
 
 import packing                       # noqa: E402  (pure-Python helpers only)
 import parameters as P               # noqa: E402
 
-PHI_PAPER = (0.56, 0.57, 0.58, 0.59, 0.60, 0.61, 0.62)
-# The paper's setting (section 2.3.2), the one source for every profile, study and frontier
-# reference that uses it: N = 2000, dt = tc/50, gamma*t to 12, averages over 6..12
-PAPER_SETTING = dict(N=2000, dt_frac=1.0 / 50.0, strain_end=12.0, window_start=6.0, window_end=12.0,
-                     sample_strain=0.01)
+from settings import PAPER_SETTING, PHI_PAPER, QUICK_CANDIDATES, fixed_setting  # noqa: E402,F401  (re-exported)
+
+QUICK_PROFILE = "q-t7.5"     # the quick candidate the quick profile runs (below)
 PROFILES = {
     "paper": dict(grid=dict(mu_s=(0.1, 0.3, 0.5, 0.7, 0.9), mu_r=(0.0, 0.1, 0.2), phi=PHI_PAPER,
                             gamma=(10.0, 100.0)),
@@ -51,12 +48,11 @@ PROFILES = {
     # studies/reference/frontier_quick.csv; tests/test_frontier.py holds this to it)
     "quick": dict(grid=dict(mu_s=(0.3, 0.7), mu_r=(0.0, 0.1), phi=(0.56, 0.58, 0.60, 0.62),
                             gamma=(100.0,)),
-                  fixed=dict(N=250, dt_frac=1.0 / 10.0, strain_end=7.5, window_start=3.0,
-                             window_end=7.5, sample_strain=0.01)),
+                  fixed=dict(QUICK_CANDIDATES[QUICK_PROFILE])),
     # the cheapest setting measured to stay within the paper setting's uncertainty
     # (make error-vs-runtime, studies/reference/frontier_recommended.csv; tests/test_frontier.py
     # checks that this profile is that measurement's): measured on cases c1, c2, c3 (100 1/s),
-    # not yet at 10 1/s (c4); tc/10 until c3 was measured on 2026-12-15
+    # not yet at 10 1/s (c4)
     "paper_equivalent": dict(grid=dict(mu_s=(0.1, 0.3, 0.5, 0.7, 0.9), mu_r=(0.0, 0.1, 0.2), phi=PHI_PAPER,
                                        gamma=(10.0, 100.0)),
                              fixed=dict(PAPER_SETTING, dt_frac=1.0 / 15.0)),
@@ -189,17 +185,13 @@ def measured_cost_ratio(profile, table=FRONTIER_CSV):
     2-core machine), or None if no run of that setting was measured.  The estimate comes
     from a lone N = 500 benchmark; this says how far real runs of the setting were from it."""
     import pandas as pd
-    import frontier
     if scene_of(profile) != "lebc" or (isinstance(table, str) and not os.path.exists(table)):
         return None
     t = pd.read_csv(table) if isinstance(table, str) else table
     if "estimated_wall_s" not in t.columns:
         return None
     t = t[t.kind.isin(["run", "quick"])]
-
-    def setting(name):
-        return {k: v for k, v in dict(frontier.FINEST, **frontier.setting_overrides(name)).items() if k != "seed"}
-    mine = t[[setting(s) == PROFILES[profile]["fixed"] for s in t.setting]]
+    mine = t[[fixed_setting(s) == PROFILES[profile]["fixed"] for s in t.setting]]
     if mine.empty:
         return None
     return float((mine.wall_s / mine.estimated_wall_s).median()), len(mine)
@@ -234,7 +226,6 @@ def duration(hours):
 
 def expected_error(profile):
     """The measured expected error of a profile (studies/reference, from make error-vs-runtime)."""
-    sys.path.insert(0, os.path.join(HERE, ".."))
     from granshear_analysis.frontier import expected_error_text, load_recommended
     if scene_of(profile) != "lebc":
         return "Expected error of profile %s: the frontier measures the Lees-Edwards cell only." % profile

@@ -34,11 +34,12 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-sys.path[:0] = [HERE, os.path.join(ROOT, "yade_scripts")]
+sys.path[:0] = [HERE, ROOT, os.path.join(ROOT, "yade_scripts")]
 
 import harness           # noqa: E402
 import parameters as P   # noqa: E402
 import profiles          # noqa: E402
+from granshear_analysis import results   # noqa: E402
 
 
 def line_status(results_dir, desc, params=None):
@@ -50,14 +51,11 @@ def line_status(results_dir, desc, params=None):
     says 'running' without one is a run that died: 'incomplete'."""
     path = os.path.join(results_dir, desc + ".json")
     live = harness.run_is_live(path)
-    if not os.path.exists(path):
-        return ("running", "live: no partial result written yet") if live else ("missing", "no result file")
-    try:
-        with open(path) as f:
-            r = json.load(f)
-    except (OSError, ValueError) as exc:
-        return "unreadable", str(exc)
-    status = r.get("status", "unreadable")
+    status, r, reason = results.read(path)
+    if status == "missing":
+        return ("running", "live: no partial result written yet") if live else ("missing", reason)
+    if r is None:
+        return "unreadable", reason
     if status != "complete" and live:
         strain = ((r.get("series") or {}).get("strain") or [0.0])[-1]
         return "running", "live: gamma*t %.2f of %g at its last partial write (%s)" % (
@@ -70,7 +68,7 @@ def line_status(results_dir, desc, params=None):
     if status == "running":
         return "incomplete", "the run stopped without finishing (last partial write %s)" % \
             r.get("provenance", {}).get("written_utc", "?")
-    return status, r.get("reason") or ""
+    return status, reason
 
 
 def duration_s(text):

@@ -10,7 +10,6 @@ dt = tc/5 case is compared with the baseline at tc/50 in units of the combined S
 """
 import argparse
 import concurrent.futures as cf
-import json
 import math
 import os
 import subprocess
@@ -20,6 +19,8 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 SCENE = os.path.join(ROOT, "yade_scripts", "lebc_shear.py")
+sys.path[:0] = [ROOT]
+from granshear_analysis import results  # noqa: E402
 BASE = dict(N=200, phi=0.60, mu_s=0.5, mu_r=0.1, gamma=100.0, strain_end=0.6, window_start=0.3,
             window_end=0.6, sample_strain=0.01, checkpoint_strain=0.0)
 CASES = [
@@ -55,11 +56,7 @@ def run_case(name, over, out):
     except subprocess.TimeoutExpired:
         rc, text = None, "hung: killed after %d s" % TIMEOUT_S
     wall = time.time() - t0
-    res = None
-    path = os.path.join(folder, desc + ".json")
-    if os.path.exists(path):
-        with open(path) as f:
-            res = json.load(f)
+    res = results.read(os.path.join(folder, desc + ".json"))[1]     # None: no (readable) result file
     msg = [line for line in text.splitlines() if "granshear:" in line and ("error" in line or "STOPPED" in line
                                                                          or "FAILED" in line)]
     outcome = {0: "stable", 2: "refused", 3: "stopped by a guard"}.get(rc, "CRASHED (exit %s)" % rc if rc is not None else "HUNG")

@@ -56,7 +56,7 @@ def test_changed_line_is_stale_and_runs_again(tmp_path):
     t.write_text(COLS + line)
     params = P.check_table(str(t))[0][2]
     old = {k: v for k, v in params.items() if k != "aspect"}      # a parameter added since counts as its default
-    (res / "one.json").write_text(json.dumps({"status": "complete", "params": old}))
+    (res / "one.json").write_text(json.dumps({"format": "granshear-result/1", "status": "complete", "params": old}))
     assert run_batch.line_status(str(res), "one", params) == ("complete", "")
     assert "1 lines, 1 complete, 0 to run" in drive(t, res, "--dry-run").stdout
     t.write_text(COLS + line.replace("one 150", "one 200"))
@@ -135,6 +135,6 @@ def test_batch_progress_line(tmp_path):
     todo = [(k + 2, P.run_name(p), p) for k, p in enumerate(ps)]
     prog = run_batch.BatchProgress(todo, str(tmp_path), 2, None, "lebc")
     assert "0 of 2 lines done" in prog.line() and "after the first line completes" in prog.line()
-    (tmp_path / (P.run_name(ps[0]) + ".json")).write_text(json.dumps({"status": "complete", "params": ps[0]}))
+    (tmp_path / (P.run_name(ps[0]) + ".json")).write_text(json.dumps({"format": "granshear-result/1", "status": "complete", "params": ps[0]}))
     line = prog.line()
     assert "1 of 2 lines done" in line and "ETA ?" not in line

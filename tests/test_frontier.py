@@ -1,6 +1,7 @@
 """The frontier and profile-selection code, on synthetic numbers with a known answer."""
 import math
 import os
+import sys
 
 import numpy as np
 import pandas as pd
@@ -200,7 +201,7 @@ def test_progress_counts_complete_and_begun_runs(tmp_path):
     lines = dict(frontier.table_lines())
 
     def put(desc, status, strains, **over):
-        r = {"status": status, "params": P.validate(dict(lines[desc], **over)), "series": {"strain": strains}}
+        r = {"format": "granshear-result/1", "status": status, "params": P.validate(dict(lines[desc], **over)), "series": {"strain": strains}}
         (tmp_path / (desc + ".json")).write_text(json.dumps(r))
     put("c1_fin", "complete", [0.0, 12.0])
     put("c1_dt10", "complete", [0.0, 12.0], N=1000)              # stale
@@ -244,13 +245,13 @@ def test_progress_at_the_speed_runs_show_on_this_machine(tmp_path):
     lines = dict(frontier.table_lines())
     p = P.validate(lines["c1_fin"])
     default = profiles.DEFAULT_THROUGHPUT[p["contact_law"]]
-    (tmp_path / "c1_fin.json").write_text(json.dumps({"status": "complete", "params": p, "series": {"strain": [12.0]},
+    (tmp_path / "c1_fin.json").write_text(json.dumps({"format": "granshear-result/1", "status": "complete", "params": p, "series": {"strain": [12.0]},
                                                      "cost": {"shear_particle_steps_per_s": 0.5 * default}}))
     dt = P.contact_values(p)["dt_s"]
     steps = 1.0 / (p["gamma"] * dt)                          # gamma*t 1 reached
     wall = p["N"] * steps / (0.25 * default)                  # at a quarter of the default
     (tmp_path / "c1_dt10.json").write_text(json.dumps({
-        "status": "interrupted", "params": P.validate(lines["c1_dt10"]), "series": {"strain": [0.0, 1.0]},
+        "format": "granshear-result/1", "status": "interrupted", "params": P.validate(lines["c1_dt10"]), "series": {"strain": [0.0, 1.0]},
         "derived": {"dt_s": dt * 5}, "cost": {"wall_s": wall / 5 + 100.0, "phases_s": {"build": 40.0, "pack": 60.0}}}))
     r = json.loads((tmp_path / "c1_dt10.json").read_text())
     assert frontier.shear_throughput(r) == pytest.approx(0.25 * default)
@@ -438,7 +439,7 @@ def _fresh_run(res, desc, mu, wall_s=50.0):
     n = int(round(p["strain_end"] / p["sample_strain"])) + 1
     series = {"strain": list(np.linspace(0.0, p["strain_end"], n)), "s_zz": [1000.0] * n,
               "s_yz": [-1000.0 * mu + (i % 2) for i in range(n)]}
-    r = {"status": "complete", "params": p, "series": series, "cost": {"wall_s": wall_s, "particle_steps": 1e9},
+    r = {"format": "granshear-result/1", "status": "complete", "params": p, "series": series, "cost": {"wall_s": wall_s, "particle_steps": 1e9},
          "derived": {"d_m": 1e-3, "kn_target_N_m": 1e3}, "provenance": {"written_utc": "2026-12-15T10:00:00"}}
     (res / (desc + ".json")).write_text(json.dumps(r))
 
@@ -538,7 +539,7 @@ def test_a_case_without_its_reference_is_set_against_the_paper_equivalent_run():
     the seed scatter / sqrt(n) and the proxy's SE combined, a single run's rms difference."""
     import frontier
     proxy = frontier.profile_setting("paper_equivalent")
-    assert proxy and frontier._fixed(proxy) == frontier.profiles.PROFILES["paper_equivalent"]["fixed"]
+    assert proxy and frontier.fixed_setting(proxy) == frontier.profiles.PROFILES["paper_equivalent"]["fixed"]
     cand = next(iter(frontier.QUICK_CANDIDATES))
 
     def row(case, setting, kind, mu, se, ref=math.nan, t=0.01):
@@ -576,3 +577,23 @@ def test_a_fresh_reference_of_one_case_keeps_the_committed_mu_i(tmp_path):
     other = {"fin": {"s_yz": [-500.0, -520.0, -510.0, -490.0] * 8, "s_zz": [1200.0] * 32}}
     both = frontier.mu_i_or_committed(df, {a: ("fin", fresh), b: ("fin", other)}, [a, b], ref)
     assert both.mu_i.iloc[0] == pytest.approx((505.0 - 405.0) / (1200.0 - 1000.0))
+
+
+def test_committed_tables_regenerate_byte_for_byte(tmp_path):
+    """`frontier.py analyse` with no results of its own rebuilds studies/reference's frontier
+    tables from their committed rows byte for byte (the Markdown's stamp line aside): the
+    study's design and analysis can be refactored without moving a committed number."""
+    import subprocess
+    ref = os.path.join(ROOT, "studies", "reference")
+    out = tmp_path / "ref"
+    subprocess.run([sys.executable, os.path.join(ROOT, "studies", "frontier.py"), "analyse", str(tmp_path / "none"),
+                    "--out", str(tmp_path / "report"), "--reference-out", str(out), "--committed", ref],
+                   check=True, capture_output=True, text=True, cwd=ROOT)
+    made = sorted(os.listdir(out))
+    assert "frontier.csv" in made and "frontier_recommended.csv" in made
+    for name in made:
+        with open(out / name) as f, open(os.path.join(ref, name)) as g:
+            new, old = f.read().splitlines(), g.read().splitlines()
+        if name.endswith(".md"):
+            new, old = ([ln for ln in t if not ln.startswith("Measured by studies/frontier.py")] for t in (new, old))
+        assert new == old, name

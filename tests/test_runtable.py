@@ -238,3 +238,40 @@ def test_lammps_column_design_and_rows():
     r["scene"] = "lammps_shear"
     r["contact"]["law"] = "lammps_paper"
     assert rt.flatten(rt.run_row(r, P.run_name(p)))["contact_law"] == "lammps_paper"
+
+
+def test_the_one_result_reader_on_complete_incomplete_and_half_written_files(tmp_path):
+    """granshear_analysis.results: a complete, an interrupted, a half-written (cut short,
+    not JSON) and a foreign file, a checkpoint and a live run's temporary file beside them."""
+    from granshear_analysis import results
+    good = {"format": "granshear-result/1", "status": "complete", "reason": None, "params": {}}
+    (tmp_path / "a.json").write_text(json.dumps(good))
+    (tmp_path / "b.json").write_text(json.dumps(dict(good, status="interrupted", reason="SIGTERM")))
+    (tmp_path / "c.json").write_text(json.dumps(good)[:25])
+    (tmp_path / "d.json").write_text(json.dumps({"status": "complete"}))
+    (tmp_path / "a.ckpt.json").write_text(json.dumps({"done": 3}))
+    (tmp_path / ".tmp-a.json").write_text(json.dumps(good)[:10])
+    (tmp_path / "bench.json").write_text("{}")
+    seen = {d: (s, why) for d, s, _, why in results.scan(str(tmp_path))}
+    assert set(seen) == {"a", "b", "c", "d"}
+    assert seen["a"] == ("complete", "") and seen["b"] == ("interrupted", "SIGTERM")
+    assert seen["c"][0] == "unreadable" and seen["d"][0] == "not a result"
+    assert [d for d, _ in results.complete(str(tmp_path))] == ["a"]
+    assert results.read(str(tmp_path / "none.json"))[0] == "missing"
+    assert list(results.scan(str(tmp_path / "nowhere"))) == []
+
+
+def test_phi_slowdown_from_rows_of_two_machines():
+    """A machine twice as fast runs every phi twice as fast: the slowdown by phi is the same
+    from either machine's rows, relative to the law's typical run; a law without rows at a
+    phi takes all laws' factor there, or the nearest phi's within reach, else 1."""
+    import pandas as pd
+    base = {0.56: 4.0, 0.58: 2.0, 0.60: 1.0}
+    rows = pd.DataFrame([dict(contact_law="frictvisco", phi=phi, cpu_model=cpu, particle_steps_per_s=rate * speed)
+                         for cpu, speed in (("slow", 1.0), ("fast", 2.0)) for phi, rate in base.items()])
+    slow = rt.phi_slowdown(rows)
+    assert slow[("frictvisco", 0.58)] == pytest.approx(1.0)
+    assert slow[("frictvisco", 0.60)] == pytest.approx(2.0) and slow[("frictvisco", 0.56)] == pytest.approx(0.5)
+    assert rt.slowdown_at(slow, "cohfrict", 0.60) == pytest.approx(2.0)          # all laws' at that phi
+    assert rt.slowdown_at(slow, "frictvisco", 0.61) == pytest.approx(2.0)        # the nearest phi, 0.60
+    assert rt.slowdown_at(slow, "frictvisco", 0.64) == 1.0 and rt.phi_slowdown(rows.iloc[0:0]) == {}
