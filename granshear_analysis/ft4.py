@@ -28,7 +28,7 @@ def analyse_replicates(points, which="incipient", prorating="efce", fallback="en
     for (mat, rep), g in points.groupby(["material", "replicate"], sort=True):
         tau = yl.prorate(g[WHICH[which]].to_numpy(), g["tau_pre"].to_numpy(), prorating)
         args = (g["sigma"].to_numpy(), tau, float(g["sigma_pre"].mean()), float(g["tau_pre"].mean()))
-        res = yl.analyse_locus(*args, fallback) if locus == "linear" else yl.analyse_warren_spring(*args)
+        res = yl.analyse_locus(*args, fallback).as_dict() if locus == "linear" else yl.analyse_warren_spring(*args)
         if locus != "linear":
             res["mu_i"] = yl.fit_linear(args[0], args[1]).mu_i      # the linearised slope, for reference
         res.update({"material": mat, "replicate": int(rep), "which": which, "prorating": prorating,

@@ -50,7 +50,7 @@ def analyse(points, prorating="efce", fallback="end-point"):
             tau = yl.prorate(g[col].to_numpy(), g["tau_pre"].to_numpy(), prorating)
             try:
                 r = yl.analyse_locus(g["sigma"].to_numpy(), tau, float(g["sigma_pre"].mean()),
-                                     float(g["tau_pre"].mean()), fallback)
+                                     float(g["tau_pre"].mean()), fallback).as_dict()
             except ValueError as exc:
                 raise ValueError("%s: %s" % (name, exc))
             r.update(material=mat, level=lev, replicate=int(rep), which=which, prorating=prorating,

@@ -178,12 +178,73 @@ def flowability(sigma1, sigma_c):
             return ffc, name
 
 
+@dataclass
+class LocusAnalysis:
+    """Everything of one linear yield locus (analyse_locus), in the units of its inputs.
+
+    The fit (LinearFit's tau_c, mu_i, their SEs, cov, r2, n) with the cohesion clamped at 0;
+    the unconfined yield strength sigma_c and the major consolidation stress sigma1 (and
+    sigma2) with their SEs; the MPS circle (centre, radius, tangent point, the method and
+    its flag); the effective angle mu_e = sin(phi_e) (Jenike's effective yield locus through
+    the origin tangent to the MPS circle); the steady-state angle phi_sf of the pre-shear
+    point; ffc = sigma1 / sigma_c and its flow class.
+    """
+    tau_c: float
+    mu_i: float
+    se_tau_c: float
+    se_mu_i: float
+    cov: float
+    r2: float
+    n: int
+    phi_lin_deg: float
+    tau_c_raw: float          # the fit's own intercept, before the clamp
+    sigma_c: float
+    se_sigma_c: float
+    sigma1: float
+    se_sigma1: float
+    sigma2: float
+    mps_centre: float
+    mps_radius: float
+    tangent_sigma: float
+    tangent_tau: float
+    mps_method: str
+    mps_flag: str
+    mu_e: float
+    se_mu_e: float
+    phi_e_deg: float
+    phi_sf_deg: float
+    ffc: float
+    se_ffc: float
+    flow_class: str
+    cohesion_flag: str
+    sigma_p: float
+    tau_p: float
+
+    def as_dict(self):
+        """The fields as a dict: one row of a results table."""
+        return asdict(self)
+
+
 def analyse_locus(sigma, tau, sigma_p, tau_p, fallback="end-point"):
     """Everything of one linear yield locus: fit, sigma_c, sigma_1, mu_e, ffc, with the
     uncertainties of tau_c and mu_i propagated by the delta method (numerical gradients
     and the fit's covariance).  A negative least-squares cohesion is clamped to tau_c = 0,
     the fitted slope kept, as instrument software does (sigma_c = 0, ffc infinite), and
-    flagged; tau_c_raw and se_tau_c keep the fit's own intercept and its SE."""
+    flagged; tau_c_raw and se_tau_c keep the fit's own intercept and its SE.
+
+    Parameters
+    ----------
+    sigma, tau : array_like
+        The shear points (normal stress, prorated shear stress), at least 3, sigma not all equal.
+    sigma_p, tau_p : float
+        The pre-shear point (sigma_pre, tau_pre).
+    fallback : {'end-point', 'raise'}
+        What to do when the pre-shear point lies above the extrapolated locus (mps_circle).
+
+    Returns
+    -------
+    LocusAnalysis
+    """
     fit = fit_linear(sigma, tau)
     if abs(fit.tau_c) <= 1e-12 * float(np.max(np.abs(tau))):
         fit.tau_c = 0.0                      # a cohesion at round-off level is no cohesion
@@ -227,7 +288,7 @@ def analyse_locus(sigma, tau, sigma_p, tau_p, fallback="end-point"):
                     "tau_c = 0: no cohesion, sigma_c = 0, ffc = inf" if tau_c_raw == 0 else
                     "negative cohesion %.3g clamped to 0 (slope kept): sigma_c = 0, ffc = inf" % tau_c_raw),
                 "sigma_p": sigma_p, "tau_p": tau_p})
-    return out
+    return LocusAnalysis(**out)
 
 
 # --------------------------------------------------------------------------------------

@@ -56,10 +56,10 @@ def test_no_cohesion_effective_equals_internal():
     mu = 0.55
     sigma = np.array([3.0, 4, 5, 6, 7])
     r = yl.analyse_locus(sigma, mu * sigma, 9.0, mu * 9.0)
-    assert r["tau_c"] == pytest.approx(0, abs=1e-12)
-    assert r["mu_e"] == pytest.approx(mu, rel=1e-9)
-    assert r["ffc"] == math.inf and r["flow_class"] == "free-flowing"
-    assert r["sigma_c"] == 0 and "no cohesion" in r["cohesion_flag"]
+    assert r.tau_c == pytest.approx(0, abs=1e-12)
+    assert r.mu_e == pytest.approx(mu, rel=1e-9)
+    assert r.ffc == math.inf and r.flow_class == "free-flowing"
+    assert r.sigma_c == 0 and "no cohesion" in r.cohesion_flag
 
 
 def test_negative_cohesion_clamped_as_instruments_do():
@@ -67,11 +67,11 @@ def test_negative_cohesion_clamped_as_instruments_do():
     the raw intercept and its SE kept; the MPS circle is the one of the clamped locus."""
     sigma = np.array([3.0, 4, 5, 6, 7])
     r = yl.analyse_locus(sigma, -0.05 + 0.5 * sigma, 9.0, 4.3)
-    assert r["tau_c"] == 0 and r["tau_c_raw"] == pytest.approx(-0.05) and r["se_tau_c"] >= 0
-    assert r["mu_i"] == pytest.approx(0.5) and r["sigma_c"] == 0 and r["ffc"] == math.inf
-    assert "clamped" in r["cohesion_flag"]
+    assert r.tau_c == 0 and r.tau_c_raw == pytest.approx(-0.05) and r.se_tau_c >= 0
+    assert r.mu_i == pytest.approx(0.5) and r.sigma_c == 0 and r.ffc == math.inf
+    assert "clamped" in r.cohesion_flag
     c = yl.mps_circle(0.0, 0.5, 9.0, 4.3)
-    assert r["sigma1"] == pytest.approx(c.sigma1)
+    assert r.sigma1 == pytest.approx(c.sigma1)
 
 
 def test_pre_shear_point_on_the_locus_is_not_a_fallback():
@@ -110,8 +110,8 @@ def test_uncertainty_propagation_against_monte_carlo():
     draws = rng.multivariate_normal([f.tau_c, f.mu_i], cov, size=4000)
     sc = [yl.uys_circle(c, m) for c, m in draws]
     mue = [yl.effective_locus(*(lambda q: (q.s, q.R))(yl.mps_circle(c, m, 9.0, 5.6)))[0] for c, m in draws]
-    assert r["se_sigma_c"] == pytest.approx(np.std(sc), rel=0.1)
-    assert r["se_mu_e"] == pytest.approx(np.std(mue), rel=0.15)
+    assert r.se_sigma_c == pytest.approx(np.std(sc), rel=0.1)
+    assert r.se_mu_e == pytest.approx(np.std(mue), rel=0.15)
 
 
 def test_prorating():
