@@ -1,6 +1,5 @@
 """The contact-law comparison's code on synthetic inputs with known answers (issue 3)."""
 import math
-import os
 
 import numpy as np
 import pandas as pd

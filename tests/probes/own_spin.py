@@ -46,7 +46,7 @@ def build(w_big):
         b = O.bodies.append(utils.sphere((2 * R - delta, 0, 0), R, material=mat))
         spins = {a: Vector3(0, 0, w_big), b: Vector3(-0.5 * w_big, 0, 0)}
     else:
-        wall = O.bodies.append(utils.box((0, 0, -R), (4 * R, 4 * R, R), fixed=True, material=mat))
+        O.bodies.append(utils.box((0, 0, -R), (4 * R, 4 * R, R), fixed=True, material=mat))
         a = O.bodies.append(utils.sphere((0, 0, R - delta), R, material=mat))
         spins = {a: Vector3(0, w_big, 0)}
     for i, w in spins.items():
