@@ -6,8 +6,8 @@ scenes changes no number.
 
 Compared: the sampled series, the steady-state means, the derived values, the structure
 indicators and the contact values YADE used; masked: provenance (revision, host, times),
-cost (timings) and the parameters' provenance.  On the CPU model the baseline was taken on
-(and the same YADE) the comparison is bitwise.  On another CPU it is to a relative 1e-9:
+cost (timings) and the parameters' provenance.  On the machine the baseline was taken on (the
+same CPU model, SIMD extensions and YADE: machine()) the comparison is bitwise.  On another CPU it is to a relative 1e-9:
 the sampled quantities are numpy reductions whose SIMD path (and OpenBLAS's kernel) is
 chosen per CPU, so their last bits may differ there, while any change of the physics or of
 the order of the engines moves them by far more (a chaotic flow grows one ulp to about
@@ -62,10 +62,22 @@ def run_case(name, folder):
         return json.load(fh)
 
 
+SIMD_FLAGS = ("sse4_2", "avx", "avx2", "fma", "avx512f", "avx512dq", "avx512bw", "avx512vl")
+
+
 def machine():
+    """What decides whether a float comes out bitwise the same: the CPU (its model name, which
+    a VM may reduce to 'AMD EPYC', and the SIMD extensions numpy and OpenBLAS dispatch on) and YADE."""
     import harness
     out = subprocess.run(["yade", "--version"], capture_output=True, text=True)
-    return {"cpu_model": harness.cpu_model(), "yade": (out.stdout.strip().splitlines() or ["?"])[-1]}
+    flags = set()
+    with open("/proc/cpuinfo") as f:
+        for line in f:
+            if line.startswith("flags"):
+                flags = set(line.split(":", 1)[1].split())
+                break
+    return {"cpu_model": harness.cpu_model(), "yade": (out.stdout.strip().splitlines() or ["?"])[-1],
+            "simd": [x for x in SIMD_FLAGS if x in flags]}
 
 
 def differences(a, b, rtol, path=""):
@@ -102,8 +114,7 @@ def test_scene_matches_its_golden_run(tmp_path, name):
             pytest.skip("LAMMPS (lmp) not installed: make setup-lammps")
     with open(path) as f:
         golden = json.load(f)
-    here = machine()
-    rtol = 0.0 if here == golden["machine"] else 1e-9
+    rtol = 0.0 if machine() == golden["machine"] else 1e-9
     diff = differences(comparable(run_case(name, tmp_path)), golden["result"], rtol)
     assert not diff, "%d differences from %s (taken at %s on %s; rtol %g), first: %s" % (
         len(diff), path, golden["revision"], golden["machine"]["cpu_model"], rtol, diff[:5])
