@@ -6,12 +6,12 @@ scenes changes no number.
 
 Compared: the sampled series, the steady-state means, the derived values, the structure
 indicators and the contact values YADE used; masked: provenance (revision, host, times),
-cost (timings) and the parameters' provenance.  On the machine the baseline was taken on (the
-same CPU model, SIMD extensions and YADE: machine()) the comparison is bitwise.  On another CPU it is to a relative 1e-9:
-the sampled quantities are numpy reductions whose SIMD path (and OpenBLAS's kernel) is
-chosen per CPU, so their last bits may differ there, while any change of the physics or of
-the order of the engines moves them by far more (a chaotic flow grows one ulp to about
-1e-13 in these 30 000 steps, harness.Checkpoint).
+cost (timings) and the parameters' provenance.  On the machine the baseline was taken on
+(the same CPU model, SIMD extensions and YADE: machine()) the comparison is bitwise.  On
+another CPU it is to a relative 1e-9: the sampled quantities are numpy and OpenBLAS
+reductions whose kernels are chosen per CPU, so their last bits may differ there, while a
+change of the physics or of the engines moves them far more (measured: the collider's
+verletDist at 0.12 R instead of 0.10 R moves Z by 0.01-0.02 from the first sample on).
 """
 import json
 import math
