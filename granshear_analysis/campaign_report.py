@@ -116,6 +116,49 @@ def window_check(rows, col):
     return summary, per
 
 
+def shorter_run(rows, strain_end=12.0, cut=8.0):
+    """The trade of a shorter run (gamma*t to `cut`, window 3-`cut`) against the campaign's
+    3-`strain_end`, from the committed block means (runtable.BLOCK_WINDOWS): per series with
+    3 or more phi, mu_i over 3-8 and over 8-12 (non-overlapping windows, so their z =
+    (mu_i(3-8) - mu_i(8-12)) / hypot(SE, SE) tests for a drift), and mu_i over 3-12 from the
+    same blocks, so that the SE ratio SE(3-8)/SE(3-12) compares like with like.  The SEs are
+    the points' block-mean SEs scaled by the main window's seed scatter (scatter_factors);
+    mu_i_se_main is the campaign's own SE of 3-12 (from every sample), which the coarse
+    blocks understate: SE(3-8) is about se_ratio x mu_i_se_main.  A run to 8 costs about
+    8/12 of the shear steps of one to 12.
+
+    Returns
+    -------
+    DataFrame
+        mu_s, mu_r, contact_law, n_phi, mu_i_se_main, mu_i_3_12, mu_i_se_3_12, mu_i_3_8,
+        mu_i_se_3_8, mu_i_8_12, mu_i_se_8_12, z_3_8_vs_8_12, se_ratio, mu_i_se_3_8_est
+        (se_ratio x mu_i_se_main: the estimate to hold against the target).
+    """
+    if not len(rows) or "tau_Pa_b3_8" not in rows:
+        return pd.DataFrame()
+    factors = rt.scatter_factors(rows)
+    out = []
+    for key, g in rows.groupby(rt.SERIES, sort=True):
+        if g.phi.nunique() < 3:
+            continue
+        k2t, k2s = factors[key][:2]
+        fit = {}
+        for ws, we in ((3.0, cut), (cut, strain_end), (3.0, strain_end)):
+            pts = rt.series_points(g, k2t, k2s, "_b%g_%g" % (ws, we))
+            fit[ws, we] = rt.locus_fit(pts.sigma_Pa, pts.tau_Pa, pts.var_sigma, pts.var_tau, pts.cov_Pa2)
+        short, late, full = fit[3.0, cut], fit[cut, strain_end], fit[3.0, strain_end]
+        main = rt.locus_fit(*(lambda p: (p.sigma_Pa, p.tau_Pa, p.var_sigma, p.var_tau, p.cov_Pa2))(
+            rt.series_points(g, k2t, k2s)))
+        out.append({"mu_s": key[0], "mu_r": key[1], "contact_law": key[3], "n_phi": g.phi.nunique(),
+                    "mu_i_se_main": main["mu_i_se"], "mu_i_3_12": full["mu_i"], "mu_i_se_3_12": full["mu_i_se"],
+                    "mu_i_3_8": short["mu_i"], "mu_i_se_3_8": short["mu_i_se"],
+                    "mu_i_8_12": late["mu_i"], "mu_i_se_8_12": late["mu_i_se"],
+                    "z_3_8_vs_8_12": (short["mu_i"] - late["mu_i"]) / math.hypot(short["mu_i_se"], late["mu_i_se"]),
+                    "se_ratio": short["mu_i_se"] / full["mu_i_se"],
+                    "mu_i_se_3_8_est": short["mu_i_se"] / full["mu_i_se"] * main["mu_i_se"]})
+    return pd.DataFrame(out)
+
+
 def as_points(rows):
     """The seed-averaged points per series and phi in the columns of simulation.run_row
     (scene carries the law, so that its SERIES grouping keeps the laws apart): tau, sigma
@@ -184,7 +227,9 @@ def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), so
     crit = critical_phi(pts, split="paper", n_boot=2000) if len(pts) else pd.DataFrame()
     label = "Campaign: %s. Points: seeds averaged per phi, error bars the seed-scaled SE." % setting_text
     figs = figures(pts, col, crit, paper, out, label)
-    for name, df in (("column", pc), ("effects", eff), ("windows", per), ("points", pts), ("critical_phi", crit)):
+    trade = shorter_run(rows)
+    for name, df in (("column", pc), ("effects", eff), ("windows", per), ("points", pts), ("critical_phi", crit),
+                     ("shorter_run", trade)):
         df.to_csv(os.path.join(out, name + ".csv"), index=False)
     md = ["# Table 5 at 100 1/s: the campaign", "",
           "From the committed run table `%s`: %d runs, %d series. Setting: %s." % (
@@ -221,6 +266,16 @@ def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), so
             summary["runs"], summary["mean_diff"], summary["mean_diff_se"], summary["rms_z"], summary["n_abs_z_gt_2"]), ""]
     if len(per):
         md += [_md(per), ""]
+    md += ["## A shorter run: gamma*t to 8, window 3-8", ""]
+    if len(trade):
+        md += ["From the committed block means (every 0.25 of strain): mu_i over 3-8 against 8-12 (independent"
+               " windows: z tests for a drift after 8) and the SE of 3-8 against that of 3-12 from the same blocks."
+               " The blocks' SEs are floors (a coarse grain): mu_i_se_3_8_est = se_ratio x the campaign's own"
+               " SE (mu_i_se_main) is the one to hold against the target. A run to 8 costs 8/12 of a run to 12's"
+               " shear steps; the trade is fair where z stays within 2 and mu_i_se_3_8_est meets the target (%s)." % (", ".join("%g at mu_r %g" % (v, k) for k, v in sorted(
+                   (targets or {}).items())) or "none given"), "", _md(trade), ""]
+    else:
+        md += ["No series with 3 phi yet.", ""]
     if len(crit):
         cshow = crit[[c for c in ("scene", "mu_s", "mu_r", "phi_c", "phi_c_boot_sd", "phi_c_ci95_lo", "phi_c_ci95_hi",
                                   "phi_c_boot_outside", "note") if c in crit]]

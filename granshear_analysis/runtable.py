@@ -137,6 +137,35 @@ def run_row(result, key, windows=WINDOWS):
             "blocks": block_means(series)}
 
 
+BLOCK_WINDOWS = ((3.0, 8.0), (8.0, 12.0), (3.0, 12.0))   # recomputed from the blocks: a shorter run's trade
+
+
+def block_window(row, start, end):
+    """One run's tau = -s_yz and sigma = s_zz over [start, end] of gamma*t from its committed
+    block means (every 0.25 of strain, BLOCK_STRAIN), weighted by their sample counts; the SEs
+    from the block means' integrated autocorrelation (iat_se) and the covariance of the two
+    means (mean_cov): the grain is coarse, so these are floors like a run's own SE.
+
+    Returns
+    -------
+    dict
+        tau_Pa, sigma_Pa, tau_se_Pa, sigma_se_Pa, cov_tau_sigma_Pa2, n_blocks (NaN values and
+        n_blocks 0 where the run has no block inside the window).
+    """
+    b = row.get("blocks") or {}
+    start_b = np.asarray(b.get("strain_from", []), dtype=float)
+    inside = (start_b >= start - 1e-9) & (start_b + BLOCK_STRAIN <= end + 1e-9)
+    if inside.sum() < 2:
+        return dict(tau_Pa=math.nan, sigma_Pa=math.nan, tau_se_Pa=math.nan, sigma_se_Pa=math.nan,
+                    cov_tau_sigma_Pa2=math.nan, n_blocks=int(inside.sum()))
+    tau = -np.asarray(b["s_yz"], dtype=float)[inside]
+    sigma = np.asarray(b["s_zz"], dtype=float)[inside]
+    w = np.asarray(b["n"], dtype=float)[inside]
+    return dict(tau_Pa=float(tau @ w / w.sum()), sigma_Pa=float(sigma @ w / w.sum()),
+                tau_se_Pa=iat_se(tau)[0], sigma_se_Pa=iat_se(sigma)[0],
+                cov_tau_sigma_Pa2=mean_cov(tau, sigma), n_blocks=int(inside.sum()))
+
+
 def read_rows(path):
     """The rows of a run table as dicts (none if the file does not exist)."""
     if not os.path.exists(path):
@@ -169,6 +198,13 @@ def flatten(row):
             for c, v in w["kinetic_Pa"].items():
                 out[c + "_Pa"] = v
             out["Z"], out["overlap_mean_d"], out["q6"] = w["Z"], w["overlap_mean_d"], w.get("q6")
+    for ws, we in BLOCK_WINDOWS:
+        suffix = "_b%g_%g" % (ws, we)
+        bw = block_window(row, ws, we)
+        for q in ("tau", "sigma"):
+            out[q + "_Pa" + suffix] = bw[q + "_Pa"]
+            out[q + "_se_Pa" + suffix] = out[q + "_se_iat_Pa" + suffix] = bw[q + "_se_Pa"]
+        out["cov_tau_sigma_Pa2" + suffix] = bw["cov_tau_sigma_Pa2"]
     for k in ("inertial_number", "sigma_dkn", "phi_end", "structure_end"):
         out[k] = row.get(k)
     out.update({"wall_s": row["cost"]["wall_s"], "particle_steps": row["cost"]["particle_steps"],

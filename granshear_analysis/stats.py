@@ -136,11 +136,13 @@ def iat(x, c=5.0):
 
 def iat_se(x, c=5.0):
     """Standard error of the mean from the integrated autocorrelation time (iat):
-    SE = sqrt(2 tau_int c(0) / n), c(0) the variance.  Returns (se, tau_int)."""
+    SE = sqrt(2 tau_int c(0) / n), c(0) the variance, with tau_int held at 1/2 or more (an
+    apparent anti-correlation of a short series, down to a negative tau_int, gives the naive
+    SE, never a smaller or an imaginary one).  Returns (se, tau_int)."""
     x = np.asarray(x, dtype=float)
     if x.size < 2:
         return float("nan"), float("nan")
-    tau, _ = iat(x, c)
+    tau = max(iat(x, c)[0], 0.5)
     return math.sqrt(2.0 * tau * float(autocovariance(x)[0]) / x.size), tau
 
 

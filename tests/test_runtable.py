@@ -275,3 +275,28 @@ def test_phi_slowdown_from_rows_of_two_machines():
     assert rt.slowdown_at(slow, "cohfrict", 0.60) == pytest.approx(2.0)          # all laws' at that phi
     assert rt.slowdown_at(slow, "frictvisco", 0.61) == pytest.approx(2.0)        # the nearest phi, 0.60
     assert rt.slowdown_at(slow, "frictvisco", 0.64) == 1.0 and rt.phi_slowdown(rows.iloc[0:0]) == {}
+
+
+def test_block_window_and_the_shorter_run_trade():
+    """A window recomputed from the committed block means has the series' mean over it (white
+    noise: the naive SE); the shorter-run table finds the locus slope over 3-8 and 8-12 of
+    rows on a known straight locus (no drift: z small) and costs nothing new."""
+    from granshear_analysis import campaign_report as cr
+    p = campaign.line(0.5, 0.0, "frictvisco", 0.60, 1)
+    res = fake_result(p)
+    row = rt.run_row(res, P.run_name(p))
+    bw = rt.block_window(row, 3.0, 8.0)
+    s = np.asarray(res["series"]["strain"])
+    inside = (s >= 3.0) & (s < 8.0 - 1e-9)
+    assert bw["n_blocks"] == 20
+    assert bw["tau_Pa"] == pytest.approx(-np.mean(np.asarray(res["series"]["s_yz"])[inside]), rel=1e-5)
+    assert bw["tau_se_Pa"] == pytest.approx(10 / math.sqrt(inside.sum()), rel=0.4)
+    assert math.isnan(rt.block_window(row, 11.9, 12.0)["tau_Pa"])
+    rows = []
+    for k, phi in enumerate((0.58, 0.60, 0.62)):
+        q = campaign.line(0.5, 0.0, "frictvisco", phi, 1)
+        sigma = 1000.0 * (1 + k)
+        rows.append(rt.flatten(rt.run_row(fake_result(q, tau=50.0 + 0.4 * sigma, sigma=sigma, seed=k), P.run_name(q))))
+    trade = cr.shorter_run(pd.DataFrame(rows)).iloc[0]
+    assert trade.mu_i_3_8 == pytest.approx(0.4, abs=0.01) and trade.mu_i_8_12 == pytest.approx(0.4, abs=0.01)
+    assert abs(trade.z_3_8_vs_8_12) < 4 and 1.0 < trade.se_ratio < 2.0

@@ -98,3 +98,13 @@ def test_mean_cov_of_correlated_pair():
     assert mean_cov(a, b) == pytest.approx(iat_se(a)[0] ** 2, rel=0.2)
     c = ar1(20000, 0.8, rng)
     assert abs(mean_cov(a, c)) < 0.3 * iat_se(a)[0] ** 2
+
+
+def test_iat_se_of_an_anticorrelated_short_series_is_the_naive_one():
+    """x_t alternating about its mean: rho(1) near -1, tau_int below 1/2 (negative here); the
+    SE is held at the naive sqrt(c(0)/n), not imaginary (it raised a math domain error)."""
+    from granshear_analysis.stats import autocovariance, iat, iat_se
+    x = np.array([1.0, -1.0] * 10) + 0.01 * np.arange(20)
+    assert iat(x)[0] < 0.5
+    se, tau = iat_se(x)
+    assert tau == 0.5 and se == pytest.approx(math.sqrt(autocovariance(x)[0] / x.size))
