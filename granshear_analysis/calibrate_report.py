@@ -17,7 +17,7 @@ import platform
 import numpy as np
 import pandas as pd
 
-from . import calibrate as cal, runtable, sheartest, shearcell_io as io
+from . import calibrate as cal, results, runtable, sheartest, shearcell_io as io
 
 
 def _sha(path):
@@ -58,7 +58,7 @@ def targets(path, material, which="steady", granules=None):
 def local_rows(folder, held):
     """The run-table rows of the complete result files in `folder` that the table does not
     hold (a machine's own runs not yet committed), as a tidy table."""
-    rows = [runtable.flatten(runtable.run_row(r, key)) for key, r in runtable._complete_results(folder)
+    rows = [runtable.flatten(runtable.run_row(r, key)) for key, r in results.complete(folder)
             if key not in held]
     return pd.DataFrame(rows)
 
