@@ -52,17 +52,17 @@ def ft4_locus(res_inc, res_ste, points, material, path):
                 continue
             x = np.linspace(0, r.mps_centre + r.mps_radius, 200)
             ax.plot(x, r.tau_c + r.mu_i * x, "-", color="C0",
-                    label="yield locus: tau_c=%.2f kPa, mu_i=%.3f" % (r.tau_c, r.mu_i))
+                    label=r"yield locus: $\tau_c$=%.2f kPa, $\mu_i$=%.3f" % (r.tau_c, r.mu_i))
             t = np.linspace(0, np.pi, 200)
             ax.plot(r.mps_centre + r.mps_radius * np.cos(t), r.mps_radius * np.sin(t), "-", color="C1",
-                    label="MPS circle: sigma_1=%.2f kPa%s" % (r.sigma1, " (end-point fallback)" if r.mps_method != "tangent" else ""))
+                    label=r"MPS circle: $\sigma_1$=%.2f kPa%s" % (r.sigma1, " (end-point fallback)" if r.mps_method != "tangent" else ""))
             if r.sigma_c > 0:
                 ax.plot(r.sigma_c / 2 * (1 + np.cos(t)), r.sigma_c / 2 * np.sin(t), "-", color="C2",
-                        label="UYS circle: sigma_c=%.2f kPa" % r.sigma_c)
-            ax.plot(x, r.mu_e * x, "--", color="0.3", label="effective locus: mu_e=%.3f" % r.mu_e)
+                        label=r"UYS circle: $\sigma_c$=%.2f kPa" % r.sigma_c)
+            ax.plot(x, r.mu_e * x, "--", color="0.3", label=r"effective locus: $\mu_e$=%.3f" % r.mu_e)
         ax.set_title("%s, %s" % (material, title))
-        ax.set_xlabel("normal stress sigma (kPa)")
-        ax.set_ylabel("shear stress tau (kPa)")
+        ax.set_xlabel(r"normal stress $\sigma$ (kPa)")
+        ax.set_ylabel(r"shear stress $\tau$ (kPa)")
         big = sub[sub.replicate == sub.replicate.min()].iloc[0]
         ax.set_xlim(0, 1.05 * (big.mps_centre + big.mps_radius))
         ax.set_ylim(0, 1.1 * big.mps_radius)
@@ -86,9 +86,9 @@ def ft4_loci_all(res, points, which, path):
                     "o", color="C%d" % k, alpha=0.6, ms=4)
         x = np.linspace(0, 1.05 * float(res.sigma_p.max()), 50)        # up to the pre-shear: axes from the data
         ax.plot(x, sub.tau_c.mean() + sub.mu_i.mean() * x, "-", color="C%d" % k,
-                label="%s: mu_i = %.2f, tau_c = %.2f kPa" % (mat, sub.mu_i.mean(), sub.tau_c.mean()))
-    ax.set_xlabel("normal stress (kPa)")
-    ax.set_ylabel("shear stress (kPa)")
+                label=r"%s: $\mu_i$ = %.2f, $\tau_c$ = %.2f kPa" % (mat, sub.mu_i.mean(), sub.tau_c.mean()))
+    ax.set_xlabel(r"normal stress $\sigma$ (kPa)")
+    ax.set_ylabel(r"shear stress $\tau$ (kPa)")
     ax.set_title("FT4 yield loci, %s" % which)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
@@ -98,7 +98,7 @@ def ft4_loci_all(res, points, which, path):
 def _phi_log_axes(ax, ylabel, title, legend_size=8):
     """The axes of a quantity against filling fraction on a log scale."""
     ax.set_yscale("log")
-    ax.set_xlabel("filling fraction phi")
+    ax.set_xlabel(r"filling fraction $\phi$")
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.grid(alpha=0.3, which="both")
@@ -118,13 +118,13 @@ def fig4_tau_vs_phi(runs, path, label):
     for ax, (mu_r, g) in zip(axes[0], _panels(runs, "mu_r", mu_rs)):
         for (mu_s, gamma), s in g.groupby(["mu_s", "gamma"]):
             ax.errorbar(s.phi, s.tau_dkn, yerr=s.tau_dkn_se, marker=MARK.get(gamma, "x"), color=_color(mu_s),
-                        capsize=2, label="mu_s=%g, %g 1/s" % (mu_s, gamma))
+                        capsize=2, label=r"$\mu_s$=%g, %g 1/s" % (mu_s, gamma))
         ax.set_yscale("log")
-        ax.set_title("mu_r = %g" % mu_r)
-        ax.set_xlabel("filling fraction phi")
+        ax.set_title(r"$\mu_r$ = %g" % mu_r)
+        ax.set_xlabel(r"filling fraction $\phi$")
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=7)
-    axes[0][0].set_ylabel("tau d / kn (-)")
+    axes[0][0].set_ylabel(r"$\tau d / k_n$ (-)")
     return _save(fig, path, label)
 
 
@@ -138,7 +138,7 @@ def fig5_friction_vs_phi(runs, crit, path, label):
         for (mu_s, gamma), s in g.groupby(["mu_s", "gamma"]):
             c = _color(mu_s)
             ax.errorbar(s.phi, s.mu_app, yerr=s.mu_app_se, fmt=MARK.get(gamma, "x"), color=c, capsize=2,
-                        label="mu_s=%g, %g 1/s" % (mu_s, gamma))
+                        label=r"$\mu_s$=%g, %g 1/s" % (mu_s, gamma))
             cr = crit[np.isclose(crit.mu_s, mu_s) & np.isclose(crit.mu_r, mu_r) & np.isclose(crit.gamma, gamma)]
             if len(cr) and math.isfinite(cr.phi_c.iloc[0]):
                 r = cr.iloc[0]
@@ -147,11 +147,11 @@ def fig5_friction_vs_phi(runs, crit, path, label):
                 ax.plot(x, r.high_a + r.high_b * x, "--", color=c, lw=0.8)
                 if s.phi.min() <= r.phi_c <= s.phi.max():
                     ax.axvline(r.phi_c, color=c, lw=0.6, alpha=0.6)
-        ax.set_title("mu_r = %g" % mu_r)
-        ax.set_xlabel("filling fraction phi")
+        ax.set_title(r"$\mu_r$ = %g" % mu_r)
+        ax.set_xlabel(r"filling fraction $\phi$")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
-    axes[0][0].set_ylabel("apparent bulk friction tau/sigma (-)")
+    axes[0][0].set_ylabel(r"apparent bulk friction $\tau/\sigma$ (-)")
     return _save(fig, path, label + "  Lines: regressions below/above the paper's split; vertical: critical phi.")
 
 
@@ -163,7 +163,7 @@ def fig6_rate_effect(runs, path, label, mu_s=0.7, mu_r=0.1):
     fig, ax = plt.subplots(figsize=(5.5, 4))
     for gamma, s in g.groupby("gamma"):
         ax.errorbar(s.phi, s.tau_dkn, yerr=s.tau_dkn_se, marker=MARK.get(gamma, "x"), capsize=2,
-                    label="gamma = %g 1/s (%g 1/ms)" % (gamma, gamma / 1000))
+                    label=r"$\dot\gamma$ = %g 1/s (%g 1/ms)" % (gamma, gamma / 1000))
     _phi_log_axes(ax, "tau d / kn (-)", "shear-rate effect, mu_s = %g, mu_r = %g" % (mu_s, mu_r))
     return _save(fig, path, label)
 
@@ -179,19 +179,19 @@ def fig7_mu_i(loci, published, path, label):
         g = loci[np.isclose(loci.gamma, gamma)]
         for k, (mu_r, s) in enumerate(g.groupby("mu_r")):
             ax.errorbar(s.mu_s, s.mu_i, yerr=s.mu_i_ci95, marker="o", color="C%d" % k, capsize=3,
-                        label="this study, mu_r=%g" % mu_r)
+                        label=r"this study, $\mu_r$=%g" % mu_r)
             p = published[np.isclose(published.gamma_1_s, gamma) & np.isclose(published.mu_r, mu_r)]
             if len(p):
                 ax.plot(p.mu_s, p.mu_i, marker="o", mfc="none", ls=":", color="C%d" % k,
-                        label="paper Table 5, mu_r=%g" % mu_r)
+                        label=r"paper Table 5, $\mu_r$=%g" % mu_r)
         ax.axhline(REGIME_BOUNDARY_MU_I, color="0.4", lw=0.8, ls="--")
         ax.text(0.02, REGIME_BOUNDARY_MU_I + 0.002, "regime boundary %g" % REGIME_BOUNDARY_MU_I, fontsize=7,
                 color="0.4", transform=ax.get_yaxis_transform())
-        ax.set_title("gamma = %g 1/s" % gamma)
-        ax.set_xlabel("sliding friction mu_s")
+        ax.set_title(r"$\dot\gamma$ = %g 1/s" % gamma)
+        ax.set_xlabel(r"sliding friction $\mu_s$")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
-    axes[0][0].set_ylabel("internal friction mu_i (-)")
+    axes[0][0].set_ylabel(r"internal friction $\mu_i$ (-)")
     return _save(fig, path, label + "  Error bars: 95 % CI of the slope.")
 
 
@@ -235,7 +235,7 @@ def fig8_overlap(runs, path, label, mu_s=0.3):
     fig, ax = plt.subplots(figsize=(5.5, 4))
     for (mu_r, gamma), s in g.groupby(["mu_r", "gamma"]):
         ax.errorbar(s.phi, s.overlap_d, yerr=s.overlap_d_se, marker=MARK.get(gamma, "x"),
-                    mfc="none" if gamma < 50 else None, capsize=2, label="mu_r=%g, %g 1/s" % (mu_r, gamma))
+                    mfc="none" if gamma < 50 else None, capsize=2, label=r"$\mu_r$=%g, %g 1/s" % (mu_r, gamma))
     _phi_log_axes(ax, "mean overlap / d (-)", "particle overlap, mu_s = %g" % mu_s)
     return _save(fig, path, label)
 
@@ -253,10 +253,10 @@ def fig10_sim_loci(runs, loci, path, label, mu_s=0.3):
         if len(lc):
             x = np.linspace(0, s.sigma_Pa.max(), 20)
             ax.plot(x / 1e6, (lc.tau0_Pa.iloc[0] + lc.mu_i.iloc[0] * x) / 1e6, "-", color="C%d" % k,
-                    label="mu_r=%g, %g 1/s: mu_i=%.3f, R2=%.3f" % (mu_r, gamma, lc.mu_i.iloc[0], lc.r2.iloc[0]))
-    ax.set_xlabel("normal stress sigma (MPa)")
-    ax.set_ylabel("shear stress tau (MPa)")
-    ax.set_title("simulated yield loci, mu_s = %g" % mu_s)
+                    label=r"$\mu_r$=%g, %g 1/s: $\mu_i$=%.3f, $R^2$=%.3f" % (mu_r, gamma, lc.mu_i.iloc[0], lc.r2.iloc[0]))
+    ax.set_xlabel(r"normal stress $\sigma$ (MPa)")
+    ax.set_ylabel(r"shear stress $\tau$ (MPa)")
+    ax.set_title(r"simulated yield loci, $\mu_s$ = %g" % mu_s)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     return _save(fig, path, label)
@@ -271,14 +271,14 @@ def comparison(runs, loci, ft4_res, path, label, mu_s=0.3):
         sub = ft4_res[ft4_res.material == mat]
         x = np.linspace(0, 1, 20)
         ax.plot(x, (sub.tau_c.mean() + sub.mu_i.mean() * x * sub.sigma_p.mean()) / sub.sigma_p.mean(), "-",
-                color="C%d" % k, label="FT4 %s (steady), mu_i=%.2f" % (mat, sub.mu_i.mean()))
+                color="C%d" % k, label=r"FT4 %s (steady), $\mu_i$=%.2f" % (mat, sub.mu_i.mean()))
     g = runs[np.isclose(runs.mu_s, mu_s)]
     for k, ((mu_r, gamma), s) in enumerate(g.groupby(["mu_r", "gamma"])):
         smax = s.sigma_Pa.max()
         ax.plot(s.sigma_Pa / smax, s.tau_Pa / smax, MARK.get(gamma, "x"), color="C%d" % (k + 3),
-                label="DEM mu_s=%g mu_r=%g %g 1/s" % (mu_s, mu_r, gamma))
-    ax.set_xlabel("sigma / sigma_ref (-)")
-    ax.set_ylabel("tau / sigma_ref (-)")
+                label=r"DEM $\mu_s$=%g $\mu_r$=%g %g 1/s" % (mu_s, mu_r, gamma))
+    ax.set_xlabel(r"$\sigma / \sigma_\mathrm{ref}$ (-)")
+    ax.set_ylabel(r"$\tau / \sigma_\mathrm{ref}$ (-)")
     ax.set_title("yield loci, dimensionless")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
@@ -298,8 +298,8 @@ def comparison(runs, loci, ft4_res, path, label, mu_s=0.3):
     bx.set_yticks(range(len(vals)))
     bx.set_yticklabels(names, fontsize=7)
     bx.axvline(REGIME_BOUNDARY_MU_I, color="0.4", ls="--", lw=0.8)
-    bx.set_xlabel("internal friction mu_i (FT4: steady state, mean +- SD; DEM: slope +- 95 % CI)")
-    bx.set_title("mu_i: DEM (mu_s/mu_r/gamma) against FT4")
+    bx.set_xlabel("internal friction $\\mu_i$\n(FT4: steady state, mean $\\pm$ SD; DEM: slope $\\pm$ 95 % CI)")
+    bx.set_title(r"$\mu_i$: DEM ($\mu_s$/$\mu_r$/$\dot\gamma$) against FT4")
     bx.grid(alpha=0.3, axis="x")
     return _save(fig, path, label + "  FT4 points DERIVED from the published fits.")
 
