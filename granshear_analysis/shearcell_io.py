@@ -18,8 +18,6 @@ from dataclasses import dataclass, field
 
 import pandas as pd
 
-from .ft4_io import FT4FormatError, extract_points
-
 UNITS = {"kPa": 1.0, "Pa": 1e-3}
 # field: (kind, required); kind 'text', 'int', 'stress', 'deg', 'number'
 POINT_FIELDS = {"material": ("text", True), "level": ("text", False), "replicate": ("int", False),
@@ -35,9 +33,10 @@ SERIES_FIELDS = {"material": ("text", True), "replicate": ("int", True), "step":
                  "sigma": ("stress", True), "tau": ("stress", True)}
 FORMATS = ("auto", "points", "timeseries", "rst")
 MIN_POINTS = 3
+STEADY_FRACTION = 0.10          # the steady value is the mean of the last 10 % of a step (sec. 2.2.2)
 
 
-class InputError(FT4FormatError):
+class InputError(ValueError):
     """A file refused: the message names the file, line and column."""
 
 
@@ -108,7 +107,7 @@ def _detect(names):
     return "points"
 
 
-def _header(path, body, fields, columns, units):
+def _header(path, body, fields, columns, units, require=()):
     """{field: (index, scale)} from the header line; refuses a missing, unknown-unit or
     duplicated column."""
     hdr_no, hdr = body[0]
@@ -136,10 +135,9 @@ def _header(path, body, fields, columns, units):
             found[name] = (j, UNITS[unit])
         else:
             found[name] = (j, 1.0)
-    for alias, real in (("tau", "tau_steady"),):
-        if alias in found and real not in found:
-            found[real] = found.pop(alias)
-    missing = [f for f, (_, req) in fields.items() if req and f not in found]
+    if fields is POINT_FIELDS and "tau" in found and "tau_steady" not in found:
+        found["tau_steady"] = found.pop("tau")      # a points file's plain tau is its steady value
+    missing = [f for f, (_, req) in fields.items() if (req or f in require) and f not in found]
     if fields is POINT_FIELDS and "tau_incipient" not in found and "tau_steady" not in found:
         missing.append("tau_incipient or tau_steady (or tau)")
     if missing:
@@ -195,6 +193,36 @@ def _values(path, body, fields, found, cells):
     return pd.DataFrame(rows)
 
 
+def extract_points(series, steady_fraction=STEADY_FRACTION):
+    """Points from raw per-step series (a DataFrame with SERIES_COLUMNS).
+
+    For each shear step: the incipient shear stress is the maximum of tau, the steady value
+    the mean of the last `steady_fraction` of the step's samples, sigma the mean normal
+    stress of the step.  The pre-shear values are the means of the last `steady_fraction` of
+    the pre-shear step just before it."""
+    out = []
+    for (mat, rep), g in series.groupby(["material", "replicate"], sort=True):
+        pre = None
+        point = 0
+        for step, s in g.groupby("step", sort=True):
+            s = s.sort_values("time_s")
+            tail = s.iloc[-max(1, int(math.ceil(steady_fraction * len(s)))):]
+            kind = s["kind"].iloc[0]
+            if kind == "preshear":
+                pre = (tail["sigma"].mean(), tail["tau"].mean())
+            elif kind == "shear":
+                point += 1
+                out.append({"material": mat, "replicate": rep, "point": point,
+                            "sigma_target": s["sigma_target"].iloc[0], "sigma": s["sigma"].mean(),
+                            "tau_incipient": s["tau"].max(), "tau_steady": tail["tau"].mean(),
+                            "sigma_pre": pre[0] if pre else math.nan,
+                            "tau_pre": pre[1] if pre else math.nan,
+                            "_line": int(s["_line"].iloc[0])})
+            else:
+                raise InputError("line %d: kind %r, expected preshear or shear" % (int(s["_line"].iloc[0]), kind))
+    return pd.DataFrame(out)
+
+
 def _check_points(df, path, warnings):
     df = df.copy()
     for c, default in (("level", "1"), ("replicate", 1)):
@@ -226,8 +254,26 @@ def _check_points(df, path, warnings):
     return df.sort_values(["material", "level", "replicate", "point"]).reset_index(drop=True)
 
 
-def read_input(path, fmt="auto", columns=None, units=None):
-    """The user's file as ShearData (see the module docstring); InputError if refused."""
+def read_input(path, fmt="auto", columns=None, units=None, require=()):
+    """The user's file as ShearData (see the module docstring); InputError if refused.
+
+    Parameters
+    ----------
+    path : str
+        The file (or a folder holding points.csv).
+    fmt : {'auto', 'points', 'timeseries', 'rst'}
+    columns : dict, optional
+        {field: header} for headers that are not the field names (parse_columns).
+    units : {'kPa', 'Pa'}, optional
+        The unit of stress columns whose header names none.
+    require : tuple of str
+        Fields required beyond the format's own (the paper's FT4 tables need both
+        tau_incipient and tau_steady).
+
+    Returns
+    -------
+    ShearData
+    """
     if fmt not in FORMATS:
         raise InputError("--format %r: allowed %s" % (fmt, ", ".join(FORMATS)))
     if units is not None and units not in UNITS:
@@ -238,7 +284,7 @@ def read_input(path, fmt="auto", columns=None, units=None):
     names = [by_header.get(c, split_unit(c)[0]) for c in cells]
     kind = _detect(names) if fmt == "auto" else fmt
     fields = {"rst": RST_FIELDS, "timeseries": SERIES_FIELDS, "points": POINT_FIELDS}[kind]
-    found, cells = _header(path, body, fields, columns, units)
+    found, cells = _header(path, body, fields, columns, units, require)
     df = _values(path, body, fields, found, cells)
     warnings = []
     if kind == "rst":

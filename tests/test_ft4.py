@@ -69,10 +69,10 @@ def test_pa_and_kpa_agree(tmp_path):
 @pytest.mark.parametrize("mutate,msg", [
     (lambda h, r: (h.replace(",tau_steady_kPa", ""), [x.rsplit(",", 3)[0] + "," + ",".join(x.rsplit(",", 3)[2:]) for x in r]),
      "missing column(s) tau_steady"),
-    (lambda h, r: (h, r[:2] + [r[2].replace("M,1,3,5,5,", "M,1,3,5,five,")] + r[3:]), "p.csv:4: column sigma_kPa: 'five' is not a number"),
-    (lambda h, r: (h, r[:1] + [r[1].replace(",9,5.5", ",9,-5.5")] + r[2:]), "p.csv:3: column tau_pre_kPa: negative stress"),
+    (lambda h, r: (h, r[:2] + [r[2].replace("M,1,3,5,5,", "M,1,3,5,five,")] + r[3:]), "p.csv:4: column 'sigma_kPa': 'five' is not a number"),
+    (lambda h, r: (h, r[:1] + [r[1].replace(",9,5.5", ",9,-5.5")] + r[2:]), "p.csv:3: column 'tau_pre_kPa': -5.5 is a negative stress"),
     (lambda h, r: (h, r[:2]), "has 2 shear point(s); a yield locus needs at least 3"),
-    (lambda h, r: (h, r[:3] + [r[3].replace(",9,5.5", ",9,")] + r[4:]), "p.csv:5: missing pre-shear (tau_pre)"),
+    (lambda h, r: (h, r[:3] + [r[3].replace(",9,5.5", ",9,")] + r[4:]), "p.csv:5: column 'tau_pre_kPa' is empty"),
 ])
 def test_malformed_input_refused_with_file_and_line(tmp_path, mutate, msg):
     h, r = mutate(HEADER, list(ROWS))

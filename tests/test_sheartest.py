@@ -255,6 +255,9 @@ def test_the_documented_examples_run(tmp_path, capsys):
     rc, msg = run_cli([os.path.join(ex, "tidy_points.csv"), "--columns", cols, "--out", str(tmp_path / "tidy")], capsys)
     assert rc == 0 and "Example level 3 steady (2 rep.)" in msg and "Example level 9 steady (2 rep.)" in msg
     assert (tmp_path / "tidy" / "flow_function.png").exists()
+    # the raw step series (a plain tau column, which is no alias of tau_steady there)
+    rc, msg = run_cli([os.path.join(ROOT, "data", "ft4", "timeseries_example.csv"), "--out", str(tmp_path / "ts")], capsys)
+    assert rc == 0 and "C350 level 1 steady (1 rep.): mu_i 0.510" in msg
 
 
 def test_html_of_markdown_and_missing_figures(tmp_path):
