@@ -76,6 +76,13 @@ def write(screen, out, setting, phi, se_target, z_counts, source, stress=None, s
                "`scatter_from` none: one seed per phi, so each point's SE is its run's own (block or autocorrelation) "
                "SE, which understates the seed scatter by about 1.3x at this length: provisional until the seeds "
                "come in.", ""]
+        if "paired_seeds" in screen and (screen.paired_seeds > 0).any():
+            pair = screen[screen.paired_seeds > 0]
+            md += ["Seed by seed (not the rule, which was fixed before the screen): the same seed starts a variant and "
+                   "the base from the same lattice and velocities, so their difference of three-point slopes may "
+                   "scatter less than either slope; the mean difference over the seeds both have, its SE sd/sqrt(n) "
+                   "(from 2 seeds on) and z:", "",
+                   _md(pair[["variant", "paired_seeds", "paired_d_mu_i", "paired_d_mu_i_se", "paired_z"]]), ""]
     else:
         md += ["_(no screen rows committed yet)_", ""]
     md += ["## Cause 5: the stress reading", ""]

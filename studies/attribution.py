@@ -118,7 +118,31 @@ def analyse(rows):
     t["rule_met"] = t.meets_se_target & bool(b.meets_se_target)
     t["cost_x_base"] = t.wall_s_per_run / b.wall_s_per_run
     t.loc[t.variant == "base", ["d_mu_app_060_se", "d_mu_i_se", "z_mu_i"]] = np.nan
-    return t
+    paired = pd.DataFrame([dict(variant=v, **paired_effect(rows, v)) for v in t.variant])
+    return t.merge(paired, on="variant", how="left")
+
+
+def paired_effect(rows, variant, base="base"):
+    """The effect on mu_i seed by seed: for each seed that the variant and the base both have
+    at every phi of the screen, the difference of their three-point slopes (plain OLS of tau
+    on sigma, one run per phi); the mean difference and its SE sd/sqrt(n) over n >= 2 seeds.
+    The same seed starts both from the same lattice and velocities, so the difference can
+    scatter less than either slope; shown beside the rule's unpaired z, not instead of it
+    (the rule was fixed before the screen).  Returns paired_seeds, paired_d_mu_i,
+    paired_d_mu_i_se, paired_z (NaN while fewer than 2 seeds)."""
+    def slopes(g):
+        out = {}
+        for seed, h in g.groupby("seed"):
+            if h.phi.nunique() == len(PHI) == len(h):
+                out[seed] = runtable.locus_gradient(h.sigma_Pa, h.tau_Pa)[0]
+        return out
+    if variant == base:
+        return dict(paired_seeds=0, paired_d_mu_i=math.nan, paired_d_mu_i_se=math.nan, paired_z=math.nan)
+    a, b = slopes(rows[rows.variant == variant]), slopes(rows[rows.variant == base])
+    d = np.array([a[s] - b[s] for s in sorted(set(a) & set(b))])
+    se = float(d.std(ddof=1) / math.sqrt(d.size)) if d.size > 1 else math.nan
+    return dict(paired_seeds=int(d.size), paired_d_mu_i=float(d.mean()) if d.size else math.nan,
+                paired_d_mu_i_se=se, paired_z=float(d.mean()) / se if d.size > 1 and se > 0 else math.nan)
 
 
 def stress_readings(campaign_rows):

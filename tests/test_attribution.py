@@ -66,3 +66,17 @@ def test_stress_readings_against_hand_values():
     assert r["tau/s_zz (contact + kinetic)"] == pytest.approx(410 / 1020)
     assert r["tau/p (contact + kinetic)"] == pytest.approx(410 / (p + 20))
     assert r["tau_zy/s_zz (the other shear component)"] == pytest.approx(0.39)
+
+
+def test_paired_effect_seed_by_seed(tmp_path):
+    """Seeds whose variant and base share a seed-dependent offset of the slope: the paired
+    difference has (nearly) no scatter, the unpaired one does; with one seed no SE."""
+    rows = screen_rows(tmp_path, {"base": 0.45, "own_spin": 0.40})
+    bump = {1: 0.0, 2: 0.03, 3: -0.03}                 # a shared, seed-dependent shift of tau
+    rows["tau_Pa"] = rows.tau_Pa + [bump[s] * sg for s, sg in zip(rows.seed, rows.sigma_Pa)]
+    e = attribution.paired_effect(rows, "own_spin")
+    assert e["paired_seeds"] == 3 and e["paired_d_mu_i"] == pytest.approx(-0.05, abs=0.003)
+    assert e["paired_d_mu_i_se"] < 0.003 and abs(e["paired_z"]) > 10
+    one = attribution.paired_effect(rows[rows.seed == 1], "own_spin")
+    assert one["paired_seeds"] == 1 and math.isnan(one["paired_d_mu_i_se"])
+    assert attribution.paired_effect(rows, "base")["paired_seeds"] == 0
