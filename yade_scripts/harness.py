@@ -463,7 +463,8 @@ class Scene:
     Attributes for the hooks: O; p, the validated parameters (read_params); dv, the derived
     values computed once (parameters.derived: dt, the cell or box, the step schedule, the
     guard's reference, the stress scale); run (Run); checkpoint (Checkpoint); guards (Guards);
-    sampler, which the scene sets (in __init__, or in build and restore).
+    sampler, which the scene sets (in __init__, or in build and restore); extra, the law's own
+    engines for build's O.engines (extra_engines).
 
     Hooks, in the order run() calls them:
       build()         a new run: the bodies, O.engines and O.dt
@@ -488,6 +489,14 @@ class Scene:
         self.guards = Guards(self.p["max_overlap"], self.p["max_ke_factor"], self.dv["ke_ref_J"])
         self.sampler = None
         self.run.series_fn = lambda: self.sampler.series() if self.sampler is not None else None
+        self.extra = self.extra_engines()      # made for a resumed run too: it registers their Python state
+
+    def extra_engines(self):
+        """The law's engines beside YADE's, between the InteractionLoop and NewtonIntegrator:
+        viscel_fixed's boundary correction, the own-spin rolling torque (rolling_ref)."""
+        import species
+        p = self.p
+        return species.extra_engines(p["contact_law"], self.O, p["mu_s"]) + species.rolling_engines(p, self.O, self.dv)
 
     def build(self):
         raise NotImplementedError
@@ -503,6 +512,11 @@ class Scene:
 
     def sample(self, strain):
         return self.sampler.sample(strain)
+
+    def check_packing(self, done):
+        """The guards on the state after `done` packing steps (an on_chunk of advance)."""
+        self.run.where = "packing, step %d" % done
+        self.guards.check(self.sampler.measure(0.0))
 
     def finish(self):
         pass

@@ -48,13 +48,6 @@ class LeesEdwardsShear(harness.Scene):
             "dashpots": law["dashpots"], "fails_boundary_pair_test": not law["lebc_ok"],
             "measured_deviation": species.measured_deviation(p["contact_law"], p["mu_r"])}
         self.sampler = sampling.Sampler(self.O, p["contact_law"], law["stored_force_is_total"], P.DIAMETER_M, p["N"])
-        self.extra = self.extra_engines()          # made again for a resumed run: registers their Python state
-
-    def extra_engines(self):
-        """The law's engines beside YADE's: viscel_fixed's boundary correction, the own-spin
-        rolling torque of rolling_ref (both between the InteractionLoop and NewtonIntegrator)."""
-        p = self.p
-        return species.extra_engines(p["contact_law"], self.O, p["mu_s"]) + species.rolling_engines(p, self.O, self.dv)
 
     def build(self):
         """N spheres on the lattice at 0.25 with random velocities; the engines of the law."""
@@ -68,7 +61,7 @@ class LeesEdwardsShear(harness.Scene):
             InsertionSortCollider([Bo1_Sphere_Aabb()],         # pairs whose boxes overlap, across the
                                   verletDist=0.1 * dv["R_m"]),  # periodic (Lees-Edwards) images too
             species.interaction_loop(p["contact_law"]),        # geometry, contact physics, the law (species.LAWS)
-        ] + self.extra + [                                     # the law's own engines (extra_engines)
+        ] + self.extra + [                                     # the law's own engines (Scene.extra_engines)
             NewtonIntegrator(damping=0.0),                     # leapfrog, no numerical damping; the cell's
         ]                                                      # velocity gradient adds the mean flow
         O.dt = dv["dt_s"]
@@ -78,12 +71,7 @@ class LeesEdwardsShear(harness.Scene):
         the shear on: homoDeform adds the mean flow from the next step on."""
         O, p, run = self.O, self.p, self.run
         d = run.result["derived"]
-
-        def check(done):
-            run.where = "packing, step %d" % done
-            self.guards.check(self.sampler.measure(0.0))
-
-        K = packing.shrink(O, self.lattice_phi, p["phi"], p["pack_rate"], self.dv["dt_s"], on_chunk=check)
+        K = packing.shrink(O, self.lattice_phi, p["phi"], p["pack_rate"], self.dv["dt_s"], on_chunk=self.check_packing)
         packing.start_shear(O, p["gamma"])      # takes effect at the next step (the K-th shrink update)
         O.run(1, True)
         d.update(pack_steps=K, shear_iter0=O.iter, phi_after_pack=packing.solid_fraction(O))

@@ -50,8 +50,6 @@ class BaffledBoxShear(harness.Scene):
             "dashpots": self.law["dashpots"], "wall_friction_share": species.WALL_FRICTION_SHARE,
             "measured_deviation": species.measured_deviation(p["contact_law"], p["mu_r"])}
         self.box = None                        # walls.Box and the sampler: made in build, or reattached in restore
-        self.extra = species.extra_engines(p["contact_law"], self.O, p["mu_s"]) + \
-            species.rolling_engines(p, self.O, dv)    # made again for a resumed run: registers their Python state
 
     def wall_sampler(self, ids):
         return sampling.WallSampler(self.O, self.p["contact_law"], self.law["stored_force_is_total"], P.DIAMETER_M,
@@ -80,7 +78,7 @@ class BaffledBoxShear(harness.Scene):
             InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Box_Aabb()],   # pairs whose boxes overlap:
                                   verletDist=0.1 * R),           # spheres, base, lid, baffles
             species.interaction_loop(p["contact_law"], walls=True),  # sphere-sphere and sphere-box laws
-        ] + self.extra + [                                       # the law's own engines (species.extra_engines)
+        ] + self.extra + [                                       # the law's own engines (Scene.extra_engines)
             NewtonIntegrator(damping=0.0),                       # leapfrog, no numerical damping; the walls
         ]                                                        # are fixed bodies moved by their velocity
         O.dt = dv["dt_s"]
@@ -96,12 +94,7 @@ class BaffledBoxShear(harness.Scene):
         travel = box.z_lid - (box.z_base + H)
         K = max(1, int(np.ceil(travel / (p["pack_rate"] * H * dt))))
         box.set_lid_velocity((0.0, 0.0, -travel / (K * dt)))
-
-        def check(done):
-            run.where = "packing, step %d" % done
-            self.guards.check(self.sampler.measure(0.0))
-
-        harness.advance(O, K, 2000, check)
+        harness.advance(O, K, 2000, self.check_packing)
         box.set_lid_velocity((0.0, 0.0, 0.0))
         for b in self.sampler.particles:
             O.bodies[b].state.vel = Vector3.Zero
