@@ -30,8 +30,9 @@ def attribution_rows(screen, setting_text):
                         r.seeds, "s" if r.seeds > 1 else ""),
                     "effect on tau/sigma (phi 0.60)": "%s +- %s" % (_f(r.d_mu_app_060), _f(r.d_mu_app_060_se, "%.3f")),
                     "effect on mu_i": _f(r.d_mu_i), "SE": _f(r.d_mu_i_se, "%.3f"), "z": _f(r.z_mu_i, "%+.1f"),
-                    "counts": "yes" if r.counts else ("no" if getattr(r, "rule_met", r.meets_se_target)
-                                                      else "not yet: SE above 0.01 (this variant's or the base's)"),
+                    "counts": "yes" if r.counts else ("no" if getattr(r, "rule_met", r.meets_se_target) else
+                                                      "not yet: one seed (its SE a floor)" if r.seeds < 2 else
+                                                      "not yet: SE above 0.01 (this variant's or the base's)"),
                     "cost": "%.1f x the base per run" % r.cost_x_base})
     return pd.DataFrame(out, columns=COLUMNS)
 
@@ -59,7 +60,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, stress=None, s
         md += ["The campaign's series so far:", "", _md(campaign_col), ""]
     md += ["## The rule, fixed before the screen", "",
            "- every screen reaches SE(mu_i) <= %g (seeds added until it does; a variant short of it is "
-           "\"not yet\");" % se_target,
+           "\"not yet\"), an SE from the seeds' own scatter: one seed's SE is its runs' own, a floor;" % se_target,
            "- an effect counts at |z| >= %g, z = (variant - base) / the combined SE;" % z_counts,
            "- causes tried so far: %d variants against the base, listed below with every result, not only "
            "those that count." % max(len(screen) - 1, 0), "",

@@ -100,7 +100,9 @@ def analyse(rows):
         c = col.loc[v]
         out.append({"variant": v, "cause": cause, "reading": reading, "seeds": int(g.seed.nunique()),
                     "runs": len(g), "mu_app_060": float(mid.mu_app.mean()), "mu_app_060_se": float(se_mid),
-                    "mu_i": c.mu_i, "mu_i_se": c.mu_i_se, "meets_se_target": bool(c.mu_i_se <= SE_TARGET),
+                    # a one-seed SE is the runs' own, a floor: the target is met only by a measured scatter
+                    "mu_i": c.mu_i, "mu_i_se": c.mu_i_se,
+                    "meets_se_target": bool(c.mu_i_se <= SE_TARGET and c.scatter_from != "none"),
                     "scatter_from": c.scatter_from,
                     "wall_s_per_run": float(g.wall_s.median()),
                     "particle_steps_per_s": float(g.particle_steps_per_s.median())})

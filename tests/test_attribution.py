@@ -80,3 +80,12 @@ def test_paired_effect_seed_by_seed(tmp_path):
     one = attribution.paired_effect(rows[rows.seed == 1], "own_spin")
     assert one["paired_seeds"] == 1 and math.isnan(one["paired_d_mu_i_se"])
     assert attribution.paired_effect(rows, "base")["paired_seeds"] == 0
+
+
+def test_one_seed_never_meets_the_target(tmp_path):
+    """With one seed a variant's SE is its runs' own (a floor), however small: no effect counts
+    on it, and the page says why."""
+    rows = screen_rows(tmp_path, {"base": 0.45, "own_spin": 0.55}, seeds=(1,))
+    t = attribution.analyse(rows).set_index("variant")
+    assert (t.mu_i_se < attribution.SE_TARGET).all() and not t.meets_se_target.any() and not t.counts.any()
+    assert "not yet: one seed" in attribution_report.attribution_rows(t.reset_index(), "N 500").counts.iloc[0]
