@@ -220,7 +220,7 @@ def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), so
     pc = paper_column(col, paper)
     if len(pc) and targets:
         pc["target"] = [targets.get(m, math.nan) for m in pc.mu_r]
-        pc["meets_target"] = pc.mu_i_se <= pc.target
+        pc["meets_target"] = (pc.mu_i_se <= pc.target) & (pc.scatter_from != "none")   # one seed: a floor
     eff = effects(col, paper)
     summary, per = window_check(rows, col)
     pts = as_points(rows)
@@ -241,7 +241,8 @@ def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), so
           "series itself, or pooled over the series of the same mu_r and law). `mu_i_se_resid` is the "
           "fit's residual SE, shown for contrast only. `mu_i_se_paper` is the paper's own likely noise on "
           "its value (one run per phi, each tau off by the relative scatter of one run's tau/sigma at its "
-          "setting: %s); z uses both." % (", ".join("%.4f at mu_r %g" % (v, k) for k, v in sorted(paper_rel_sd.items()))
+          "setting: %s); z uses both. `meets_target` needs the SE within its target and from a measured seed "
+          "scatter (`scatter_from` none: the runs' own SEs, a floor)." % (", ".join("%.4f at mu_r %g" % (v, k) for k, v in sorted(paper_rel_sd.items()))
                                            if isinstance(paper_rel_sd, dict) else paper_rel_sd), ""]
     if len(pc):
         show = pc[[c for c in ("mu_s", "mu_r", "contact_law", "n_phi", "n_runs", "mu_i", "mu_i_se", "mu_i_se_resid",
