@@ -217,7 +217,7 @@ def fig7_column(col, published, path, label, gamma=100.0):
                 ax.errorbar(p.mu_s + 0.01, p.mu_i, yerr=None if err is None else err.to_numpy(), marker="o",
                             mfc="none", ls=":", color=c, capsize=2,
                             label=r"paper Table 5, $\mu_r$ = %g (bars: its likely noise)" % mu_r)
-        ax.axhline(REGIME_BOUNDARY_MU_I, color="0.4", lw=0.8, ls="--")
+        ax.axhline(REGIME_BOUNDARY_MU_I, color="0.4", lw=0.8, ls="--", label="regime boundary %g" % REGIME_BOUNDARY_MU_I)
         ax.set_title("%s, %g 1/s" % (law, gamma))
         ax.set_xlim(0.0, 1.0)                # the paper's mu_s range, whatever is measured so far
         ax.set_xlabel(r"sliding friction $\mu_s$")
