@@ -40,7 +40,8 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-sys.path[:0] = [ROOT, HERE, os.path.join(ROOT, "yade_scripts")]
+sys.path.insert(0, ROOT)
+import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 
 import numpy as np  # noqa: E402
 

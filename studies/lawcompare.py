@@ -32,7 +32,8 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-sys.path[:0] = [ROOT, os.path.join(ROOT, "yade_scripts")]
+sys.path.insert(0, ROOT)
+import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 
 import pandas as pd  # noqa: E402
 

@@ -32,7 +32,8 @@ import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path[:0] = [HERE, os.path.join(HERE, ".."), os.path.join(HERE, "..", "yade_scripts")]
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))   # the repository
+import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 
 import packing                       # noqa: E402  (pure-Python helpers only)
 import parameters as P               # noqa: E402

@@ -20,7 +20,8 @@ import tempfile
 
 import numpy as np
 
-sys.path[:0] = [os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0]))), "yade_scripts")]
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0]))))   # the repository (yade -x: __file__ is yade's)
+import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 
 from yade import O, utils  # noqa: E402
 

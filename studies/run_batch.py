@@ -34,7 +34,8 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-sys.path[:0] = [HERE, ROOT, os.path.join(ROOT, "yade_scripts")]
+sys.path.insert(0, ROOT)
+import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 
 import harness           # noqa: E402
 import parameters as P   # noqa: E402

@@ -8,7 +8,8 @@ import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path[:0] = [HERE, os.path.join(os.path.dirname(HERE), "yade_scripts")]
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))   # the repository
+import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 
 import slurm                            # noqa: E402
 from slurm_local import LocalCluster    # noqa: E402

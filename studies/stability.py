@@ -19,7 +19,8 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 SCENE = os.path.join(ROOT, "yade_scripts", "lebc_shear.py")
-sys.path[:0] = [ROOT]
+sys.path.insert(0, ROOT)
+import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 from granshear_analysis import results  # noqa: E402
 BASE = dict(N=200, phi=0.60, mu_s=0.5, mu_r=0.1, gamma=100.0, strain_end=0.6, window_start=0.3,
             window_end=0.6, sample_strain=0.01, checkpoint_strain=0.0)

@@ -10,7 +10,8 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PROBES = os.path.join(ROOT, "tests", "probes")
 SCRIPTS = os.path.join(ROOT, "yade_scripts")
-sys.path[:0] = [ROOT, SCRIPTS, os.path.join(ROOT, "studies")]
+sys.path.insert(0, ROOT)
+import granshear_path  # noqa: E402,F401  (the repository's folders on sys.path)
 
 
 def run_yade(script, args=(), env=None, timeout=300, check=True):

@@ -142,5 +142,4 @@ def take(names):
 if __name__ == "__main__":
     if sys.argv[1:2] != ["take"]:
         sys.exit(__doc__)
-    sys.path[:0] = [SCRIPTS]
     take(sys.argv[2:] or sorted(CASES))

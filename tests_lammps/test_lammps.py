@@ -4,11 +4,14 @@ import json
 import os
 import shutil
 import subprocess
+import sys
 
 import numpy as np
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+import granshear_path  # noqa: E402,F401  (the repository's folders on sys.path)
 SCRIPT = os.path.join(ROOT, "yade_scripts", "crosscheck_lammps.py")
 
 
@@ -122,8 +125,6 @@ def test_lammps_rolling_matches_the_cohfrict_law(tmp_path):
     """pair_coeff('paper') in LAMMPS on two spheres: the rolling torque grows as
     kr = 2 R^2 kt per radian of relative rolling (YADE's cohfrict kr) and stops at the eq. 5
     magnitude mu_r R abs(Fn).  Sliding friction is off (mu_s = 0), so only rolling acts."""
-    import sys
-    sys.path.insert(0, os.path.join(ROOT, "yade_scripts"))
     import lammps_export as lx
     kn = kt = 5e4
     R, mu_r, omega, dt, gap = 0.2125e-3, 0.1, 100.0, 5e-8, 4.2e-4
@@ -171,9 +172,7 @@ def test_lammps_shear_stops_on_sigterm(tmp_path):
     seconds kept none), and every one seen there before the signal is in the result."""
     import glob
     import signal
-    import sys
     import time
-    sys.path.insert(0, os.path.join(ROOT, "yade_scripts"))
     import harness
     import lammps_export as lx
     proc = subprocess.Popen(**scene_args(tmp_path, "N=200", "phi=0.62", "strain_end=60", "window_start=1",

@@ -10,7 +10,8 @@ import time
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path[:0] = [os.path.join(ROOT, "studies"), os.path.join(ROOT, "yade_scripts")]
+sys.path.insert(0, ROOT)
+import granshear_path  # noqa: E402,F401  (the repository's folders on sys.path)
 
 import run_batch         # noqa: E402
 import slurm             # noqa: E402

@@ -14,8 +14,8 @@ import os
 import sys
 import time
 
-sys.path[:0] = [os.path.dirname(os.path.abspath(sys.argv[0])),
-                os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0])))]
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0]))))   # the repository (yade -x: __file__ is yade's)
+import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 
 import harness
 import packing

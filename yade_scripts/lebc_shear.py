@@ -22,8 +22,8 @@ Result file: docs/RESULT_FORMAT.md; it goes to $GRANSHEAR_RESULTS/<description>.
 import os
 import sys
 
-sys.path[:0] = [os.path.dirname(os.path.abspath(sys.argv[0])),          # yade -x: __file__ is yade's own
-                os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0])))]
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0]))))   # the repository (yade -x: __file__ is yade's)
+import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 
 import numpy as np
 

@@ -35,7 +35,8 @@ import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", ".."))
+sys.path.insert(0, os.path.join(HERE, "..", ".."))   # the repository
+import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 
 import numpy as np
 import pandas as pd

@@ -6,7 +6,8 @@ import os
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0]))))
-sys.path[:0] = [os.path.join(ROOT, "yade_scripts"), ROOT]
+sys.path.insert(0, ROOT)
+import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 
 import harness  # noqa: E402
 from lebc_shear import LeesEdwardsShear  # noqa: E402

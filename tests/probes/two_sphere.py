@@ -16,7 +16,8 @@ import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(sys.argv[0]))
-sys.path[:0] = [os.path.join(HERE, "..", "..", "yade_scripts")]
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0])))))   # the repository
+import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 
 import parameters as P
 import species

@@ -10,7 +10,9 @@ import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(sys.argv[0]))
-sys.path[:0] = [HERE, os.path.join(HERE, "..", "..", "yade_scripts"), os.path.join(HERE, "..", "..")]
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0])))))   # the repository
+import granshear_path  # noqa: E402,F401  (its folders on sys.path)
+sys.path.insert(0, HERE)                 # its sibling probes
 
 import small_cell
 from yade import O
