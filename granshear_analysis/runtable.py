@@ -349,9 +349,13 @@ def scatter_factor(g, series=None):
     """(k_tau^2, k_sigma^2, dof): the seed scatter over the run SE, pooled over the phi of
     `g` that have two or more seeds: k^2 = sum (n-1) s^2 / sum (n-1) <se^2>, s the sample SD
     over seeds and se a run's own SE (the larger of block and autocorrelation SE); the runs
-    of one point are those of one series and phi.  NaN with dof 0 where no point has a
-    replicate."""
-    num_t = num_s = den_t = den_s = 0.0
+    of one point are those of one series and phi.  The same of tau/sigma, k_ratio^2, is a
+    floor under both: tau and sigma fluctuate together within a run (their covariance is
+    propagated), but from seed to seed they may not, and the ratio then scatters more than
+    tau's and sigma's own factors say (scaling both variances and their covariance by at
+    least k_ratio^2 scales the ratio's variance by at least that).  NaN with dof 0 where no
+    point has a replicate."""
+    num_t = num_s = den_t = den_s = num_r = den_r = 0.0
     dof = 0
     for _, h in g.groupby((series or SERIES) + ["phi"]):
         n = len(h)
@@ -361,10 +365,13 @@ def scatter_factor(g, series=None):
         num_s += (n - 1) * float(np.var(h.sigma_Pa, ddof=1))
         den_t += (n - 1) * float(np.mean(run_se(h, "tau") ** 2))
         den_s += (n - 1) * float(np.mean(run_se(h, "sigma") ** 2))
+        num_r += (n - 1) * float(np.var(h.mu_app, ddof=1))
+        den_r += (n - 1) * float(np.mean(np.maximum(h.mu_app_se, h.mu_app_se_iat).to_numpy(float) ** 2))
         dof += n - 1
     if not dof:
         return math.nan, math.nan, 0
-    return num_t / den_t, num_s / den_s, dof
+    k_ratio = num_r / den_r
+    return max(num_t / den_t, k_ratio), max(num_s / den_s, k_ratio), dof
 
 
 def run_se(h, q):

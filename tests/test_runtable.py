@@ -129,7 +129,9 @@ def synthetic_rows(mu_i, tau0=50.0, k=1.0, seeds_at=(0.61, 0.62), rng=None, mu_r
             se_s, se_t = 0.01 * sigma, 0.01 * sigma * mu_i
             s = sigma + k * se_s * rng.normal()
             t = tau0 + mu_i * sigma + k * se_t * rng.normal()
-            r = {"mu_s": 0.5, "mu_r": mu_r, "gamma": 100.0, "contact_law": law, "phi": phi, "seed": seed}
+            r = {"mu_s": 0.5, "mu_r": mu_r, "gamma": 100.0, "contact_law": law, "phi": phi, "seed": seed,
+                 "mu_app": t / s, "mu_app_se": t / s * math.hypot(se_t / t, se_s / s)}
+            r["mu_app_se_iat"] = r["mu_app_se"]
             for suf in ("", "_w3_6", "_w6_12"):
                 r.update({"tau_Pa" + suf: t, "sigma_Pa" + suf: s, "tau_se_Pa" + suf: se_t,
                           "tau_se_iat_Pa" + suf: se_t, "sigma_se_Pa" + suf: se_s, "sigma_se_iat_Pa" + suf: se_s,
@@ -168,6 +170,26 @@ def test_column_se_is_calibrated_on_synthetic_series():
     assert np.median(k2) == pytest.approx(4.0, rel=0.5)
     c1 = rt.column(synthetic_rows(0.37, k=1.0, rng=rng)).iloc[0]
     assert c1.mu_i_se != c1.mu_i_se_resid
+
+
+def test_scatter_factor_of_the_ratio_is_a_floor_under_both():
+    """Seeds whose tau and sigma move apart (tau up, sigma down, each by 2 of its SEs) while
+    their within-run SEs are small: tau's and sigma's own factors are 8 (a difference of 4 SEs
+    between the seeds) but the ratio's is 16 (its relative shift of 4 % a seed is 2.8 of its
+    own SEs, sqrt(2) %): both factors become the ratio's."""
+    rows = synthetic_rows(0.37, k=0.0)
+    for phi in (0.61, 0.62):
+        i1, i2 = rows.index[(rows.phi == phi) & (rows.seed == 1)][0], rows.index[(rows.phi == phi) & (rows.seed == 2)][0]
+        for i, sign in ((i1, 1.0), (i2, -1.0)):
+            rows.loc[i, "tau_Pa"] += sign * 2 * rows.loc[i, "tau_se_Pa"]
+            rows.loc[i, "sigma_Pa"] -= sign * 2 * rows.loc[i, "sigma_se_Pa"]
+            rows.loc[i, "mu_app"] = rows.loc[i, "tau_Pa"] / rows.loc[i, "sigma_Pa"]
+    kt, ks, dof = rt.scatter_factor(rows)
+    assert dof == 2 and kt == ks
+    r = rows.mu_app.iloc[0]
+    assert kt == pytest.approx(float(np.mean([np.var(rows[rows.phi == p].mu_app, ddof=1) for p in (0.61, 0.62)]))
+                               / float(np.mean(rows[rows.phi >= 0.61].mu_app_se ** 2)), rel=1e-9)
+    assert kt == pytest.approx(16.0, rel=0.05)
 
 
 def test_column_pools_like_series_without_replicates():
