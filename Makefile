@@ -41,15 +41,19 @@ define install_missing
 endef
 
 ## setup: install the Debian packages that are missing (nothing when all are there)
+# --no-install-recommends: 192 packages, 1.44 GB installed, instead of 270 and 1.59 GB (apt-get -s
+# against this image's state before set-up); the 78 recommends (numba, tables, openpyxl, bs4, jinja2,
+# modemmanager, avahi, wpasupplicant, gstreamer, Qt Wayland, fonts, ...) serve nothing here: the
+# scenes, yade-batch and the tests ran with them removed
 setup:
-	$(call install_missing,$(DEB_PACKAGES))
+	$(call install_missing,$(DEB_PACKAGES),--no-install-recommends)
 
 # slurm-wlm's recommends are 19 plugin and -dev packages the local cluster does not load
 setup-slurm:
 	$(call install_missing,$(SLURM_PACKAGES),--no-install-recommends)
 
 setup-lammps:
-	$(call install_missing,$(LAMMPS_PACKAGES))
+	$(call install_missing,$(LAMMPS_PACKAGES),--no-install-recommends)
 
 ## study: the study of PROFILE (quick | paper | paper_equivalent) end to end: table, runs, report;
 ##        SCENE=sbc runs the baffled box's study of that profile instead.  The report is written

@@ -11,6 +11,7 @@ PHI_PAPER = (0.56, 0.57, 0.58, 0.59, 0.60, 0.61, 0.62)
 PAPER_SETTING = dict(N=2000, dt_frac=1.0 / 50.0, strain_end=12.0, window_start=6.0, window_end=12.0,
                      sample_strain=0.01)
 
+# The accuracy-cost frontier (make error-vs-runtime): its reference cases
 CASES = {
     "c1": dict(mu_s=0.5, mu_r=0.1, phi=0.60, gamma=100.0),
     "c2": dict(mu_s=0.5, mu_r=0.1, phi=0.58, gamma=100.0),
@@ -50,6 +51,7 @@ SAMPLINGS = [2, 5, 10]
 REFERENCE_ORDER = ["fin", "N1000", "dt25", "N500"]     # the finest first
 MU_I_PAIR = ("c2", "c1")     # phi 0.58 and 0.60, same mu_s, mu_r, gamma: a two-point yield locus
 RATE_PAIR = ("c4", "c1")     # gamma 10 and 100 1/s, same mu_s, mu_r, phi: the shear rate's effect
+
 
 def setting_overrides(name):
     """The parameters a setting of the table changes from FINEST: a run variant ('dt10',
