@@ -45,6 +45,7 @@ import time
 import traceback
 
 import parameters
+import species
 
 FORMAT = "granshear-result/1"
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -463,8 +464,8 @@ class Scene:
     Attributes for the hooks: O; p, the validated parameters (read_params); dv, the derived
     values computed once (parameters.derived: dt, the cell or box, the step schedule, the
     guard's reference, the stress scale); run (Run); checkpoint (Checkpoint); guards (Guards);
-    sampler, which the scene sets (in __init__, or in build and restore); extra, the law's own
-    engines for build's O.engines (extra_engines).
+    law (species.LAWS's entry); sampler, which the scene sets (in __init__, or in build and
+    restore); extra, the law's own engines for build's O.engines (extra_engines).
 
     Hooks, in the order run() calls them:
       build()         a new run: the bodies, O.engines and O.dt
@@ -487,6 +488,7 @@ class Scene:
         self.run = Run(self.name, self.p, description, explicit)
         self.checkpoint = Checkpoint(self.run)
         self.guards = Guards(self.p["max_overlap"], self.p["max_ke_factor"], self.dv["ke_ref_J"])
+        self.law = species.LAWS[self.p["contact_law"]]
         self.sampler = None
         self.run.series_fn = lambda: self.sampler.series() if self.sampler is not None else None
         self.extra = self.extra_engines()      # made for a resumed run too: it registers their Python state
@@ -494,9 +496,16 @@ class Scene:
     def extra_engines(self):
         """The law's engines beside YADE's, between the InteractionLoop and NewtonIntegrator:
         viscel_fixed's boundary correction, the own-spin rolling torque (rolling_ref)."""
-        import species
         p = self.p
         return species.extra_engines(p["contact_law"], self.O, p["mu_s"]) + species.rolling_engines(p, self.O, self.dv)
+
+    def contact_record(self):
+        """What the result says of the contact law: its name, the rolling law, how and how far
+        (measured against LAMMPS) it deviates from the paper's model, its dashpots."""
+        p = self.p
+        return {"law": p["contact_law"], "rolling_law": p["rolling_law"], "deviation_from_paper": self.law["deviation"],
+                "dashpots": self.law["dashpots"],
+                "measured_deviation": species.measured_deviation(p["contact_law"], p["mu_r"])}
 
     def build(self):
         raise NotImplementedError
@@ -546,17 +555,23 @@ def start_or_resume(scene):
     except parameters.ParameterError as exc:
         refuse(exc)
     if state is None:
-        r.phase("build")
-        scene.build()
-        r.end_phase("build", 0)
-        r.phase("pack")
-        scene.pack()
-        r.end_phase("pack", r.result["derived"]["pack_steps"])
+        build_and_pack(scene)
         return 0
     scene.checkpoint.restore(scene.O, state)
     scene.restore(state)
     r.resumed(state)
     return state["done"]
+
+
+def build_and_pack(scene):
+    """The build and pack phases of a new run, each timed (Run.phase, Run.end_phase)."""
+    r = scene.run
+    r.phase("build")
+    scene.build()
+    r.end_phase("build", 0)
+    r.phase("pack")
+    scene.pack()
+    r.end_phase("pack", r.result["derived"]["pack_steps"])
 
 
 def _finish(scene, start):

@@ -109,12 +109,7 @@ def main(scene):
     lmp = shutil.which("lmp")
     assert lmp, "checked in LammpsShear()"
     with run:
-        run.phase("build")
-        scene.build()
-        run.end_phase("build", 0)
-        run.phase("pack")
-        scene.pack()
-        run.end_phase("pack", run.result["derived"]["pack_steps"])
+        harness.build_and_pack(scene)
 
         run.phase("export")
         at_export = scene.sampler.measure(0.0)

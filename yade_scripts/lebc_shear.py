@@ -40,14 +40,11 @@ class LeesEdwardsShear(harness.Scene):
     def __init__(self):
         super().__init__()
         p, dv = self.p, self.dv
-        law = species.LAWS[p["contact_law"]]
         self.lattice_phi = min(P.LATTICE_PHI, p["phi"])
         self.run.result["derived"] = dict(dv, lattice_phi=self.lattice_phi)
-        self.run.result["contact"] = {
-            "law": p["contact_law"], "rolling_law": p["rolling_law"], "deviation_from_paper": law["deviation"],
-            "dashpots": law["dashpots"], "fails_boundary_pair_test": not law["lebc_ok"],
-            "measured_deviation": species.measured_deviation(p["contact_law"], p["mu_r"])}
-        self.sampler = sampling.Sampler(self.O, p["contact_law"], law["stored_force_is_total"], P.DIAMETER_M, p["N"])
+        self.run.result["contact"] = dict(self.contact_record(), fails_boundary_pair_test=not self.law["lebc_ok"])
+        self.sampler = sampling.Sampler(self.O, p["contact_law"], self.law["stored_force_is_total"], P.DIAMETER_M,
+                                        p["N"])
 
     def build(self):
         """N spheres on the lattice at 0.25 with random velocities; the engines of the law."""

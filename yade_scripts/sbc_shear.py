@@ -43,12 +43,8 @@ class BaffledBoxShear(harness.Scene):
     def __init__(self):
         super().__init__()
         p, dv = self.p, self.dv
-        self.law = species.LAWS[p["contact_law"]]
         self.run.result["derived"] = dict(dv, lid_speed_m_s=dv["v_shear_m_s"], lattice_phi=min(P.LATTICE_PHI, p["phi"]))
-        self.run.result["contact"] = {
-            "law": p["contact_law"], "rolling_law": p["rolling_law"], "deviation_from_paper": self.law["deviation"],
-            "dashpots": self.law["dashpots"], "wall_friction_share": species.WALL_FRICTION_SHARE,
-            "measured_deviation": species.measured_deviation(p["contact_law"], p["mu_r"])}
+        self.run.result["contact"] = dict(self.contact_record(), wall_friction_share=species.WALL_FRICTION_SHARE)
         self.box = None                        # walls.Box and the sampler: made in build, or reattached in restore
 
     def wall_sampler(self, ids):
