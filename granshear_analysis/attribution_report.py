@@ -8,9 +8,10 @@ campaign's run table, the contact-law comparison).
 * write(screen, out, ...)          the page; returns a one-line summary
 """
 import math
-import os
 
 import pandas as pd
+
+from .files import write_atomic
 
 COLUMNS = ["cause", "reading", "setting", "effect on tau/sigma (phi 0.60)", "effect on mu_i", "SE", "z",
            "counts", "cost"]
@@ -129,8 +130,5 @@ def write(screen, out, setting, phi, se_target, z_counts, source, stress=None, s
            "+0.026 gap stands until the campaign's mu_r 0 column and the causes 5-7 are measured.",
            "- **mu_r 0.1:** the gap is what Table 5 minus the campaign's mu_r 0.1 column leaves after the "
            "effects above; the campaign's stage 2 has not run yet.", ""]
-    os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
-    with open(out + ".tmp", "w") as f:
-        f.write("\n".join(md))
-    os.replace(out + ".tmp", out)
+    write_atomic(out, "\n".join(md))
     return "wrote %s (%d variants screened, %d count)" % (out, max(len(screen) - 1, 0), len(counted))

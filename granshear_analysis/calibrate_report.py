@@ -18,6 +18,7 @@ import numpy as np
 import pandas as pd
 
 from . import calibrate as cal, results, runtable, sheartest, shearcell_io as io
+from .files import write_atomic, write_csv
 
 
 def _sha(path):
@@ -125,7 +126,7 @@ def run(a):
         if "phi_note" in r:
             lines.append("  " + r["phi_note"])
     nxt = pd.DataFrame(first["next"], columns=["mu_s", "mu_r"]).round({"mu_s": 2, "mu_r": 3})
-    nxt.to_csv(os.path.join(a.out, "next_runs.csv"), index=False)
+    write_csv(nxt, os.path.join(a.out, "next_runs.csv"))
     lines.append("next runs (largest posterior-weighted surrogate variance): " +
                  ", ".join("(%.2f, %.3f)" % xy for xy in zip(nxt.mu_s, nxt.mu_r)) +
                  "; `make calibrate-runs` writes them as a study table at the same setting, with their cost")
@@ -144,8 +145,7 @@ def run(a):
               "loo_mu_i": first["loo_mu_i"], "reach_mu_i": first["reach_mu_i"], "next_runs": first["next"],
               "versions": {"python": platform.python_version(), "numpy": np.__version__, "pandas": pd.__version__},
               "written_utc": datetime.datetime.utcnow().strftime("%Y-%m-%dT%H:%M:%SZ"), "lines": lines}
-    with open(os.path.join(a.out, "calibration.json"), "w") as f:
-        json.dump(record, f, indent=1, default=float)
+    write_atomic(os.path.join(a.out, "calibration.json"), json.dumps(record, indent=1, default=float))
     if record["derived_data"]:
         lines.insert(0, "NOTE: the target data are DERIVED from published fits, not measured (%s)" % t["source"][0])
     return lines

@@ -18,6 +18,7 @@ import numpy as np
 import pandas as pd
 
 from . import html, runtable as rt
+from .files import write_csv
 from .simulation import critical_phi
 
 LABEL_LAW = {"frictvisco": "frictvisco (normal dashpot, no tangential dashpot)",
@@ -230,7 +231,7 @@ def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), so
     trade = shorter_run(rows)
     for name, df in (("column", pc), ("effects", eff), ("windows", per), ("points", pts), ("critical_phi", crit),
                      ("shorter_run", trade)):
-        df.to_csv(os.path.join(out, name + ".csv"), index=False)
+        write_csv(df, os.path.join(out, name + ".csv"))
     md = ["# Table 5 at 100 1/s: the campaign", "",
           "From the committed run table `%s`: %d runs, %d series. Setting: %s." % (
               source, len(rows), rows.groupby(rt.SERIES).ngroups, setting_text), "",

@@ -180,6 +180,10 @@ class Design:
         The run variant of the paper_equivalent profile, set against the cases without a reference.
     csv_cols : tuple of str
         The columns of frontier.csv.
+    table_cols : tuple of str
+        The columns of the page's table of measured settings (the first of csv_cols).
+    quick_seeds : tuple of int
+        The seeds each quick candidate runs.
     """
     cases: dict
     quick_candidates: tuple
@@ -189,6 +193,8 @@ class Design:
     rate_pair: tuple
     proxy: object
     csv_cols: tuple
+    table_cols: tuple = ()
+    quick_seeds: tuple = ()
 
     def candidate(self, setting):
         """The quick candidate a setting is a seed of ('q-t6_seed3' -> 'q-t6'), or None."""
@@ -525,3 +531,145 @@ def recommend(df, design, quick=None):
                     "quick_rms_error": q["rms_error"] if q is not None else math.nan,
                     "quick_wall_s": q["wall_s"] if q is not None else math.nan})
     return as_frame(out)
+
+
+@dataclasses.dataclass
+class Tables:
+    """The frontier study's tables (tables()): what frontier.md shows and the CSVs keep.
+
+    Attributes
+    ----------
+    every : DataFrame
+        Every measured setting, compared with its case's reference or not (frontier.csv).
+    measured, pending : DataFrame
+        The rows compared with their case's reference; those awaiting it.
+    recommended, quick, mu_i, rate, provisional : DataFrame
+        recommend(), quick_table() (with the columns recommended and profile),
+        mu_i_table() or its committed version, rate_table(), provisional_table().
+    best, current : str or None
+        The recommended quick candidate (None while too few seeds); the quick profile's own.
+    """
+    every: pd.DataFrame
+    measured: pd.DataFrame
+    pending: pd.DataFrame
+    recommended: pd.DataFrame
+    quick: pd.DataFrame
+    mu_i: pd.DataFrame
+    rate: pd.DataFrame
+    provisional: pd.DataFrame
+    best: object
+    current: object
+
+
+def tables(every, current, design, mu_i=None):
+    """The study's tables from the compared table `every` (compare()).
+
+    Parameters
+    ----------
+    every : DataFrame
+        Every measured setting; a row without a reference (column reference NaN) is pending.
+    current : str or None
+        The quick profile's candidate (marked in the quick table, and in recommend()).
+    design : Design
+    mu_i : callable or None
+        mu_i(measured) -> the internal-friction table; default mu_i_table(measured, {}).
+
+    Returns
+    -------
+    Tables
+    """
+    measured, pending = every[every.reference.notna()], every[every.reference.isna()]
+    qt = quick_table(measured, design)
+    best = recommend_quick(qt, design)
+    if not qt.empty:
+        qt = qt.assign(recommended=qt.candidate == best, profile=qt.candidate == current)
+    return Tables(every=every, measured=measured, pending=pending,
+                  recommended=recommend(measured, design, quick=current), quick=qt,
+                  mu_i=mu_i(measured) if mu_i else mu_i_table(measured, {}, design),
+                  rate=rate_table(every, design), provisional=provisional_table(every, design),
+                  best=best, current=current)
+
+
+def provenance_text(stamp, results, n_fresh, reference_seeds, committed=None):
+    """The page's provenance sentence.
+
+    Parameters
+    ----------
+    stamp : str
+        When the analysis ran (UTC).
+    results : str
+        The folder of this machine's runs; n_fresh of them are complete.
+    n_fresh : int
+    reference_seeds : sequence of int
+        The reference's other seeds (named fin_seed<k>).
+    committed : dict or None
+        Rows taken from the committed tables: n, cases, where (a path), when (their dates).
+
+    Returns
+    -------
+    str
+        One paragraph; its first words "Measured by studies/frontier.py" mark it as the
+        stamp line (the byte-for-byte test of the committed page skips it).
+    """
+    return ("Measured by studies/frontier.py on this machine (2 vCPU, YADE 2023.02a, two runs at a time), %s,"
+            " from %d complete runs in %s%s.  Reference per case: the finest setting that exists (column"
+            " reference), the mean of its realizations (ref_runs: the run and its other seeds measured, %s);"
+            " ref_se_mu_app, the bound's unit, is the uncertainty of one run of it, the larger of the"
+            " realizations' sd and their mean block SE (the block SE while there is one).  estimated_wall_s:"
+            " what studies/profiles.py estimates from its default throughput; frontier.csv also gives each"
+            " row's source, measured_utc and git_revision." %
+            (stamp, n_fresh, results,
+             "; %d runs of cases %s from the committed tables (%s, measured %s), not rerun" % (
+                 committed["n"], ", ".join(committed["cases"]), committed["where"], committed["when"])
+             if committed else "", ", ".join("fin_seed%d" % k for k in reference_seeds)))
+
+
+def page(t, design, provenance, progress, costs):
+    """frontier.md: provenance, progress, the measured and recommended settings, the quick
+    candidates, the two-point mu_i, the shear rate, the provisional cases and the profiles'
+    cost, each section with the sentence that says how to read it.
+
+    Parameters
+    ----------
+    t : Tables
+    design : Design
+    provenance : str
+        provenance_text()'s paragraph.
+    progress, costs : list of str
+        The study's progress lines; one line per profile on its cost.
+
+    Returns
+    -------
+    str
+        The page's Markdown.
+    """
+    md = ["# Error against run time", "", provenance, "",
+          "## Progress of the study", ""] + list(progress)
+    if not t.pending.empty:
+        md += ["", "Measured, awaiting their case's reference run (not compared yet; frontier.csv keeps them):", "",
+               table_markdown(t.pending, ["case", "setting", "kind", "N", "dt_frac", "mu_app", "mu_app_se",
+                                          "tau_dkn", "tau_dkn_se", "wall_s", "measured_utc"])]
+    md += ["", "A case enters the tables below once one of its reference runs (%s, the finest first) is"
+           " complete." % ", ".join(design.reference_order), "",
+           "## Measured settings", "", table_markdown(t.measured, list(design.table_cols)), "",
+           "## Recommended settings", "", table_markdown(t.recommended, list(t.recommended.columns)), "",
+           "Criterion: paper-equivalent = the cheapest setting with sqrt(diff^2 + se^2) <= 2 se_ref in tau/sigma;"
+           " the profile's (profile_paper_equivalent) is the cheapest within that bound in every case."
+           "  The quick_* columns are the quick profile's own setting (%s), run and compared as a whole." % t.current,
+           "", "## Quick-profile candidates", "",
+           "Settings of at most the first quick profile's work per run, %d seeds each, against the finest"
+           " reference; rms_error = the rms difference of a single run from the reference.  Recommended (least"
+           " worst-case rms_error over the cases where every candidate has 2 seeds or more): **%s**; the quick"
+           " profile is %s." % (len(design.quick_seeds), t.best or "not yet (too few seeds measured)", t.current), "",
+           table_markdown(t.quick, list(t.quick.columns)) if not t.quick.empty else "No candidate measured yet.", "",
+           "## Internal friction mu_i (%s)" % "+".join(design.mu_i_pair), ""]
+    pair = design.mu_i_pair
+    md += ([("Slope of the two-point yield locus tau against sigma through cases %s (phi %s), per setting both"
+             " cases have; SE by the delta method within each run (granshear_analysis.stats.slope_two_series)."
+             % (" and ".join(pair), " and ".join("%.2f" % design.cases[c]["phi"] for c in pair))), "",
+            table_markdown(t.mu_i, list(t.mu_i.columns))] if not t.mu_i.empty else
+           ["Not measured yet: needs the same reference setting in both cases %s." % " and ".join(pair)])
+    md += [""] + rate_lines(t.rate, design)
+    md += ([""] + provisional_lines(t.provisional, t.measured, design)) if not t.provisional.empty else []
+    md += ["", "## What the profiles cost on this machine (make cost)", ""] + list(costs) + [""]
+    return "\n".join(md)

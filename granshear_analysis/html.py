@@ -11,6 +11,8 @@ import html
 import os
 import re
 
+from .files import write_atomic
+
 _IMG = re.compile(r"!\[([^\]]*)\]\(([^)]+)\)")
 
 
@@ -101,9 +103,7 @@ def write_beside(md_path):
         text = f.read()
     first = next((l.lstrip("# ").strip() for l in text.splitlines() if l.startswith("#")), "granshear report")
     path = os.path.join(os.path.dirname(md_path), "index.html")
-    with open(path + ".tmp", "w") as f:
-        f.write(to_html(text, first))
-    os.replace(path + ".tmp", path)
+    write_atomic(path, to_html(text, first))
     return path
 
 

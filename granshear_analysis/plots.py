@@ -13,6 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from . import yieldlocus as yl  # noqa: E402
+from .files import save_figure  # noqa: E402
 from .simulation import REGIME_BOUNDARY_MU_I  # noqa: E402
 
 COLORS = {0.1: "#1b9e77", 0.3: "#d95f02", 0.5: "#7570b3", 0.7: "#e7298a", 0.9: "#66a61e"}
@@ -28,7 +29,7 @@ def _save(fig, path, caption):
     text = textwrap.fill(caption, width)
     fig.text(0.01, 0.005, text, fontsize=7, color="0.35", ha="left", va="bottom")
     fig.tight_layout(rect=(0, 0.025 * (text.count("\n") + 1.5), 1, 1))
-    fig.savefig(path, dpi=130)
+    save_figure(fig, path, dpi=130)
     plt.close(fig)
     return path
 
@@ -405,15 +406,7 @@ def flow_function(summary, path, source, rst=None):
         return None
     xmax = 1.15 * max(p[0] for p in pts)
     ymax = 1.25 * max(max(p[1] for p in pts), xmax / 10)
-    x = np.linspace(0, xmax, 10)
-    regions = [(1, "not flowing"), (2, "very cohesive"), (4, "cohesive"), (10, "easy-flowing")]
-    for k, (ffc, name) in enumerate(regions):
-        ax.plot(x, x / ffc, ":", color="0.4", lw=0.9)
-        xl = min(xmax * 0.97, ymax * ffc * (0.8 - 0.12 * k))
-        ax.text(xl, xl / ffc, " ffc = %g" % ffc, fontsize=7, color="0.3", ha="left", va="top", rotation=0)
-    ax.fill_between(x, x / 10, 0, color="C2", alpha=0.06)
-    ax.text(0.98 * xmax, 0.02 * ymax, "free-flowing (ffc > 10)", fontsize=7, ha="right", color="0.3")
-    ax.text(0.01 * xmax, 0.96 * ymax, "not flowing (ffc < 1)", fontsize=7, color="0.3", va="top")
+    _flow_regions(ax, xmax, ymax)
     ax.set_xlim(0, xmax)
     ax.set_ylim(0, ymax)
     ax.set_xlabel(r"major principal stress $\sigma_1$ (kPa)")
@@ -423,6 +416,30 @@ def flow_function(summary, path, source, rst=None):
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     return _save(fig, path, "Data: %s. Classes (Jenike, Schulze): ffc < 1 not flowing, 1-2 very cohesive, 2-4 cohesive,"
                             " 4-10 easy-flowing, > 10 free-flowing." % source)
+
+
+def _flow_regions(ax, xmax, ymax):
+    """The Jenike/Schulze classes (yieldlocus.FLOW_CLASSES) as shaded wedges between the
+    lines sigma_c = sigma_1 / ffc, each named inside its wedge, from red (not flowing) to
+    green (free-flowing)."""
+    x = np.array([0.0, xmax])
+    colours = ["#d73027", "#fc8d59", "#fee08b", "#d9ef8b", "#91cf60"]
+    lower_ffc = [0.0] + [u for u, _ in yl.FLOW_CLASSES[:-1]]
+    for (upper, name), lower, colour in zip(yl.FLOW_CLASSES, lower_ffc, colours):
+        top = x / lower if lower > 0 else np.full(2, ymax * 10)
+        bottom = x / upper if math.isfinite(upper) else np.zeros(2)
+        ax.fill_between(x, np.minimum(top, ymax * 10), bottom, color=colour, alpha=0.13, lw=0)
+        if math.isfinite(upper):
+            ax.plot(x, x / upper, ":", color="0.4", lw=0.9)
+        # the name on the wedge's middle ray (sigma_1 / sigma_c = mid), near the top edge
+        # where that ray leaves through it, else near the right edge
+        mid = (math.sqrt(lower * upper) if lower > 0 and math.isfinite(upper)
+               else (0.5 * upper if lower == 0 else 2.0 * lower))
+        xl = min(0.9 * ymax * mid, 0.9 * xmax)
+        span = ("ffc < %g" % upper if lower == 0 else "ffc > %g" % lower if not math.isfinite(upper)
+                else "ffc %g-%g" % (lower, upper))
+        ax.text(xl, xl / mid, "%s\n(%s)" % (name, span), fontsize=7, color="0.25",
+                ha="center" if xl < 0.9 * xmax else "right", va="center", linespacing=1.0)
 
 
 def calibration_map(points, shape, post, region, gp, col, target, path, label):

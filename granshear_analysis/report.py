@@ -9,6 +9,7 @@ import os
 import pandas as pd
 
 from . import frontier, ft4, ft4_io, html, plots, simulation as sim
+from .files import write_atomic, write_csv
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PAPER = os.path.join(ROOT, "data", "paper")
@@ -36,13 +37,13 @@ def ft4_section(ft4_dir, out, prorating="efce", locus="linear"):
     pub = ft4.read_published(os.path.join(ft4_dir, "published_tables.csv"))
     for which in ("incipient", "steady"):
         r = res[which]
-        r.to_csv(os.path.join(out, "ft4_%s_replicates.csv" % which), index=False)
+        write_csv(r, os.path.join(out, "ft4_%s_replicates.csv" % which))
         stats = ft4.replicate_stats(r)
         table = ft4.paper_table(stats, which)
         p = pub[pub.table == ft4.TABLE_OF[which]]
         table["paper mu_e"] = ["%.2f (%.2f)" % (a, b) for a, b in zip(p.mu_e, p.mu_e_sd)]
         table["paper mu_i"] = ["%.2f (%.2f)" % (a, b) for a, b in zip(p.mu_i, p.mu_i_sd)]
-        table.to_csv(os.path.join(out, "table%d_ft4_%s.csv" % (ft4.TABLE_OF[which], which)), index=False)
+        write_csv(table, os.path.join(out, "table%d_ft4_%s.csv" % (ft4.TABLE_OF[which], which)))
         md += ["### Table %d equivalent: %s" % (ft4.TABLE_OF[which], which), "", _md(table), ""]
         flagged = r[r.mps_flag != ""]
         if len(flagged):
@@ -55,7 +56,7 @@ def ft4_section(ft4_dir, out, prorating="efce", locus="linear"):
                "The same points; sigma_c and sigma_1 by numerical tangency to the fitted curve.", ""]
         for which in ("incipient", "steady"):
             ws = ft4.analyse_replicates(pts, which, prorating, locus="warren-spring")
-            ws.to_csv(os.path.join(out, "ft4_%s_warren_spring.csv" % which), index=False)
+            write_csv(ws, os.path.join(out, "ft4_%s_warren_spring.csv" % which))
             agg = ws.groupby("material")[["ws_C", "ws_T", "ws_n", "sigma_c", "sigma1", "mu_e", "ffc"]].mean().reset_index()
             md += ["%s, replicate means:" % which, "", _md(agg), ""]
     for mat in sorted(pts.material.unique()):
@@ -92,7 +93,7 @@ def sbc_section(sbc_dir, lebc_runs, out, profile):
         md += ["_missing: no baffled-box (standard boundary) results yet_ (`make study SCENE=sbc`)", ""]
         return "\n".join(md), False
     label = "Profile %s, baffled box: %s." % (profile, profile_label(runs))
-    runs.to_csv(os.path.join(out, "runs_sbc.csv"), index=False)
+    write_csv(runs, os.path.join(out, "runs_sbc.csv"))
     md += ["**%s** Stresses are the lid's (force over area); the base's balance them." % label, "",
            _md(runs[["aspect", "N", "mu_s", "mu_r", "phi", "gamma", "tau_dkn", "mu_app", "tau_Pa", "tau_base_Pa",
                      "tau_region_Pa", "wall_s"]]), ""]
@@ -137,13 +138,13 @@ def sim_section(study_dir, out, profile, ft4_steady):
            "Contact law deviations from the paper's model are stated in every result file "
            "(`contact.deviation_from_paper`, `contact.measured_deviation`); see docs/CONTACT_LAWS.md.", ""]
     md += law_deviation_lines(runs) + [""]
-    runs.to_csv(os.path.join(out, "runs.csv"), index=False)
+    write_csv(runs, os.path.join(out, "runs.csv"))
     loci = sim.yield_loci(runs)
     crit = sim.critical_phi(runs, "paper")
     crit_auto = sim.critical_phi(runs, "auto")
-    loci.to_csv(os.path.join(out, "table5_mu_i.csv"), index=False)
-    crit.to_csv(os.path.join(out, "table4_critical_phi.csv"), index=False)
-    crit_auto.to_csv(os.path.join(out, "table4_critical_phi_auto.csv"), index=False)
+    write_csv(loci, os.path.join(out, "table5_mu_i.csv"))
+    write_csv(crit, os.path.join(out, "table4_critical_phi.csv"))
+    write_csv(crit_auto, os.path.join(out, "table4_critical_phi_auto.csv"))
     md += ["### Runs", "", _md(runs[["mu_s", "mu_r", "phi", "gamma", "N", "tau_dkn", "mu_app", "mu_app_se",
                                       "overlap_d", "Z", "inertial_number", "regime_from_I", "wall_s"]]), ""]
     md += ["### Table 5 equivalent: internal friction mu_i (slope of tau against sigma over phi)", "",
@@ -204,8 +205,6 @@ def build(study_dir, ft4_dir, out, profile=None, sbc_dir=None):
                   "_missing: no baffled-box (standard boundary) results yet_ (`make study SCENE=sbc`)", ""]
     parts.append(ft4_md)
     path = os.path.join(out, "index.md")
-    with open(path + ".tmp", "w") as f:
-        f.write("\n".join(parts) + "\n")
-    os.replace(path + ".tmp", path)
+    write_atomic(path, "\n".join(parts) + "\n")
     html.write_beside(path)
     return path

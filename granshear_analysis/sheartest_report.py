@@ -11,6 +11,7 @@ import os
 import pandas as pd
 
 from . import html, plots, sheartest, shearcell_io as io
+from .files import write_csv
 
 
 def _md(df, floatfmt=4):
@@ -85,7 +86,7 @@ def write(prep, out):
     figs = []
     if data.kind == "rst":
         t = prep["rst"]
-        t.to_csv(os.path.join(out, "rst_check.csv"), index=False)
+        write_csv(t, os.path.join(out, "rst_check.csv"))
         md += ["## Ring-shear-tester results, recomputed (ASTM D6773)", "",
                "Each row recomputed from the instrument's own tau_c, phi_lin, sigma_pre and phi_sf (tau_pre = "
                "sigma_pre tan phi_sf): sigma_c (UYS circle), sigma_1 (MPS circle), phi_e, ffc, ffrho = ffc rho_b / "
@@ -94,8 +95,8 @@ def write(prep, out):
         figs.append(("flow function", f))
     else:
         res, summ = prep["results"], prep["summary"]
-        res.to_csv(os.path.join(out, "replicates.csv"), index=False)
-        summ.to_csv(os.path.join(out, "summary.csv"), index=False)
+        write_csv(res, os.path.join(out, "replicates.csv"))
+        write_csv(summ, os.path.join(out, "summary.csv"))
         show = summ[["material", "level", "which", "replicates", "sigma_pre", "tau_c", "tau_c_sd", "tau_c_se_fit",
                      "mu_i", "mu_i_sd", "mu_i_se_fit", "phi_lin_deg", "phi_e_deg", "phi_sf_deg", "sigma_c",
                      "sigma_c_sd", "sigma_c_se_fit", "sigma1", "sigma1_sd", "sigma1_se_fit", "ffc", "ffc_sd_reps",

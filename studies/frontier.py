@@ -50,6 +50,7 @@ import profiles  # noqa: E402
 import run_batch  # noqa: E402
 from granshear_analysis import frontier as fr  # noqa: E402
 from granshear_analysis import results  # noqa: E402
+from granshear_analysis.files import save_figure, write_atomic, write_csv  # noqa: E402
 from granshear_analysis.stats import mean_se, ratio_se  # noqa: E402
 
 # the design (cases, the finest setting, the quick candidates, the run variants): studies/settings.py
@@ -75,7 +76,8 @@ CSV_COLS = TABLE_COLS + ["rel_diff_mu_app", "combined_se_mu_app", "ref_se_mu_app
 # the analysis (granshear_analysis.frontier) bound to this study's design
 DESIGN = fr.Design(cases=CASES, quick_candidates=tuple(QUICK_CANDIDATES), quick_first=QUICK_FIRST,
                    reference_order=tuple(REFERENCE_ORDER), mu_i_pair=MU_I_PAIR, rate_pair=RATE_PAIR,
-                   proxy=None, csv_cols=tuple(CSV_COLS))
+                   proxy=None, csv_cols=tuple(CSV_COLS), table_cols=tuple(TABLE_COLS),
+                   quick_seeds=tuple(QUICK_SEEDS))
 
 
 def in_use(name):
@@ -161,13 +163,9 @@ def write_table(path, remeasure=None, ref_dir=COMMITTED):
     if not rows:
         print("granshear: every case is measured; %s lists no run" % path)
     cols = list(lines[0][1])          # the header even when no case is left to run
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    with open(path + ".tmp", "w") as f:
-        f.write("# granshear error-against-run-time study (studies/frontier.py); one line per run\n")
-        f.write(" ".join(["description"] + cols) + "\n")
-        for desc, p in rows:
-            f.write(" ".join([desc] + [repr(p[c]) for c in cols]) + "\n")
-    os.replace(path + ".tmp", path)
+    profiles.write_lines(path, [p for _, p in rows], cols,
+                         "granshear error-against-run-time study (studies/frontier.py); one line per run",
+                         names=[d for d, _ in rows])
     print("wrote %s (%d lines)" % (path, len(rows)))
 
 
@@ -513,16 +511,16 @@ def plot(df, rec, path):
     axes[0].add_artist(leg)
     axes[1].legend(handles=handles, fontsize=7, loc="lower left", title="setting kind", title_fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=130)
+    save_figure(fig, path, dpi=130)
     plt.close(fig)
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
-    t = sub.add_parser("table")
-    t.add_argument("path")
-    t.add_argument("--remeasure", nargs="?", const="1", default=None, metavar="RUNS",
+    tp = sub.add_parser("table")
+    tp.add_argument("path")
+    tp.add_argument("--remeasure", nargs="?", const="1", default=None, metavar="RUNS",
                    help="list also runs the committed tables hold: all of them (no value, or 1), or those named"
                         " or matched (c1_fin,c1_q-*)")
     a_ = sub.add_parser("analyse")
@@ -541,79 +539,30 @@ def main(argv=None):
             return 2
         return 0
     out = a.out or os.path.join(a.results, "report")
-    os.makedirs(out, exist_ok=True)
     every, selected, taken = analyse(a.results, a.committed)
     if every.empty:
         print("granshear: no complete frontier runs in %s yet" % a.results)
         return 1
-    df, pending = every[every.reference.notna()], every[every.reference.isna()]
-    qt = quick_table(df)
-    best, current = recommend_quick(qt), profile_candidate()
-    rec = recommend(df, quick=current)
-    if not qt.empty:
-        qt = qt.assign(recommended=qt.candidate == best, profile=qt.candidate == current)
-    mu_i = mu_i_or_committed(df, selected, taken, a.committed)
-    stamp = datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M UTC")
+    t = fr.tables(every, profile_candidate(), DESIGN, mu_i=lambda df: mu_i_or_committed(df, selected, taken, a.committed))
     runs = every[every.kind.isin(["run", "quick"])]
     old = runs[runs.committed_row.astype(bool)]      # a committed row may name this very folder as its source
-    prov = ("Measured by studies/frontier.py on this machine (2 vCPU, YADE 2023.02a, two runs at a time), %s,"
-            " from %d complete runs in %s%s.  Reference per case: the finest setting that exists (column"
-            " reference), the mean of its realizations (ref_runs: the run and its other seeds measured, %s);"
-            " ref_se_mu_app, the bound's unit, is the uncertainty of one run of it, the larger of the"
-            " realizations' sd and their mean block SE (the block SE while there is one).  estimated_wall_s:"
-            " what studies/profiles.py estimates from its default throughput; frontier.csv also gives each"
-            " row's source, measured_utc and git_revision." %
-            (stamp, len(runs) - len(old), a.results,
-             "" if old.empty else "; %d runs of cases %s from the committed tables (%s, measured %s), not rerun" % (
-                 len(old), ", ".join(taken), _shown(a.committed), _when(old.measured_utc)),
-             ", ".join("fin_seed%d" % k for k in REFERENCE_SEEDS)))
+    prov = fr.provenance_text(
+        datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M UTC"), a.results, len(runs) - len(old), REFERENCE_SEEDS,
+        None if old.empty else dict(n=len(old), cases=taken, where=_shown(a.committed), when=_when(old.measured_utc)))
     held = held_runs(a.committed) if a.committed else set()
-    md = ["# Error against run time", "", prov, "", "## Progress of the study", ""] + progress_lines(a.results, held, a.jobs)
-    if not pending.empty:
-        md += ["", "Measured, awaiting their case's reference run (not compared yet; frontier.csv keeps them):", "",
-               fr.table_markdown(pending, ["case", "setting", "kind", "N", "dt_frac", "mu_app", "mu_app_se",
-                                           "tau_dkn", "tau_dkn_se", "wall_s", "measured_utc"])]
-    md += [
-          "", "A case enters the tables below once one of its reference runs (%s, the finest first) is"
-          " complete." % ", ".join(REFERENCE_ORDER), "",
-          "## Measured settings", "", fr.table_markdown(df, TABLE_COLS), "", "## Recommended settings", "",
-          fr.table_markdown(rec, list(rec.columns)), "",
-          "Criterion: paper-equivalent = the cheapest setting with sqrt(diff^2 + se^2) <= 2 se_ref in tau/sigma;"
-          " the profile's (profile_paper_equivalent) is the cheapest within that bound in every case."
-          "  The quick_* columns are the quick profile's own setting (%s), run and compared as a whole." % current,
-          "", "## Quick-profile candidates", "",
-          "Settings of at most the first quick profile's work per run, %d seeds each, against the finest"
-          " reference; rms_error = the rms difference of a single run from the reference.  Recommended (least"
-          " worst-case rms_error over the cases where every candidate has 2 seeds or more): **%s**; the quick"
-          " profile is %s." % (len(QUICK_SEEDS), best or "not yet (too few seeds measured)", current), "",
-          fr.table_markdown(qt, list(qt.columns)) if not qt.empty else "No candidate measured yet.", "",
-          "## Internal friction mu_i (%s)" % "+".join(MU_I_PAIR), ""]
-    md += ([("Slope of the two-point yield locus tau against sigma through cases %s (phi %s), per setting both"
-             " cases have; SE by the delta method within each run (granshear_analysis.stats.slope_two_series)."
-             % (" and ".join(MU_I_PAIR), " and ".join("%.2f" % CASES[c]["phi"] for c in MU_I_PAIR))), "",
-            fr.table_markdown(mu_i, list(mu_i.columns))] if not mu_i.empty else
-           ["Not measured yet: needs the same reference setting in both cases %s." % " and ".join(MU_I_PAIR)])
-    rate = rate_table(every)
-    md += [""] + rate_lines(rate)
-    provisional = provisional_table(every)
-    md += ([""] + provisional_lines(provisional, df)) if not provisional.empty else []
-    md += ["", "## What the profiles cost on this machine (make cost)", ""]
-    md += ["- %s: %s; %s" % (prof, profiles.format_cost(
+    costs = ["- %s: %s; %s" % (prof, profiles.format_cost(
         profiles.cost([P.validate(r) for r in profiles.lines(prof)], 2), profiles.measured_cost_ratio(prof, every)),
-        fr.expected_error_text(prof, rec)) for prof in ("paper", "paper_equivalent", "quick")] + [""]
+        fr.expected_error_text(prof, t.recommended)) for prof in ("paper", "paper_equivalent", "quick")]
+    md = fr.page(t, DESIGN, prov, progress_lines(a.results, held, a.jobs), costs)
     for folder in [out] + ([a.reference_out] if a.reference_out else []):
-        os.makedirs(folder, exist_ok=True)
-        every[CSV_COLS].to_csv(os.path.join(folder, "frontier.csv"), index=False)
-        rec.to_csv(os.path.join(folder, "frontier_recommended.csv"), index=False)
-        mu_i.to_csv(os.path.join(folder, "frontier_mu_i.csv"), index=False)
-        qt.to_csv(os.path.join(folder, "frontier_quick.csv"), index=False)
-        rate.to_csv(os.path.join(folder, "frontier_rate.csv"), index=False)
-        provisional.to_csv(os.path.join(folder, "frontier_provisional.csv"), index=False)
-        with open(os.path.join(folder, "frontier.md"), "w") as f:
-            f.write("\n".join(md))
-    if not df.empty:
-        plot(df, rec, os.path.join(out, "frontier.png"))
-    print("\n".join(md))
+        for name, table in (("frontier", every[CSV_COLS]), ("frontier_recommended", t.recommended),
+                            ("frontier_mu_i", t.mu_i), ("frontier_quick", t.quick), ("frontier_rate", t.rate),
+                            ("frontier_provisional", t.provisional)):
+            write_csv(table, os.path.join(folder, name + ".csv"))
+        write_atomic(os.path.join(folder, "frontier.md"), md)
+    if not t.measured.empty:
+        plot(t.measured, t.recommended, os.path.join(out, "frontier.png"))
+    print(md)
     return 0
 
 

@@ -38,8 +38,10 @@ import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 import pandas as pd  # noqa: E402
 
 import parameters as P  # noqa: E402
+import profiles  # noqa: E402
 from granshear_analysis import lawcompare as lc  # noqa: E402
 from granshear_analysis import results  # noqa: E402
+from granshear_analysis.files import save_figure, write_csv  # noqa: E402
 from granshear_analysis.frontier import table_markdown  # noqa: E402
 
 MU_S, MU_R, PHI = (0.3, 0.5, 0.9), (0.0, 0.1), (0.58, 0.60, 0.62)
@@ -88,14 +90,10 @@ def write_tables(folder):
     for table in ("yade", "lammps", "sbc"):
         cols = sorted(set().union(*(p.keys() for t, _, p in rows if t == table)))
         path = os.path.join(folder, table + ".table")
-        with open(path + ".tmp", "w") as f:
-            f.write("# granshear contact-law comparison (studies/lawcompare.py), %s scene\n" % table)
-            f.write(" ".join(["description"] + cols) + "\n")
-            for t, desc, p in rows:
-                if t == table:      # a column some lines leave out takes its default there
-                    full = dict(P.DEFAULTS, **p)
-                    f.write(" ".join([desc] + [repr(full[c]) for c in cols]) + "\n")
-        os.replace(path + ".tmp", path)
+        mine = [(desc, dict(P.DEFAULTS, **p)) for t, desc, p in rows if t == table]   # a column
+        profiles.write_lines(path, [p for _, p in mine], cols,                        # some lines leave
+                             "granshear contact-law comparison (studies/lawcompare.py), %s scene" % table,
+                             names=[d for d, _ in mine])                               # out: its default
         print("wrote %s" % path)
 
 
@@ -169,9 +167,9 @@ def analyse(folder, reference_out=None):
     out = os.path.join(folder, "report")
     for d in [out] + ([reference_out] if reference_out else []):
         os.makedirs(d, exist_ok=True)
-        allruns.to_csv(os.path.join(d, "lawcompare_runs.csv"), index=False)
-        dev.to_csv(os.path.join(d, "lawcompare_deviations.csv"), index=False)
-        summ.to_csv(os.path.join(d, "lawcompare_summary.csv"), index=False)
+        write_csv(allruns, os.path.join(d, "lawcompare_runs.csv"))
+        write_csv(dev, os.path.join(d, "lawcompare_deviations.csv"))
+        write_csv(summ, os.path.join(d, "lawcompare_summary.csv"))
         with open(os.path.join(d, "lawcompare.md"), "w") as f:
             f.write("\n".join(md))
     plot(runs, dev, os.path.join(out, "lawcompare.png"))
@@ -208,7 +206,7 @@ def plot(runs, dev, path):
     az.set_xticks(range(len(cases)))
     az.set_xticklabels(["mu_r %g\nmu_s %g\nphi %.2f" % tuple(r) for r in cases.itertuples(index=False)], fontsize=6)
     fig.tight_layout()
-    fig.savefig(path, dpi=130)
+    save_figure(fig, path, dpi=130)
     plt.close(fig)
 
 

@@ -37,6 +37,7 @@ import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 
 import packing                       # noqa: E402  (pure-Python helpers only)
 import parameters as P               # noqa: E402
+from granshear_analysis.files import write_atomic  # noqa: E402
 
 from settings import PAPER_SETTING, PHI_PAPER, QUICK_CANDIDATES, fixed_setting  # noqa: E402,F401  (re-exported)
 
@@ -105,18 +106,13 @@ def lines(profile):
     return out
 
 
-def write_lines(path, rows, cols, comment, scene="lebc"):
+def write_lines(path, rows, cols, comment, scene="lebc", names=None):
     """A yade-batch table (atomically): a comment line, the header, one line per row named
-    by parameters.run_name, the values of `cols` in Python's repr (the table's evaluation
-    reads them back exactly).  The one writer of study tables."""
-    os.makedirs(os.path.dirname(os.path.abspath(path)) or ".", exist_ok=True)
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        f.write("# %s\n" % comment)
-        f.write(" ".join(["description"] + list(cols)) + "\n")
-        for r in rows:
-            f.write(" ".join([description(r, scene)] + [repr(r[c]) for c in cols]) + "\n")
-    os.replace(tmp, path)
+    by parameters.run_name (or by `names`, one per row), the values of `cols` in Python's
+    repr (the table's evaluation reads them back exactly).  The one writer of study tables."""
+    names = [description(r, scene) for r in rows] if names is None else list(names)
+    write_atomic(path, "".join(["# %s\n" % comment, " ".join(["description"] + list(cols)) + "\n"] + [
+        " ".join([n] + [repr(r[c]) for c in cols]) + "\n" for n, r in zip(names, rows)]))
 
 
 def write_table(profile, path):

@@ -26,6 +26,7 @@ import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 from yade import O, utils  # noqa: E402
 
 import parameters as P  # noqa: E402
+from granshear_analysis.files import write_atomic  # noqa: E402
 
 strain, every, warm = (float(os.environ.get("STRAIN", 3.0)), float(os.environ.get("EVERY", 0.02)),
                        int(os.environ.get("WARM", 3000)))
@@ -58,8 +59,7 @@ pos = [(r["strain"], math.log(r["max_dx_d"])) for r in rows if 0 < r["max_dx_d"]
 slope = float(np.polyfit(*zip(*pos), 1)[0]) if len(pos) >= 2 else None      # d ln|dx| / d strain
 res = {"scene": os.environ["SCENE"], "N": len(O.bodies), "dt_s": O.dt, "gamma": gamma, "rows": rows,
        "growth_per_strain": slope, "efold_strain": 1.0 / slope if slope else None}
-with open(os.environ["OUT"], "w") as f:
-    json.dump(res, f, indent=1)
+write_atomic(os.environ["OUT"], json.dumps(res, indent=1))
 print("roundoff_growth: N %d, e-folding strain %s; max |dx|/d and |dtau|/tau per 0.5 of strain:" % (
     len(O.bodies), "%.3g" % res["efold_strain"] if slope else "?"))
 for r in rows[::max(1, int(round(0.5 / every)))]:

@@ -21,6 +21,7 @@ ROOT = os.path.dirname(HERE)
 SCENE = os.path.join(ROOT, "yade_scripts", "lebc_shear.py")
 sys.path.insert(0, ROOT)
 import granshear_path  # noqa: E402,F401  (its folders on sys.path)
+import profiles  # noqa: E402
 from granshear_analysis import results  # noqa: E402
 BASE = dict(N=200, phi=0.60, mu_s=0.5, mu_r=0.1, gamma=100.0, strain_end=0.6, window_start=0.3,
             window_end=0.6, sample_strain=0.01, checkpoint_strain=0.0)
@@ -45,9 +46,9 @@ def run_case(name, over, out):
     folder = os.path.join(out, desc)
     table = os.path.join(folder, "case.table")
     os.makedirs(folder, exist_ok=True)
-    with open(table, "w") as f:
-        f.write("description " + " ".join(p) + "\n" + desc + " " + " ".join(repr(v) for v in p.values()) + "\n")
-    env = dict(os.environ, GRANSHEAR_RESULTS=folder, YADE_BATCH=table + ":2", OMP_NUM_THREADS="1")
+    profiles.write_lines(table, [p], list(p), "granshear stability case %s (studies/stability.py)" % name,
+                         names=[desc])
+    env = dict(os.environ, GRANSHEAR_RESULTS=folder, YADE_BATCH=table + ":3", OMP_NUM_THREADS="1")
     env.pop("DISPLAY", None)
     t0 = time.time()
     try:
