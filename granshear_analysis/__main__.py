@@ -34,6 +34,17 @@ analysed; the replicate means and SDs are written in the layout of the paper's T
 
 
 def main(argv=None):
+    """`python3 -m granshear_analysis`: report, ft4, calibrate.
+
+    Parameters
+    ----------
+    argv : list of str or None
+
+    Returns
+    -------
+    int
+        The exit code: 0, or 2 on bad input (one message, no traceback).
+    """
     ap = argparse.ArgumentParser(prog="python3 -m granshear_analysis",
                                  description="Yield loci of FT4 shear tests and of simulated shear.")
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -98,8 +109,18 @@ def main(argv=None):
 
 
 def ft4_command(a):
-    """The shear-cell analysis of a user's file: everything read and checked before the
-    output folder is made; exit 2 with one message, never a traceback, on bad input."""
+    """The shear-cell analysis of a user's file: everything read and checked before the output
+    folder is made; exit 2 with one message, never a traceback, on bad input.
+
+    Parameters
+    ----------
+    a : argparse.Namespace
+
+    Returns
+    -------
+    int
+        The exit code.
+    """
     from . import shearcell_io, sheartest_report
     try:
         if a.fallback not in ("end-point", "raise"):

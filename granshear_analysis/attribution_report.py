@@ -22,7 +22,20 @@ def _f(x, fmt="%+.3f"):
 
 
 def attribution_rows(screen, setting_text):
-    """The attribution table's rows from the screen's analysis (one per variant but the base)."""
+    """The attribution table's rows from the screen's analysis, one per variant but the base.
+
+    Parameters
+    ----------
+    screen : DataFrame
+        studies/attribution.py's analyse (per variant, against the base).
+    setting_text : str
+        The screen's setting, as the table's setting column says it.
+
+    Returns
+    -------
+    DataFrame
+        COLUMNS: cause, reading, setting, the effects on tau/sigma and mu_i, SE, z, counts, cost.
+    """
     out = []
     for r in screen.itertuples():
         if r.variant == "base":
@@ -45,7 +58,29 @@ def _md(df, floatfmt=4):
 
 def write(screen, out, setting, phi, se_target, z_counts, source, stress=None, stress_source="", law_rows=None,
           campaign_col=None, paper_mu_i=None):
-    """docs/PAPER_COMPARISON.md from the committed rows; returns a one-line summary."""
+    """docs/PAPER_COMPARISON.md from the committed rows: the gap, the rule, the attribution
+    table with the seed-by-seed effects, the stress readings (cause 5), the law comparison
+    (cause 6), what is not yet measured and what remains unexplained.
+
+    Parameters
+    ----------
+    screen : DataFrame
+        studies/attribution.py's analyse.
+    out : str
+        The page's path.
+    setting, phi, se_target, z_counts, source
+        The screen's setting, its phi, the rule's SE target and |z|, the rows' source.
+    stress, law_rows, campaign_col : DataFrame or None
+        The stress readings, the law comparison's summary, the campaign's series.
+    stress_source : str
+    paper_mu_i : float or None
+        Table 5's mu_i at the screen's setting.
+
+    Returns
+    -------
+    str
+        A one-line summary ("wrote ... (k variants screened, m count)").
+    """
     setting_text = "mu_s %g, N %d, tc/%g, gamma*t to %g, window %g-%g, phi %s" % (
         setting["mu_s"], setting["N"], 1 / setting["dt_frac"], setting["strain_end"], setting["window_start"],
         setting["window_end"], "/".join("%g" % p for p in phi))

@@ -32,8 +32,27 @@ class CalibrationError(ValueError):
 
 
 def series_table(col, rows, setting_cols=("N", "dt_frac", "strain_end", "window_start", "window_end", "gamma")):
-    """The series of runtable.column(rows) with the one setting they share; refuses rows
-    that mix settings (never averaged silently) and fewer than 3 series."""
+    """The series of runtable.column(rows) with the one setting they share.
+
+    Parameters
+    ----------
+    col : DataFrame
+        runtable.column's series.
+    rows : DataFrame
+        The run-table rows they come from.
+    setting_cols : tuple of str
+        The columns that must be one value over all rows.
+
+    Returns
+    -------
+    DataFrame
+        col itself, once checked.
+
+    Raises
+    ------
+    CalibrationError
+        Rows that mix settings (never averaged silently), or fewer than 3 series.
+    """
     for c in setting_cols:
         if c in rows and rows[c].nunique() > 1:
             raise CalibrationError("the simulation rows mix settings: %s takes %s; calibrate on one profile"
@@ -113,8 +132,19 @@ class GP:
 
 
 def loo(gp):
-    """Leave-one-series-out: (rms error, rms z), z = error / sqrt(v + se^2), each series
-    predicted by the surrogate of the others (the same hyperparameters)."""
+    """Leave-one-series-out cross-validation of a surrogate: each series predicted by the
+    surrogate of the others (the same hyperparameters), error = m - y and
+    z = error / sqrt(v + se^2).
+
+    Parameters
+    ----------
+    gp : GP
+
+    Returns
+    -------
+    (float, float)
+        rms error and rms z (about 1 when the surrogate's variance is honest).
+    """
     err, z = [], []
     unscale = lambda x: x * np.array([BOX["mu_s"][1] - BOX["mu_s"][0], BOX["mu_r"][1] - BOX["mu_r"][0]]) + \
         np.array([BOX["mu_s"][0], BOX["mu_r"][0]])
@@ -127,7 +157,18 @@ def loo(gp):
 
 
 def grid(n_s=81, n_r=41):
-    """The (mu_s, mu_r) grid over BOX: (points n x 2, shape)."""
+    """The (mu_s, mu_r) grid over BOX.
+
+    Parameters
+    ----------
+    n_s, n_r : int
+        Points along mu_s and mu_r.
+
+    Returns
+    -------
+    (ndarray, tuple)
+        The points (n x 2) and the grid's shape (n_s, n_r).
+    """
     s = np.linspace(*BOX["mu_s"], n_s)
     r = np.linspace(*BOX["mu_r"], n_r)
     S, R = np.meshgrid(s, r, indexing="ij")
@@ -136,7 +177,20 @@ def grid(n_s=81, n_r=41):
 
 def posterior(gps, targets, points):
     """The normalised posterior on the grid points: a flat prior over BOX times, for each
-    (surrogate, (value, se)), N(value | m(x), se^2 + v(x))."""
+    (surrogate, (value, se)), the likelihood N(value | m(x), se^2 + v(x)).
+
+    Parameters
+    ----------
+    gps : list of GP
+    targets : list of (float, float)
+        Each surrogate's target value and SE.
+    points : ndarray (n x 2)
+
+    Returns
+    -------
+    ndarray
+        The posterior per point, summing to 1.
+    """
     logp = np.zeros(len(points))
     for gp, (t, se) in zip(gps, targets):
         m, v = gp.predict(points)
@@ -147,7 +201,17 @@ def posterior(gps, targets, points):
 
 
 def credible_region(post, level=0.95):
-    """Mask of the highest-posterior grid cells whose total is `level`."""
+    """The highest-posterior grid cells whose total is `level`.
+
+    Parameters
+    ----------
+    post : ndarray
+    level : float
+
+    Returns
+    -------
+    ndarray of bool
+    """
     order = np.argsort(post)[::-1]
     cum = np.cumsum(post[order])
     keep = order[: int(np.searchsorted(cum, level)) + 1]
@@ -157,15 +221,38 @@ def credible_region(post, level=0.95):
 
 
 def extent(points, mask):
-    """{'mu_s': (lo, hi), 'mu_r': (lo, hi), 'area_share'} of a region."""
+    """The extent of a region of the grid.
+
+    Parameters
+    ----------
+    points : ndarray (n x 2)
+    mask : ndarray of bool
+
+    Returns
+    -------
+    dict
+        mu_s: (lo, hi), mu_r: (lo, hi), area_share (the region's share of the grid).
+    """
     sel = points[mask]
     return {"mu_s": (float(sel[:, 0].min()), float(sel[:, 0].max())),
             "mu_r": (float(sel[:, 1].min()), float(sel[:, 1].max())), "area_share": float(mask.mean())}
 
 
 def reach(gp, target, points):
-    """How close the surrogate comes to the target: (nearest |m - t| over the grid in units
-    of the combined SE, the point, its m)."""
+    """How close the surrogate comes to the target over the grid.
+
+    Parameters
+    ----------
+    gp : GP
+    target : (float, float)
+        Value and SE.
+    points : ndarray (n x 2)
+
+    Returns
+    -------
+    (float, tuple, float)
+        The nearest |m - t| in units of the combined SE sqrt(se^2 + v), the point, its m.
+    """
     t, se = target
     m, v = gp.predict(points)
     z = np.abs(m - t) / np.sqrt(se * se + v)

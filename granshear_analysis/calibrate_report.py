@@ -29,7 +29,29 @@ def _sha(path):
 
 
 def targets(path, material, which="steady", granules=None):
-    """{'mu_i': (value, se, how), 'phi': {'bulk': (v, se), 'tap': (v, se)}, 'source': ...}."""
+    """The calibration's targets for one material: the steady mu_i of its shear-cell tests
+    (sheartest.analyse; SE = SD over replicates / sqrt(n)) and its bulk and tapped solid
+    fractions rho / rho_eff (the paper's Table 1).
+
+    Parameters
+    ----------
+    path : str
+        Shear points (shearcell_io.read_input).
+    material : str
+    which : {'steady', 'incipient'}
+    granules : str or None
+        The Table 1 name, if it differs from the material's.
+
+    Returns
+    -------
+    dict
+        mu_i: (value, se, how), phi: {'bulk': (v, se), 'tap': (v, se)}, source.
+
+    Raises
+    ------
+    CalibrationError
+        An RST results table, or a material the file lacks.
+    """
     data = io.read_input(path)
     if data.kind != "points":
         raise cal.CalibrationError("%s: calibrate needs shear points (a yield locus), not an RST results table" % path)
@@ -58,17 +80,42 @@ def targets(path, material, which="steady", granules=None):
 
 def local_rows(folder, held):
     """The run-table rows of the complete result files in `folder` that the table does not
-    hold (a machine's own runs not yet committed), as a tidy table."""
+    hold (a machine's own runs not yet committed).
+
+    Parameters
+    ----------
+    folder : str
+    held : set of str
+        The keys the committed table has.
+
+    Returns
+    -------
+    DataFrame
+        Tidy rows (runtable.flatten).
+    """
     rows = [runtable.flatten(runtable.run_row(r, key)) for key, r in results.complete(folder)
             if key not in held]
     return pd.DataFrame(rows)
 
 
 def simulations(runs_path, law="cohfrict", local=None):
-    """(series table with mu_i, mu_i_se, phi_c, phi_c_se, the rows used): runtable.column of
-    the run table's rows of one law (with the complete local results of `local` it lacks),
-    and the critical phi of each series by the campaign report's points (phi_c_se: the
-    bootstrap's robust SD)."""
+    """The simulated series of one law: runtable.column of the run table's rows (with the
+    complete local results of `local` it lacks), and the critical phi of each series by the
+    campaign report's points (phi_c_se: the bootstrap's robust SD).
+
+    Parameters
+    ----------
+    runs_path : str
+        A run table.
+    law : str
+    local : str or None
+        A results folder of this machine.
+
+    Returns
+    -------
+    (DataFrame, DataFrame)
+        The series (mu_i, mu_i_se, phi_c, phi_c_se, ...) and the rows used.
+    """
     from .campaign_report import as_points
     from .simulation import critical_phi
     rows = runtable.read(runs_path)
@@ -90,7 +137,22 @@ def simulations(runs_path, law="cohfrict", local=None):
 
 
 def run(a):
-    """The calibrate command; returns the lines to print."""
+    """The calibrate command: targets, simulations, surrogates, posterior, the answer and the
+    next runs, written to a.out (calibration.json, calibration_map.png, next_runs.csv).
+
+    Parameters
+    ----------
+    a : argparse.Namespace
+
+    Returns
+    -------
+    list of str
+        The lines to print.
+
+    Raises
+    ------
+    CalibrationError
+    """
     t = targets(a.data, a.material, a.which, a.granules)
     col, rows = simulations(a.runs, a.law, a.local)
     results = {}

@@ -27,9 +27,25 @@ LABEL_LAW = {"frictvisco": "frictvisco (normal dashpot, no tangential dashpot)",
 
 
 def paper_column(col, paper, gamma=100.0):
-    """Our mu_i per series beside the paper's Table 5 at `gamma`: diff = ours - paper,
-    z = diff / sqrt(mu_i_se^2 + mu_i_se_paper^2), and whether the series meets its SE
-    target (runtable SE(mu_i) <= target[mu_r])."""
+    """Our mu_i per series beside the paper's Table 5,
+
+        diff = ours - paper,   z = diff / sqrt(mu_i_se^2 + mu_i_se_paper^2),
+
+    mu_i_se_paper the paper's own likely noise (runtable.column), and whether the series
+    meets its SE target (SE(mu_i) <= SE_TARGET[mu_r], from a measured seed scatter).
+
+    Parameters
+    ----------
+    col : DataFrame
+        runtable.column's series.
+    paper : DataFrame
+        Table 5 (data/paper).
+    gamma : float
+
+    Returns
+    -------
+    DataFrame
+    """
     if col.empty:
         return col
     pub = paper[np.isclose(paper.gamma_1_s, gamma)][["mu_s", "mu_r", "mu_i"]].rename(columns={"mu_i": "mu_i_paper"})
@@ -55,11 +71,23 @@ def _pair(a, b, what, setting, pa=None, pb=None, sea_p=None, seb_p=None):
 
 
 def effects(col, paper, gamma=100.0):
-    """The paper's effects, ours beside its own, each with an SE and a z-score:
-    mu_r 0 -> 0.1 and 0.1 -> 0.2 at each mu_s within cohfrict (one law: the rolling effect
-    alone), the same from frictvisco at mu_r 0 (the default law's column), the law at
-    mu_r 0 (cohfrict - frictvisco), and the mu_s trend at each (mu_r, law): the weighted
-    least-squares slope d mu_i / d mu_s over the series (weights 1/SE^2)."""
+    """The paper's effects, ours beside its own, each with an SE and a z-score: mu_r 0 -> 0.1
+    and 0.1 -> 0.2 at each mu_s within cohfrict (one law: the rolling effect alone), the same
+    from frictvisco at mu_r 0 (the default law's column), the law at mu_r 0 (cohfrict -
+    frictvisco), and the mu_s trend at each (mu_r, law): the weighted least-squares slope
+    d mu_i / d mu_s over the series (weights 1 / SE^2).
+
+    Parameters
+    ----------
+    col, paper : DataFrame
+        As in paper_column.
+    gamma : float
+
+    Returns
+    -------
+    DataFrame
+        One row per effect: effect, at, ours, se, z, and the paper's beside it.
+    """
     if col.empty:
         return pd.DataFrame()
     pub = {(r.mu_s, r.mu_r): r.mu_i for r in paper[np.isclose(paper.gamma_1_s, gamma)].itertuples()}
@@ -161,9 +189,19 @@ def shorter_run(rows, strain_end=12.0, cut=8.0):
 
 
 def as_points(rows):
-    """The seed-averaged points per series and phi in the columns of simulation.run_row
-    (scene carries the law, so that its SERIES grouping keeps the laws apart): tau, sigma
-    and tau/sigma with their scaled SEs (runtable.series_points), tau d/kn, the overlap."""
+    """The seed-averaged points per series and phi in the columns of simulation.run_row (scene
+    carries the law, so that its SERIES grouping keeps the laws apart): tau, sigma and
+    tau/sigma with their scaled SEs (runtable.series_points), tau d/kn, the overlap.
+
+    Parameters
+    ----------
+    rows : DataFrame
+        Run-table rows.
+
+    Returns
+    -------
+    DataFrame
+    """
     if not len(rows):
         return pd.DataFrame()
     factors = rt.scatter_factors(rows)
@@ -192,7 +230,23 @@ def _md(df, floatfmt=4):
 
 
 def figures(points, col, crit, paper, out, label):
-    """Figs. 4, 5, 7 and 10 of the paper from the campaign's points; returns {name: path}."""
+    """Figs. 4, 5, 7 and 10 of the paper from the campaign's points.
+
+    Parameters
+    ----------
+    points : DataFrame
+        as_points's.
+    col, crit, paper : DataFrame
+        The series (runtable.column), the critical phi, Table 5.
+    out : str
+    label : str
+        The caption's setting.
+
+    Returns
+    -------
+    dict
+        {name: path} of the figures drawn.
+    """
     from . import plots
     made = {}
     for law, g in points.groupby("contact_law"):

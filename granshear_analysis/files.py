@@ -14,9 +14,22 @@ def _umask_mode():
 
 @contextlib.contextmanager
 def replacing(path, mode=None):
-    """A temporary path in path's folder (made if missing) with path's extension, for a
-    writer to fill; on a normal exit it is fsynced and renamed over `path`, on an exception
-    removed.  `mode`: the new file's permissions (default what open() would give).
+    """A temporary path for a writer to fill, renamed over `path` when the writer is done.
+
+    The temporary file is made in path's folder (made if missing) with path's extension; on a
+    normal exit it is fsynced and renamed over `path` (a reader sees the old file or the new
+    one), on an exception removed.
+
+    Parameters
+    ----------
+    path : str
+    mode : int or None
+        The new file's permissions; default what open() would give (0666 less the umask).
+
+    Yields
+    ------
+    str
+        The temporary path.
 
     Examples
     --------
@@ -40,20 +53,57 @@ def replacing(path, mode=None):
 
 
 def write_atomic(path, text, mode=None):
-    """Write `text` (str, or bytes) to `path` through `replacing`."""
+    """Write `text` to `path` through `replacing`.
+
+    Parameters
+    ----------
+    path : str
+    text : str or bytes
+    mode : int or None
+        As in replacing.
+
+    Returns
+    -------
+    None
+    """
     with replacing(path, mode) as tmp:
         with open(tmp, "wb" if isinstance(text, bytes) else "w") as f:
             f.write(text)
 
 
 def write_csv(frame, path, **kw):
-    """A pandas DataFrame as CSV (no index unless asked) through `replacing`."""
+    """A DataFrame as CSV through `replacing`.
+
+    Parameters
+    ----------
+    frame : DataFrame
+    path : str
+    **kw
+        DataFrame.to_csv's options (index=False unless given).
+
+    Returns
+    -------
+    None
+    """
     kw.setdefault("index", False)
     write_atomic(path, frame.to_csv(**kw))
 
 
 def save_figure(fig, path, **kw):
-    """A matplotlib figure saved through `replacing` (its format from path's extension)."""
+    """A matplotlib figure saved through `replacing`.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    path : str
+        Its extension names the format unless format= is given.
+    **kw
+        Figure.savefig's options (dpi, ...).
+
+    Returns
+    -------
+    None
+    """
     fmt = kw.pop("format", os.path.splitext(path)[1].lstrip(".") or None)
     with replacing(path) as tmp:
         fig.savefig(tmp, format=fmt, **kw)

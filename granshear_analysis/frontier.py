@@ -37,7 +37,18 @@ RECOMMENDED_CSV = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(_
 
 def pareto_front(cost, error):
     """Boolean mask of the Pareto-optimal points (minimise both cost and error): a point is
-    on the front if no other point has cost <= and error <= with one of them strictly less."""
+    on the front if no other point has cost <= and error <= with one of them strictly less.
+
+    Parameters
+    ----------
+    cost, error : array_like
+        One value per point.
+
+    Returns
+    -------
+    ndarray of bool
+        True on the front.
+    """
     cost = np.asarray(cost, dtype=float)
     error = np.asarray(error, dtype=float)
     n = cost.size
@@ -52,7 +63,21 @@ def pareto_front(cost, error):
 
 
 def errors(value, se, ref_value, ref_se):
-    """(diff, relative diff, diff in combined SEs) of a result against its reference."""
+    """(diff, relative diff, diff in combined SEs) of a result against its reference.
+
+    Parameters
+    ----------
+    value, se : float
+        A result and its SE.
+    ref_value, ref_se : float
+        The reference's.
+
+    Returns
+    -------
+    (float, float, float)
+        diff = value - ref_value, diff / ref_value (NaN at ref 0), |diff| / sqrt(se^2 + ref_se^2)
+        (inf at a zero combined SE).
+    """
     diff = value - ref_value
     comb = math.hypot(se, ref_se)
     return diff, diff / ref_value if ref_value else math.nan, abs(diff) / comb if comb > 0 else math.inf
@@ -65,7 +90,18 @@ def reference_value(values, ses):
     the uncertainty of one run of the setting, = max(sd, mean block SE), where sd is the
     realizations' standard deviation (ddof 1): the scatter a user of that setting meets, which
     a block SE can understate, never taken below what the block SEs already say (a small n
-    can draw a small sd by chance); se_mean = se_run / sqrt(n)."""
+    can draw a small sd by chance); se_mean = se_run / sqrt(n).
+
+    Parameters
+    ----------
+    values, ses : array_like
+        The realizations' values and block SEs.
+
+    Returns
+    -------
+    (float, float, float)
+        mean, se_mean, se_run.
+    """
     v, s = np.asarray(values, dtype=float), np.asarray(ses, dtype=float)
     if v.size == 0:
         raise ValueError("reference_value: no realization")
@@ -77,7 +113,19 @@ def reference_value(values, ses):
 
 def select_cheapest(table, bound, cost_col="wall_s", error_col="abs_diff"):
     """The row of `table` with the least cost among those whose error_col <= bound; None if
-    no row qualifies."""
+    no row qualifies.
+
+    Parameters
+    ----------
+    table : DataFrame
+    bound : float
+    cost_col, error_col : str
+
+    Returns
+    -------
+    Series or None
+        The row.
+    """
     ok = table[table[error_col] <= bound]
     if ok.empty:
         return None
@@ -87,18 +135,55 @@ def select_cheapest(table, bound, cost_col="wall_s", error_col="abs_diff"):
 def window_variant(series, start, end, value_fn):
     """A result recomputed from a stored time series over another averaging window:
     value_fn(selected series) -> (mean, se).  Sampling never changes the trajectory, so
-    window and sampling-interval variants need no new run."""
+    window and sampling-interval variants need no new run.
+
+    Parameters
+    ----------
+    series : dict
+        The stored series (a strain column among them).
+    start, end : float
+        The window in gamma*t.
+    value_fn : callable
+
+    Returns
+    -------
+    (float, float)
+        value_fn's mean and SE.
+    """
     strain = np.asarray(series["strain"])
     sel = (strain >= start - 1e-12) & (strain <= end + 1e-12)
     return value_fn({k: np.asarray(v, dtype=float)[sel] for k, v in series.items()})
 
 
 def subsample(series, every):
-    """Every `every`-th sample of a series (a coarser sampling interval)."""
+    """Every `every`-th sample of a series (a coarser sampling interval).
+
+    Parameters
+    ----------
+    series : dict
+    every : int
+
+    Returns
+    -------
+    dict
+        The same keys, every `every`-th sample.
+    """
     return {k: list(v)[::every] for k, v in series.items()}
 
 
 def table_markdown(df, cols):
+    """A Markdown table of some columns of a DataFrame.
+
+    Parameters
+    ----------
+    df : DataFrame
+    cols : list of str
+
+    Returns
+    -------
+    str
+        Floats to 4 significant digits; other values, NaN among them, as str.
+    """
     lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     for _, r in df.iterrows():
         cells = []
@@ -110,11 +195,30 @@ def table_markdown(df, cols):
 
 
 def as_frame(rows):
+    """A list of row dicts as a DataFrame (the empty list too).
+
+    Parameters
+    ----------
+    rows : list of dict
+
+    Returns
+    -------
+    DataFrame
+    """
     return pd.DataFrame(rows)
 
 
 def load_recommended(path=RECOMMENDED_CSV):
-    """The recommendations table, or None if it was never written."""
+    """The recommendations table, or None if it was never written.
+
+    Parameters
+    ----------
+    path : str
+
+    Returns
+    -------
+    DataFrame or None
+    """
     return pd.read_csv(path) if os.path.exists(path) else None
 
 
@@ -123,7 +227,17 @@ def expected_error_text(profile, recommended):
     per-case recommendations (a table like studies/reference/frontier_recommended.csv:
     case, reference, reference_se, quick_setting, quick_seeds, quick_error, quick_error_se,
     quick_rel_error, quick_rms_error, paper_equivalent, paper_equivalent_error).  Says so when
-    nothing was measured."""
+    nothing was measured.
+
+    Parameters
+    ----------
+    profile : str
+    recommended : DataFrame or None
+
+    Returns
+    -------
+    str
+    """
     need = {"case", "reference_se", "quick_setting", "quick_seeds", "quick_error", "quick_error_se",
             "quick_rel_error", "quick_rms_error", "paper_equivalent", "paper_equivalent_error"}
     if recommended is None or len(recommended) == 0 or not need <= set(recommended.columns):
@@ -212,7 +326,16 @@ class Design:
 
 
 def is_realization(setting, ref_name):
-    """True for the reference run itself and its other seeds ('fin', 'fin_seed2' of 'fin')."""
+    """True for the reference run itself and its other seeds ('fin', 'fin_seed2' of 'fin').
+
+    Parameters
+    ----------
+    setting, ref_name : str
+
+    Returns
+    -------
+    bool
+    """
     return setting == ref_name or (isinstance(ref_name, str) and setting.startswith(ref_name + "_seed"))
 
 
@@ -231,7 +354,20 @@ def compare(df, design):
     one of N and dt (a cut-short study may lack 'fin'), a quick candidate (compared as a
     whole) only with 'fin'.  Rows without tau_dkn (the oldest committed ones) keep their
     tau d/kn differences.  A case without a reference run keeps its rows, uncompared
-    (reference NaN), until one is measured.  Pareto front per compared case."""
+    (reference NaN), until one is measured.  Pareto front per compared case.
+
+    Parameters
+    ----------
+    df : DataFrame
+        One row per measured (case, setting).
+    design : Design
+
+    Returns
+    -------
+    DataFrame
+        df with the reference, the differences, the combined SEs, rms_error_mu_app and
+        pareto, sorted by case.
+    """
     out = df.copy()
     for c in design.csv_cols:
         if c not in out.columns:
@@ -282,7 +418,18 @@ def pareto(rows, design):
     """Per row of one case: on the Pareto front of error against wall time?  A run, window
     or sampling is a point of its own (rms_error_mu_app); a quick candidate is one point, its
     seeds' rms difference at their mean wall time (quick_table), and all its seeds share
-    its answer."""
+    its answer.
+
+    Parameters
+    ----------
+    rows : DataFrame
+        One case's compared rows.
+    design : Design
+
+    Returns
+    -------
+    list of bool
+    """
     plain, qt = rows[rows.kind != "quick"], quick_points(rows, design)
     on = pareto_front(np.r_[plain.wall_s, qt.wall_s], np.r_[plain.rms_error_mu_app, qt.rms_error])
     flag, by_candidate = dict(zip(plain.index, on[:len(plain)])), dict(zip(qt.candidate, on[len(plain):]))
@@ -294,7 +441,21 @@ def mu_i_table(df, selected, design):
     """The internal friction coefficient mu_i of each setting that both cases of design.mu_i_pair
     have (the slope of the two-point yield locus tau against sigma, phi 0.58 and 0.60 at
     the same mu_s, mu_r and gamma), against the reference's: a setting compared in both
-    cases (finite diff_mu_app) with the same reference.  Cost: both runs."""
+    cases (finite diff_mu_app) with the same reference.  Cost: both runs.
+
+    Parameters
+    ----------
+    df : DataFrame
+        The compared rows.
+    selected : dict
+        {case: (reference name, {setting: series})} of the cases whose reference run is here.
+    design : Design
+
+    Returns
+    -------
+    DataFrame
+        Per setting: mu_i, its SE, the reference's, the difference and cost; sorted by wall time.
+    """
     a, b = design.mu_i_pair
     if a not in selected or b not in selected or selected[a][0] != selected[b][0]:
         return as_frame([])
@@ -323,7 +484,16 @@ def mu_i_table(df, selected, design):
 def mean_se_over_runs(values, ses):
     """(mean, SE) of one setting's runs: a single run's own block SE; over seeds, their
     standard deviation / sqrt(n), since a run's block SE understates the scatter from seed
-    to seed (quick_table, seed_sd_over_se)."""
+    to seed (quick_table, seed_sd_over_se).
+
+    Parameters
+    ----------
+    values, ses : array_like
+
+    Returns
+    -------
+    (float, float)
+    """
     v = np.asarray(values, dtype=float)
     if v.size == 1:
         return float(v[0]), float(np.asarray(ses, dtype=float)[0])
@@ -336,7 +506,20 @@ def rate_table(every, design):
     candidate taken over its seeds, tau/sigma of the slow case minus the fast one's,
     diff = x_slow - x_fast with SE sqrt(se_slow^2 + se_fast^2) (each from
     _mean_se_over_runs), and tau d/kn's ratio r - 1 = t_slow/t_fast - 1 with SE
-    r sqrt((se_slow/t_slow)^2 + (se_fast/t_fast)^2) (NaN where a case's rows lack tau d/kn)."""
+    r sqrt((se_slow/t_slow)^2 + (se_fast/t_fast)^2) (NaN where a case's rows lack tau d/kn).
+
+    Parameters
+    ----------
+    every : DataFrame
+        Every measured row.
+    design : Design
+
+    Returns
+    -------
+    DataFrame
+        Per setting: tau/sigma of both cases, diff, its SE and in SEs, tau d/kn of both and
+        rel_diff_tau_dkn with its SE.
+    """
     slow, fast = design.rate_pair
     if every.empty:
         return as_frame([])
@@ -359,7 +542,18 @@ def rate_table(every, design):
 
 
 def rate_lines(rt, design):
-    """The Markdown section of rate_table(rt)."""
+    """The Markdown section of rate_table(rt).
+
+    Parameters
+    ----------
+    rt : DataFrame
+        rate_table's.
+    design : Design
+
+    Returns
+    -------
+    list of str
+    """
     slow, fast = (design.cases[c] for c in design.rate_pair)
     head = ["## The shear rate (%s against %s)" % design.rate_pair, "",
             "%s (gamma %g 1/s) minus %s (gamma %g 1/s), both mu_s %g, mu_r %g, phi %.2f, per setting both have"
@@ -381,7 +575,20 @@ def provisional_table(every, design):
     (a quick candidate over its seeds, _mean_se_over_runs), tau/sigma minus the proxy's with
     the combined SE, a single run's rms difference sqrt(mean (x_i - x_proxy)^2) and tau d/kn's
     ratio - 1.  Provisional: the proxy carries its own error from the reference (measured
-    in the other cases: proxy_check) and one realization's noise."""
+    in the other cases: proxy_check) and one realization's noise.
+
+    Parameters
+    ----------
+    every : DataFrame
+    design : Design
+        design.proxy names the proxy setting.
+
+    Returns
+    -------
+    DataFrame
+        Per (case, setting): mu_app, the proxy's, diff_mu_app with SE and in SEs,
+        rms_error_mu_app, rel_diff_tau_dkn, wall_s.
+    """
     proxy = design.proxy
     rows = []
     for case, g in (every.groupby("case") if proxy and not every.empty else ()):
@@ -403,14 +610,39 @@ def provisional_table(every, design):
 
 def proxy_check(df, design):
     """How far the proxy of provisional_table is from the reference where both are measured:
-    (case, diff_mu_app, diff_mu_app_in_se) of its compared rows."""
+    (case, diff_mu_app, diff_mu_app_in_se) of its compared rows.
+
+    Parameters
+    ----------
+    df : DataFrame
+        The compared rows.
+    design : Design
+
+    Returns
+    -------
+    list of (str, float, float)
+    """
     proxy = design.proxy
     r = df[(df.setting == proxy) & df.diff_mu_app.notna()] if not df.empty else df
     return list(zip(r.case, r.diff_mu_app, r.diff_mu_app_in_se)) if len(r) else []
 
 
 def provisional_lines(pt, df, design):
-    """The Markdown section of provisional_table(pt), with proxy_check(df, design)."""
+    """The Markdown section of provisional_table(pt), with proxy_check(df, design).
+
+    Parameters
+    ----------
+    pt : DataFrame
+        provisional_table's.
+    df : DataFrame
+        The compared rows.
+    design : Design
+
+    Returns
+    -------
+    list of str
+        Empty when pt is.
+    """
     if pt.empty:
         return []
     check = ", ".join("%s %+.4f (%.1f SE)" % c for c in proxy_check(df, design))
@@ -425,7 +657,17 @@ def provisional_lines(pt, df, design):
 
 def quick_points(rows, design):
     """quick_table(rows, design), with its candidate, wall_s, rms_error and rms_rel_diff_tau_dkn
-    columns also when no candidate is compared: one point per candidate."""
+    columns also when no candidate is compared: one point per candidate.
+
+    Parameters
+    ----------
+    rows : DataFrame
+    design : Design
+
+    Returns
+    -------
+    DataFrame
+    """
     qt = quick_table(rows, design)
     return qt if not qt.empty else as_frame(
         {"candidate": [], "wall_s": [], "rms_error": [], "rms_rel_diff_tau_dkn": []})
@@ -440,7 +682,20 @@ def quick_table(df, design):
     same of tau d/kn, relative); cost per run.  Whether a
     run's block SE tells its scatter: seed_sd_over_se (tau/sigma) and tau_dkn_sd_over_se
     (tau d/kn), the seeds' standard deviation over their mean block SE (NaN where the rows
-    lack tau_dkn: the oldest committed ones)."""
+    lack tau_dkn: the oldest committed ones).
+
+    Parameters
+    ----------
+    df : DataFrame
+        The compared rows.
+    design : Design
+
+    Returns
+    -------
+    DataFrame
+        Per (case, candidate): seeds, mean, bias and its SE, seed SD, rms_error,
+        rms_rel_diff_tau_dkn, seed_sd_over_se, tau_dkn_sd_over_se, wall_s.
+    """
     q = df[(df.kind == "quick") & df["diff_mu_app"].notna()]
     rows = []
     for (case, cand), g in q.groupby([q.case, q.setting.map(design.candidate)]):
@@ -465,7 +720,19 @@ def quick_table(df, design):
 def recommend_quick(qt, design, min_seeds=2):
     """The quick profile's candidate: over the cases in which every candidate has at least
     `min_seeds` seeds, the one whose worst rms error of a single run is least.  None while no
-    case has them all."""
+    case has them all.
+
+    Parameters
+    ----------
+    qt : DataFrame
+        quick_table's.
+    design : Design
+    min_seeds : int
+
+    Returns
+    -------
+    str or None
+    """
     if qt.empty:
         return None
     ok = qt[qt.seeds >= min_seeds]
@@ -478,7 +745,16 @@ def recommend_quick(qt, design, min_seeds=2):
 
 def equivalence_candidates(df):
     """The rows that may be a paper-equivalent setting: runs, windows and samplings compared
-    with their case's reference, the reference's realizations and the quick candidates left out."""
+    with their case's reference, the reference's realizations and the quick candidates left out.
+
+    Parameters
+    ----------
+    df : DataFrame
+
+    Returns
+    -------
+    DataFrame
+    """
     other = [not is_realization(st, ref) for st, ref in zip(df.setting, df.reference)]
     return df[df.kind.isin(["run", "window", "sampling"]) & df["diff_mu_app"].notna() & other]
 
@@ -486,7 +762,18 @@ def equivalence_candidates(df):
 def paper_equivalent_all_cases(df):
     """The setting for the paper_equivalent profile: of the settings measured (and compared)
     in every case, the cheapest (summed wall time) whose error sqrt(diff^2 + se^2) is within
-    2 se_ref in each case; None if none is."""
+    2 se_ref in each case; None if none is.
+
+    Parameters
+    ----------
+    df : DataFrame
+        The compared rows.
+
+    Returns
+    -------
+    str or None
+        The setting's name.
+    """
     cand = equivalence_candidates(df)
     ok = cand.assign(inside=cand["rms_error_mu_app"] <= 2 * cand["ref_se_mu_app"])
     ncases = df.case.nunique()
@@ -503,7 +790,21 @@ def recommend(df, design, quick=None):
     reference's standard error (so a noisy setting cannot pass by a lucky mean); the
     paper_equivalent profile's setting (within the bound in every case) and its error; and the
     measured error of the quick profile's candidate `quick` (default: the recommended one, else
-    the first quick profile's), over its seeds."""
+    the first quick profile's), over its seeds.
+
+    Parameters
+    ----------
+    df : DataFrame
+        The compared rows.
+    design : Design
+    quick : str or None
+
+    Returns
+    -------
+    DataFrame
+        One row per case: reference, reference_se, paper_equivalent and its error,
+        profile_paper_equivalent, the quick setting's seeds and errors.
+    """
     qt = quick_table(df, design)
     quick = quick or recommend_quick(qt, design) or design.quick_first
     pe_all = paper_equivalent_all_cases(df)

@@ -18,8 +18,23 @@ LOCI = ("linear", "warren-spring")
 
 
 def analyse_replicates(points, which="incipient", prorating="efce", fallback="end-point", locus="linear"):
-    """One row per (material, replicate): the analyse_locus results (or, with
-    locus='warren-spring', those of the curved locus), kPa."""
+    """The yield locus of each replicate of the paper's FT4 data.
+
+    Parameters
+    ----------
+    points : DataFrame
+        Tidy shear points (ft4_io.read_points), kPa.
+    which : {'incipient', 'steady'}
+    prorating : str
+    fallback : {'end-point', 'raise'}
+    locus : {'linear', 'warren-spring'}
+
+    Returns
+    -------
+    DataFrame
+        One row per (material, replicate): analyse_locus's values (or, with
+        locus='warren-spring', analyse_warren_spring's), kPa.
+    """
     if which not in WHICH:
         raise ValueError("which=%r: allowed %s" % (which, ", ".join(WHICH)))
     if locus not in LOCI:
@@ -38,14 +53,37 @@ def analyse_replicates(points, which="incipient", prorating="efce", fallback="en
 
 
 def replicate_stats(results, columns=("tau_c", "mu_i", "mu_e", "sigma_c", "sigma1", "ffc")):
-    """Mean and standard deviation (ddof = 1) over the replicates of each material."""
+    """Mean and standard deviation (ddof 1) over the replicates of each material.
+
+    Parameters
+    ----------
+    results : DataFrame
+        analyse_replicates's rows.
+    columns : tuple of str
+
+    Returns
+    -------
+    DataFrame
+        Per material: <column>_mean, <column>_std and <column>_n.
+    """
     agg = results.groupby("material")[list(columns)].agg(["mean", "std", "count"])
     agg.columns = ["%s_%s" % (c, s if s != "count" else "n") for c, s in agg.columns]
     return agg.reset_index()
 
 
 def paper_table(stats, which):
-    """The layout of Table 2 (incipient) or 3 (steady): 'mean (sd)' to two decimals."""
+    """The layout of the paper's Table 2 (incipient) or 3 (steady): 'mean (sd)' to two decimals.
+
+    Parameters
+    ----------
+    stats : DataFrame
+        replicate_stats's table.
+    which : {'incipient', 'steady'}
+
+    Returns
+    -------
+    DataFrame
+    """
     f = lambda m, s: "%.2f (%.2f)" % (m, s)
     return pd.DataFrame({"Material": stats["material"],
                          "tau_c (kPa)": [f(m, s) for m, s in zip(stats["tau_c_mean"], stats["tau_c_std"])],
@@ -54,5 +92,14 @@ def paper_table(stats, which):
 
 
 def read_published(path):
-    """The published Tables 2 and 3 (data/ft4/published_tables.csv)."""
+    """The published Tables 2 and 3 (data/ft4/published_tables.csv).
+
+    Parameters
+    ----------
+    path : str
+
+    Returns
+    -------
+    DataFrame
+    """
     return pd.read_csv(path, comment="#")

@@ -20,13 +20,32 @@ def _paper_table(data):
 
 
 def read_points(path):
-    """The tidy shear-point table of an FT4 points file, stresses in kPa (columns without
-    unit suffix), one row per point, sorted by material, replicate and point."""
+    """The tidy shear-point table of an FT4 points file (the paper's layout: both tau columns).
+
+    Parameters
+    ----------
+    path : str
+
+    Returns
+    -------
+    DataFrame
+        Stresses in kPa (columns without unit suffix), one row per point, sorted by material,
+        replicate and point.
+    """
     return _paper_table(io.read_input(path, "points", units="kPa", require=BOTH))
 
 
 def read_timeseries(path):
-    """Raw FT4 step series -> the tidy shear-point table (shearcell_io.extract_points: the
-    incipient value the step's maximum, the steady and pre-shear values the means of the
-    last STEADY_FRACTION of their steps)."""
+    """Raw FT4 step series as the tidy shear-point table (shearcell_io.extract_points: the
+    incipient value the step's maximum, the steady and pre-shear values the means of the last
+    STEADY_FRACTION of their steps).
+
+    Parameters
+    ----------
+    path : str
+
+    Returns
+    -------
+    DataFrame
+    """
     return _paper_table(io.read_input(path, "timeseries", units="kPa"))

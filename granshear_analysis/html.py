@@ -47,7 +47,17 @@ window.addEventListener('load',granshearCount);
 
 
 def to_html(markdown, title):
-    """The Markdown page as a standalone HTML page."""
+    """A Markdown page as a standalone HTML page (headings, paragraphs, lists, tables, code,
+    images; the figures by relative path).
+
+    Parameters
+    ----------
+    markdown, title : str
+
+    Returns
+    -------
+    str
+    """
     out, lines, i = [], markdown.split("\n"), 0
     while i < len(lines):
         line = lines[i]
@@ -98,7 +108,17 @@ def to_html(markdown, title):
 
 
 def write_beside(md_path):
-    """index.html beside md_path (its title the page's first heading); returns its path."""
+    """index.html beside a Markdown page, its title the page's first heading.
+
+    Parameters
+    ----------
+    md_path : str
+
+    Returns
+    -------
+    str
+        index.html's path.
+    """
     with open(md_path) as f:
         text = f.read()
     first = next((l.lstrip("# ").strip() for l in text.splitlines() if l.startswith("#")), "granshear report")
@@ -108,12 +128,30 @@ def write_beside(md_path):
 
 
 def figures(html_path):
-    """The image sources an HTML page names."""
+    """The image sources an HTML page names.
+
+    Parameters
+    ----------
+    html_path : str
+
+    Returns
+    -------
+    list of str
+    """
     with open(html_path) as f:
         return re.findall(r'<img src="([^"]+)"', f.read())
 
 
 def missing_figures(html_path):
-    """The figures the page names that are not files beside it."""
+    """The figures an HTML page names that are not files beside it.
+
+    Parameters
+    ----------
+    html_path : str
+
+    Returns
+    -------
+    list of str
+    """
     base = os.path.dirname(html_path)
     return [s for s in figures(html_path) if not os.path.isfile(os.path.join(base, html.unescape(s)))]

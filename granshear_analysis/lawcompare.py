@@ -21,7 +21,18 @@ CASE_KEYS = ("mu_s", "mu_r", "phi")
 
 
 def quantities(result):
-    """{q: mean, q_se: se} of one result file's steady state (QUANTITIES)."""
+    """The steady-state means and SEs of one result file (QUANTITIES).
+
+    Parameters
+    ----------
+    result : dict
+        A loaded result file.
+
+    Returns
+    -------
+    dict
+        {q: mean, q_se: se}.
+    """
     s, d = result["steady"], result["derived"]
     scale = d["d_m"] / d["kn_target_N_m"]
     out = {"mu_app": s["mu_app"]["mean"], "mu_app_se": s["mu_app"]["se"],
@@ -32,10 +43,21 @@ def quantities(result):
 
 
 def deviations(runs, reference):
-    """A row per (case, law other than `reference`) with, per quantity, the deviation from the
-    reference run of the same case: q_diff, q_rel (diff / q_ref), q_se_comb and q_z.
-    `runs` has columns CASE_KEYS, 'law', and q, q_se for q in QUANTITIES.  Cases without a
-    reference run are left out."""
+    """Each law against the reference engine's run of the same case.
+
+    Parameters
+    ----------
+    runs : DataFrame
+        Columns CASE_KEYS, 'law', and q, q_se for q in QUANTITIES.
+    reference : str
+        The reference law ('lammps'); cases without its run are left out.
+
+    Returns
+    -------
+    DataFrame
+        A row per (case, other law): per quantity q_diff, q_rel (diff / q_ref), q_se_comb
+        (the two SEs combined) and q_z = q_diff / q_se_comb.
+    """
     ref = runs[runs.law == reference].set_index(list(CASE_KEYS))
     rows = []
     for _, r in runs[runs.law != reference].iterrows():
@@ -56,10 +78,23 @@ def deviations(runs, reference):
 
 
 def summary(dev, by=("law",)):
-    """Per law (and whatever else `by` names, e.g. mu_r): the number of cases and, per
-    quantity, the mean and the median relative deviation (the median is robust where a
-    reference is near zero, e.g. the stress of an unjammed cell), the spread over cases, the
-    largest |z| and chi2 / n (about 1 when the deviations are noise)."""
+    """The deviations of each law over the cases.
+
+    Parameters
+    ----------
+    dev : DataFrame
+        deviations's rows.
+    by : tuple of str
+        The grouping (the law, and e.g. mu_r).
+
+    Returns
+    -------
+    DataFrame
+        Per group: the number of cases and, per quantity, the mean and the median relative
+        deviation (the median is robust where a reference is near zero, e.g. the stress of an
+        unjammed cell), the spread over cases, the largest |z| and chi2 / n (about 1 when the
+        deviations are noise).
+    """
     rows = []
     for key, g in dev.groupby(list(by) if len(by) > 1 else by[0]):
         key = key if isinstance(key, tuple) else (key,)
@@ -78,8 +113,20 @@ def summary(dev, by=("law",)):
 
 
 def pick_default(summ, candidates, quantity="mu_app"):
-    """The candidate law with the smallest chi2 per case of `quantity` (the closest to the
-    reference in units of the noise), or None if no candidate was measured."""
+    """The candidate law closest to the reference in units of the noise.
+
+    Parameters
+    ----------
+    summ : DataFrame
+        summary's table.
+    candidates : sequence of str
+    quantity : str
+
+    Returns
+    -------
+    str or None
+        The candidate with the smallest chi2 per case of `quantity`; None if none was measured.
+    """
     s = summ[summ.law.isin(candidates)]
     if s.empty:
         return None

@@ -36,7 +36,13 @@ def _save(fig, path, caption):
 
 def ft4_locus(res_inc, res_ste, points, material, path):
     """Fig. 1/3 style: points, fitted locus, both Mohr circles and the effective locus, for the
-    incipient (left) and steady-state (right) data of one material, replicate 1 highlighted."""
+    incipient (left) and steady-state (right) data of one material, replicate 1 highlighted.
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
     fig, axes = plt.subplots(2, 1, figsize=(11, 6.4))
     for ax, res, col, title in ((axes[0], res_inc, "tau_incipient", "incipient (maximum)"),
                                 (axes[1], res_ste, "tau_steady", "steady state (last 10 %)")):
@@ -75,7 +81,13 @@ def ft4_locus(res_inc, res_ste, points, material, path):
 
 
 def ft4_loci_all(res, points, which, path):
-    """Fig. 3: the yield loci of all materials (replicate means of the points)."""
+    """Fig. 3: the yield loci of all materials (replicate means of the points).
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
     col = "tau_incipient" if which == "incipient" else "tau_steady"
     for k, mat in enumerate(sorted(res.material.unique())):
@@ -111,7 +123,13 @@ def _panels(runs, key, values):
 
 
 def fig4_tau_vs_phi(runs, path, label):
-    """Fig. 4: tau d/kn against phi per mu_s, one panel per mu_r (markers: shear rate)."""
+    """Fig. 4: tau d/kn against phi per mu_s, one panel per mu_r (markers: shear rate).
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
     mu_rs = sorted(runs.mu_r.unique())
     if runs.empty:
         return None
@@ -130,7 +148,13 @@ def fig4_tau_vs_phi(runs, path, label):
 
 
 def fig5_friction_vs_phi(runs, crit, path, label):
-    """Fig. 5: tau/sigma against phi with the two regression lines and the critical phi."""
+    """Fig. 5: tau/sigma against phi with the two regression lines and the critical phi.
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
     if runs.empty:
         return None
     mu_rs = sorted(runs.mu_r.unique())
@@ -157,7 +181,13 @@ def fig5_friction_vs_phi(runs, crit, path, label):
 
 
 def fig6_rate_effect(runs, path, label, mu_s=0.7, mu_r=0.1):
-    """Fig. 6: tau against phi at mu_s = 0.7, mu_r = 0.1 for each shear rate."""
+    """Fig. 6: tau against phi at mu_s = 0.7, mu_r = 0.1 for each shear rate.
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
     g = runs[np.isclose(runs.mu_s, mu_s) & np.isclose(runs.mu_r, mu_r)]
     if g.empty:
         return None
@@ -171,7 +201,13 @@ def fig6_rate_effect(runs, path, label, mu_s=0.7, mu_r=0.1):
 
 def fig7_mu_i(loci, published, path, label):
     """Fig. 7: mu_i against mu_s per mu_r, one panel per shear rate, beside the paper's
-    Table 5 (open symbols)."""
+    Table 5 (open symbols).
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
     if loci.empty:
         return None
     gammas = sorted(loci.gamma.unique())
@@ -199,7 +235,13 @@ def fig7_mu_i(loci, published, path, label):
 def fig7_column(col, published, path, label, gamma=100.0):
     """Fig. 7 of the campaign: mu_i against mu_s, one panel per contact law, error bars
     +- 1 SE (propagated, runtable.column), beside the paper's Table 5 at `gamma` with its own
-    likely noise (+- mu_i_se_paper of the same series, where known)."""
+    likely noise (+- mu_i_se_paper of the same series, where known).
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
     if col.empty:
         return None
     laws = sorted(col.contact_law.unique())
@@ -229,7 +271,13 @@ def fig7_column(col, published, path, label, gamma=100.0):
 
 
 def fig8_overlap(runs, path, label, mu_s=0.3):
-    """Fig. 8: mean overlap against mu_r and shear rate at mu_s = 0.3."""
+    """Fig. 8: mean overlap against mu_r and shear rate at mu_s = 0.3.
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
     g = runs[np.isclose(runs.mu_s, mu_s)]
     if g.empty:
         return None
@@ -242,7 +290,13 @@ def fig8_overlap(runs, path, label, mu_s=0.3):
 
 
 def fig10_sim_loci(runs, loci, path, label, mu_s=0.3):
-    """Fig. 10: simulated yield loci at mu_s = 0.3 (tau against sigma over phi)."""
+    """Fig. 10: simulated yield loci at mu_s = 0.3 (tau against sigma over phi).
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
     g = runs[np.isclose(runs.mu_s, mu_s)]
     if g.empty:
         return None
@@ -266,7 +320,13 @@ def fig10_sim_loci(runs, loci, path, label, mu_s=0.3):
 def comparison(runs, loci, ft4_res, path, label, mu_s=0.3):
     """Simulation beside experiment, dimensionless: the yield loci scaled by the pre-shear
     normal stress (FT4) or the largest normal stress of the series (simulation), and mu_i
-    simulated against mu_i measured (the paper compares C350 with its Fig. 10)."""
+    simulated against mu_i measured (the paper compares C350 with its Fig. 10).
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.2))
     for k, mat in enumerate(sorted(ft4_res.material.unique())):
         sub = ft4_res[ft4_res.material == mat]
@@ -307,7 +367,13 @@ def comparison(runs, loci, ft4_res, path, label, mu_s=0.3):
 
 def fig9_boundaries(sbc, lebc, path, label, mu_s=0.5, mu_r=0.1):
     """Fig. 9: shear stress against phi in the baffled box (lid stress; one curve per H/L and
-    N) beside the Lees-Edwards cell at the same friction, per shear rate."""
+    N) beside the Lees-Edwards cell at the same friction, per shear rate.
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
     if sbc.empty:
         return None
     fig, ax = plt.subplots(figsize=(6, 4.3))
@@ -326,7 +392,13 @@ def shear_test_locus(res, points, material, level, which, path, source):
     """One material and consolidation level: each replicate's prorated shear points, the
     shown replicate's (the first) yield locus drawn up to its pre-shear point, its MPS
     circle (or the end-point fallback's, named), UYS circle, effective locus, the tangent
-    points marked, and an inset on the UYS circle; axes from the data."""
+    points marked, and an inset on the UYS circle; axes from the data.
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
     sub = res[(res.material == material) & (res.level == level) & (res.which == which)]
     if sub.empty:
         return None
@@ -383,7 +455,13 @@ def shear_test_locus(res, points, material, level, which, path, source):
 def flow_function(summary, path, source, rst=None):
     """The flow function: sigma_c against sigma_1 per material over its consolidation
     levels (error bars: SD over replicates where there are some, else the fit's SE), with
-    the ffc = 1, 2, 4, 10 lines and the Jenike/Schulze class regions."""
+    the ffc = 1, 2, 4, 10 lines and the Jenike/Schulze class regions.
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
     fig, ax = plt.subplots(figsize=(7.4, 4.8))
     pts = []
     if summary is not None and len(summary):
@@ -444,7 +522,13 @@ def _flow_regions(ax, xmax, ymax):
 
 def calibration_map(points, shape, post, region, gp, col, target, path, label):
     """The posterior over (mu_s, mu_r), its 95 % region, the surrogate's mu_i contours with
-    the target's, and the simulated series as points."""
+    the target's, and the simulated series as points.
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
     S, R = points[:, 0].reshape(shape), points[:, 1].reshape(shape)
     fig, ax = plt.subplots(figsize=(7.0, 4.8))
     im = ax.pcolormesh(S, R, post.reshape(shape), shading="auto", cmap="Blues")

@@ -28,7 +28,20 @@ def _md(df, floatfmt=4):
 
 
 def ft4_section(ft4_dir, out, prorating="efce", locus="linear"):
-    """FT4 tables and figures; returns (markdown, steady results of the linear locus)."""
+    """The FT4 section: Tables 2 and 3 recomputed beside the paper's, the Warren-Spring
+    variant, the loci figures.
+
+    Parameters
+    ----------
+    ft4_dir, out : str
+    prorating : str
+    locus : {'linear', 'warren-spring'}
+
+    Returns
+    -------
+    (str, DataFrame)
+        The section's Markdown and the steady results of the linear locus.
+    """
     pts = ft4_io.read_points(os.path.join(ft4_dir, "points.csv"))
     res = {w: ft4.analyse_replicates(pts, w, prorating) for w in ("incipient", "steady")}
     md = ["## FT4 shear tests (Tables 2 and 3)", "",
@@ -69,7 +82,17 @@ def ft4_section(ft4_dir, out, prorating="efce", locus="linear"):
 
 
 def profile_label(runs):
-    """'N=..., dt=tc/..., window ...' of the runs (a set of values if they differ)."""
+    """The runs' setting in a few words.
+
+    Parameters
+    ----------
+    runs : DataFrame
+
+    Returns
+    -------
+    str
+        'N=..., dt=tc/..., window ...' (a set of values where they differ).
+    """
     parts = []
     for col, name, f in (("N", "N", "%d"), ("dt_frac", "dt = tc/", "%g"), ("window_start", "window", "%g")):
         vals = sorted(runs[col].unique())
@@ -84,7 +107,22 @@ def profile_label(runs):
 
 
 def sbc_section(sbc_dir, lebc_runs, out, profile):
-    """The baffled box: its runs (lid stresses, base balance) and Fig. 9."""
+    """The baffled box's section: its runs (the lid's stresses, the base's balance) and Fig. 9.
+
+    Parameters
+    ----------
+    sbc_dir : str
+    lebc_runs : DataFrame
+        The Lees-Edwards runs, for Fig. 9's comparison.
+    out : str
+        The report folder.
+    profile : str or None
+
+    Returns
+    -------
+    (str, bool)
+        The section's Markdown, and whether it had runs.
+    """
     runs, skipped = sim.load_study(sbc_dir)
     md = ["## Baffled box (standard boundaries): %s" % os.path.relpath(sbc_dir, ROOT), ""]
     if skipped:
@@ -103,9 +141,18 @@ def sbc_section(sbc_dir, lebc_runs, out, profile):
 
 
 def law_deviation_lines(runs):
-    """One line per (law, mu_r) of the study: its measured deviation from the LAMMPS
-    paper-like reference (make law-comparison) as the runs recorded it
-    (contact.measured_deviation), or that it was not measured."""
+    """One line per (law, mu_r) of the study: its measured deviation from the LAMMPS paper-like
+    reference (make law-comparison) as the runs recorded it (contact.measured_deviation), or
+    that it was not measured.
+
+    Parameters
+    ----------
+    runs : DataFrame
+
+    Returns
+    -------
+    list of str
+    """
     out = []
     for (law, mu_r), g in runs.groupby(["contact_law", "mu_r"]):
         r = g.iloc[0]
@@ -122,6 +169,20 @@ def law_deviation_lines(runs):
 
 
 def sim_section(study_dir, out, profile, ft4_steady):
+    """The simulations' section: the runs, Tables 4 and 5 beside the paper's, Figs. 4-8 and 10.
+
+    Parameters
+    ----------
+    study_dir, out : str
+    profile : str or None
+    ft4_steady : DataFrame
+        The FT4 steady loci, for the comparison figure.
+
+    Returns
+    -------
+    (str, DataFrame)
+        The section's Markdown and the runs.
+    """
     runs, skipped = sim.load_study(study_dir)
     md = ["## Simulations: %s" % os.path.relpath(study_dir, ROOT), ""]
     if skipped:
@@ -188,6 +249,20 @@ def sim_section(study_dir, out, profile, ft4_steady):
 
 
 def build(study_dir, ft4_dir, out, profile=None, sbc_dir=None):
+    """The report: the FT4 section, the simulations and the baffled box, as index.md and
+    index.html with their figures and tables.
+
+    Parameters
+    ----------
+    study_dir, ft4_dir, out : str
+    profile : str or None
+    sbc_dir : str or None
+
+    Returns
+    -------
+    str
+        index.md's path.
+    """
     os.makedirs(out, exist_ok=True)
     profile = profile or os.path.basename(os.path.normpath(study_dir))
     parts = ["# granshear report: profile %s" % profile, "",

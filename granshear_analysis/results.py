@@ -15,8 +15,18 @@ NOT_RESULTS = ("bench.json",)
 
 
 def is_result_name(name):
-    """True for a file name that can be a result file: <description>.json, not a checkpoint
-    (.ckpt.json), a temporary file (.tmp-..., hidden) or bench.json."""
+    """Whether a file name can be a result file: <description>.json, not a checkpoint
+    (.ckpt.json), a temporary file (.tmp-..., hidden) or bench.json.
+
+    Parameters
+    ----------
+    name : str
+        A file's base name.
+
+    Returns
+    -------
+    bool
+    """
     return (name.endswith(".json") and not name.startswith(".") and ".ckpt" not in name
             and ".tmp" not in name and name not in NOT_RESULTS)
 
@@ -70,7 +80,17 @@ def scan(folder):
 
 
 def complete(folder):
-    """(description, result) of the complete result files of a folder, sorted by name."""
+    """The complete result files of a folder (read() status 'complete').
+
+    Parameters
+    ----------
+    folder : str
+
+    Returns
+    -------
+    list of (str, dict)
+        (description, result) sorted by description.
+    """
     for desc, status, r, _ in scan(folder):
         if status == "complete":
             yield desc, r

@@ -58,6 +58,16 @@ def _g(x, digits=7):
 
 
 def window_name(w):
+    """The name of a window of strain, '3-12' for (3, 12).
+
+    Parameters
+    ----------
+    w : (float, float)
+
+    Returns
+    -------
+    str
+    """
     return "%g-%g" % w
 
 
@@ -68,8 +78,21 @@ def _stats(x):
 
 
 def window_stats(series, w):
-    """The means and SEs of one window [w0, w1] of a run's series (compression positive:
-    tau = -s_yz, sigma = s_zz, p = tr(s)/3, mu_app = <tau>/<sigma>)."""
+    """The means and SEs of one window of a run's series (compression positive: tau = -s_yz,
+    sigma = s_zz, p = tr(s)/3, mu_app = <tau>/<sigma>).
+
+    Parameters
+    ----------
+    series : dict
+        The result file's series.
+    w : (float, float)
+        The window [w0, w1] of gamma*t.
+
+    Returns
+    -------
+    dict
+        Per quantity its mean, block SE and autocorrelation SE, and cov(<tau>, <sigma>).
+    """
     strain = np.asarray(series["strain"], dtype=float)
     sel = (strain >= w[0] - 1e-12) & (strain <= w[1] + 1e-12)
     col = {c: np.asarray(series[c], dtype=float)[sel] for c in TENSOR + KINETIC + ("Z", "overlap_mean_d")}
@@ -89,7 +112,19 @@ def window_stats(series, w):
 
 
 def block_means(series, every=BLOCK_STRAIN):
-    """Means over consecutive strain blocks [k every, (k+1) every) of BLOCK_COLUMNS."""
+    """The means of BLOCK_COLUMNS over consecutive blocks of strain [k every, (k+1) every).
+
+    Parameters
+    ----------
+    series : dict
+    every : float
+        The block length in gamma*t.
+
+    Returns
+    -------
+    dict
+        {column: [block means]}, with strain_from and n (samples) per block.
+    """
     strain = np.asarray(series["strain"], dtype=float)
     k = np.floor(strain / every + 1e-9).astype(int)
     cols = BLOCK_COLUMNS + (("q6",) if "q6" in series else ())
@@ -107,8 +142,22 @@ def block_means(series, every=BLOCK_STRAIN):
 
 
 def run_row(result, key, windows=WINDOWS):
-    """The run-table row of one complete result file (a loaded granshear-result/1 dict); its
-    main window is the first of `windows`."""
+    """The run-table row of one complete result file: the trajectory parameters with the seed,
+    each window's values (window_stats; the main window the first of `windows`), the mean
+    contact and kinetic tensors, structure, cost and provenance, and the block means.
+
+    Parameters
+    ----------
+    result : dict
+        A loaded granshear-result/1 file.
+    key : str
+        The row's key (the run's name).
+    windows : tuple of (float, float)
+
+    Returns
+    -------
+    dict
+    """
     if result.get("status") != "complete":
         raise RunTableError("%s: status %r, not complete" % (key, result.get("status")))
     p, d, prov, cost = result["params"], result["derived"], result["provenance"], result["cost"]
@@ -167,7 +216,18 @@ def block_window(row, start, end):
 
 
 def read_rows(path):
-    """The rows of a run table as dicts (none if the file does not exist)."""
+    """The rows of a run table as dicts.
+
+    Parameters
+    ----------
+    path : str
+        A JSON-lines run table.
+
+    Returns
+    -------
+    list of dict
+        Empty if the file does not exist.
+    """
     if not os.path.exists(path):
         return []
     with open(path) as f:
@@ -175,8 +235,17 @@ def read_rows(path):
 
 
 def flatten(row):
-    """The tidy columns of one row: parameters, the main window's values and the
-    sub-windows' with a _w<from>_<to> suffix, cost and provenance."""
+    """The tidy columns of one row: the parameters, the main window's values and the
+    sub-windows' with a _w<from>_<to> suffix, cost and provenance.
+
+    Parameters
+    ----------
+    row : dict
+
+    Returns
+    -------
+    dict
+    """
     out = {"key": row["key"], "scene": row["scene"]}
     out.update(row["params"])
     if row["scene"] == "lammps_shear":          # the series is the engine's model, not its packing law
@@ -216,14 +285,39 @@ def flatten(row):
 
 
 def read(path):
-    """The run table as a tidy DataFrame, one row per run, or an empty one."""
+    """The run table as a tidy table.
+
+    Parameters
+    ----------
+    path : str
+
+    Returns
+    -------
+    DataFrame
+        One row per run (flatten), or an empty one.
+    """
     rows = read_rows(path)
     return pd.DataFrame([flatten(r) for r in rows]) if rows else pd.DataFrame()
 
 
 def check_row(row, design):
-    """Refuse a row whose parameters differ from the design line of its key (design:
-    {key: validated params}); a key not in the design is refused too."""
+    """Refuse a row whose parameters differ from the design line of its key.
+
+    Parameters
+    ----------
+    row : dict
+    design : dict
+        {key: validated params}; a key not in it is refused too.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    RunTableError
+        Naming the key and the parameters that differ.
+    """
     if row["key"] not in design:
         raise RunTableError("%s: not a line of the campaign's design" % row["key"])
     want = design[row["key"]]
@@ -256,15 +350,45 @@ def append(path, new_rows, design=None):
 
 
 def collect(folder, path, design, windows=WINDOWS):
-    """Append the rows of the complete runs of `folder` that the table at `path` lacks and
-    the design holds; a run whose parameters differ from its line is refused (RunTableError)."""
+    """Append to the run table the rows of the complete runs of `folder` that it lacks and the
+    design holds (written atomically; a held row is never replaced).
+
+    Parameters
+    ----------
+    folder : str
+        Result files.
+    path : str
+        The run table.
+    design : dict
+        {key: validated params}; a run whose parameters differ from its line is refused.
+    windows : tuple of (float, float)
+
+    Returns
+    -------
+    list of str
+        The keys added.
+
+    Raises
+    ------
+    RunTableError
+    """
     held = {r["key"] for r in read_rows(path)}
     new = [run_row(r, key, windows) for key, r in results.complete(folder) if key not in held and key in design]
     return append(path, new, design)
 
 
 def local_throughput(folder):
-    """{law: median shear particle-steps/s} of the complete runs in `folder` (this machine's)."""
+    """This machine's throughput from the complete runs of a folder.
+
+    Parameters
+    ----------
+    folder : str
+
+    Returns
+    -------
+    dict
+        {law: median shear particle-steps/s}.
+    """
     seen = {}
     for _, r in results.complete(folder):
         rate = r.get("cost", {}).get("shear_particle_steps_per_s")
@@ -306,8 +430,20 @@ def phi_slowdown(rows):
 
 
 def slowdown_at(slowdown, law, phi, reach=0.015):
-    """The factor of phi_slowdown for a run of `law` at `phi`: the law's own, else all laws'
-    at that phi, else all laws' at the nearest phi within `reach`, else 1."""
+    """The factor of phi_slowdown for a run of `law` at `phi`: the law's own, else all laws' at
+    that phi, else all laws' at the nearest phi within `reach`, else 1.
+
+    Parameters
+    ----------
+    slowdown : dict
+        phi_slowdown's factors.
+    law : str
+    phi, reach : float
+
+    Returns
+    -------
+    float
+    """
     phi = round(float(phi), 4)
     if (law, phi) in slowdown:
         return slowdown[(law, phi)]
@@ -346,15 +482,31 @@ def locus_fit(sigma, tau, var_sigma, var_tau, cov):
 
 
 def scatter_factor(g, series=None):
-    """(k_tau^2, k_sigma^2, dof): the seed scatter over the run SE, pooled over the phi of
-    `g` that have two or more seeds: k^2 = sum (n-1) s^2 / sum (n-1) <se^2>, s the sample SD
-    over seeds and se a run's own SE (the larger of block and autocorrelation SE); the runs
-    of one point are those of one series and phi.  The same of tau/sigma, k_ratio^2, is a
-    floor under both: tau and sigma fluctuate together within a run (their covariance is
-    propagated), but from seed to seed they may not, and the ratio then scatters more than
-    tau's and sigma's own factors say (scaling both variances and their covariance by at
-    least k_ratio^2 scales the ratio's variance by at least that).  NaN with dof 0 where no
-    point has a replicate."""
+    """The seed scatter over the runs' own SEs, pooled over the phi of `g` that have two or more
+    seeds:
+
+        k^2 = sum (n - 1) s^2 / sum (n - 1) <se^2>,
+
+    s the sample SD over seeds and se a run's own SE (the larger of block and autocorrelation
+    SE); the runs of one point are those of one series and phi.  The same of tau/sigma,
+    k_ratio^2, is a floor under both: tau and sigma fluctuate together within a run (their
+    covariance is propagated), but from seed to seed they may not, and the ratio then scatters
+    more than tau's and sigma's own factors say (scaling both variances and their covariance
+    by at least k_ratio^2 scales the ratio's variance by at least that).
+
+    Parameters
+    ----------
+    g : DataFrame
+        Run-table rows (read).
+    series : list of str or None
+        The columns that name a series within g.
+
+    Returns
+    -------
+    (float, float, int)
+        k_tau^2, k_sigma^2 and the degrees of freedom; NaN with dof 0 where no point has a
+        replicate.
+    """
     num_t = num_s = den_t = den_s = num_r = den_r = 0.0
     dof = 0
     for _, h in g.groupby((series or SERIES) + ["phi"]):
@@ -375,7 +527,19 @@ def scatter_factor(g, series=None):
 
 
 def run_se(h, q):
-    """A run's own SE of tau or sigma: the larger of its block and autocorrelation SE."""
+    """A run's own SE of tau or sigma: the larger of its block and autocorrelation SE.
+
+    Parameters
+    ----------
+    h : DataFrame or Series
+        Run-table rows.
+    q : str
+        'tau' or 'sigma' (with a window suffix).
+
+    Returns
+    -------
+    ndarray or float
+    """
     return np.maximum(h[q + "_se_Pa"].to_numpy(float), h[q + "_se_iat_Pa"].to_numpy(float))
 
 
@@ -383,10 +547,20 @@ POOL_BY = ["mu_r", "contact_law"]
 
 
 def scatter_factors(rows, series=SERIES, pool_by=POOL_BY):
-    """{series key: (k2_tau, k2_sigma, dof, source)}: each series' scatter_factor where it
-    has replicates ('series'), else that of all series of the same `pool_by` values
-    ('pooled'; by default the same mu_r and law), else 1 ('none'); never below 1, since a
-    run's own SE is a floor."""
+    """The scatter factor of each series: its own scatter_factor where it has replicates
+    ('series'), else that of all series of the same `pool_by` values ('pooled'; by default the
+    same mu_r and law), else 1 ('none'); never below 1, since a run's own SE is a floor.
+
+    Parameters
+    ----------
+    rows : DataFrame
+    series, pool_by : list of str
+
+    Returns
+    -------
+    dict
+        {series key: (k2_tau, k2_sigma, dof, source)}.
+    """
     pooled = {key if isinstance(key, tuple) else (key,): scatter_factor(g, series)
               for key, g in rows.groupby(pool_by if len(pool_by) > 1 else pool_by[0])}
     out = {}
@@ -402,11 +576,25 @@ def scatter_factors(rows, series=SERIES, pool_by=POOL_BY):
 
 
 def series_points(g, k2_tau, k2_sigma, suffix=""):
-    """The points of one series' locus: per phi the mean of its seeds' tau and sigma, with
-    the covariance of those means, each run's own SEs scaled by the scatter factors and
-    divided by the number of seeds; the covariance held to a correlation of at most 1 (the
-    SEs are the larger of two estimators, the covariance the autocorrelation one's).  A
-    DataFrame: phi, n_seeds, sigma_Pa, tau_Pa, var_sigma, var_tau, cov_Pa2 (Pa^2)."""
+    """The points of one series' locus: per phi the mean of its seeds' tau and sigma, with the
+    covariance of those means, each run's own SEs scaled by the scatter factors and divided by
+    the number of seeds; the covariance held to a correlation of at most 1 (the SEs are the
+    larger of two estimators, the covariance the autocorrelation one's).
+
+    Parameters
+    ----------
+    g : DataFrame
+        The series' rows.
+    k2_tau, k2_sigma : float
+        scatter_factors's factors.
+    suffix : str
+        A sub-window's column suffix ('' for the main window).
+
+    Returns
+    -------
+    DataFrame
+        phi, n_seeds, sigma_Pa, tau_Pa, var_sigma, var_tau, cov_Pa2 (Pa^2).
+    """
     pts = []
     for phi, h in g.groupby("phi"):
         n = len(h)

@@ -50,7 +50,23 @@ class ShearData:
 
 
 def parse_columns(text):
-    """{field: header} from 'field=Header,field=Header'; InputError on a bad item."""
+    """The --columns mapping.
+
+    Parameters
+    ----------
+    text : str
+        'field=Header,field=Header'.
+
+    Returns
+    -------
+    dict
+        {field: header}.
+
+    Raises
+    ------
+    InputError
+        An item that is not field=Header, or an unknown field.
+    """
     out = {}
     for item in (text or "").split(","):
         if not item.strip():
@@ -69,9 +85,19 @@ _UNIT_RE = re.compile(r"^(.*?)\s*(?:\((k?Pa|deg|°|kg/m3|kg/m\^3|-)\)|\[(k?Pa|de
 
 
 def split_unit(header):
-    """('name', 'unit' or None) of a header cell, the name in lower case with '_' for spaces
-    (so 'Material' is the field material): 'sigma_kPa', 'Normal Stress (kPa)', 'tau [Pa]',
-    'phi_e (deg)'."""
+    """The field and unit of a header cell: 'sigma_kPa', 'Normal Stress (kPa)', 'tau [Pa]',
+    'phi_e (deg)'.
+
+    Parameters
+    ----------
+    header : str
+
+    Returns
+    -------
+    (str, str or None)
+        The name in lower case with '_' for spaces (so 'Material' is the field material),
+        and the unit if the header names one.
+    """
     m = _UNIT_RE.match(header.strip())
     name, unit = (header.strip(), None) if not m else (m.group(1).strip(), next(u for u in m.groups()[1:] if u))
     return name.lower().replace(" ", "_"), {"°": "deg"}.get(unit, unit)
@@ -194,12 +220,22 @@ def _values(path, body, fields, found, cells):
 
 
 def extract_points(series, steady_fraction=STEADY_FRACTION):
-    """Points from raw per-step series (a DataFrame with SERIES_COLUMNS).
+    """Shear points from raw per-step series: for each shear step the incipient shear stress is
+    the maximum of tau, the steady value the mean of the last `steady_fraction` of the step's
+    samples, sigma the mean normal stress of the step; the pre-shear values are the means of
+    the last `steady_fraction` of the pre-shear step just before it.
 
-    For each shear step: the incipient shear stress is the maximum of tau, the steady value
-    the mean of the last `steady_fraction` of the step's samples, sigma the mean normal
-    stress of the step.  The pre-shear values are the means of the last `steady_fraction` of
-    the pre-shear step just before it."""
+    Parameters
+    ----------
+    series : DataFrame
+        SERIES_COLUMNS, one row per sample.
+    steady_fraction : float
+
+    Returns
+    -------
+    DataFrame
+        The tidy shear-point table, one row per shear step.
+    """
     out = []
     for (mat, rep), g in series.groupby(["material", "replicate"], sort=True):
         pre = None

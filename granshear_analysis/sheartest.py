@@ -30,17 +30,45 @@ WATER_KG_M3 = 1000.0
 
 
 def flow_class(ffc):
-    """The class of ffc (yieldlocus.FLOW_CLASSES): < 1 not flowing, 1-2 very cohesive, 2-4
-    cohesive, 4-10 easy-flowing, >= 10 free-flowing (a boundary value takes the upper class)."""
+    """The Jenike/Schulze class of ffc (yieldlocus.FLOW_CLASSES: < 1 not flowing, 1-2 very
+    cohesive, 2-4 cohesive, 4-10 easy-flowing, >= 10 free-flowing; a boundary value takes the
+    upper class).
+
+    Parameters
+    ----------
+    ffc : float
+        NaN or inf count as free-flowing (no cohesion).
+
+    Returns
+    -------
+    str
+    """
     return yl.flowability(ffc, 1.0)[1] if math.isfinite(ffc) else "free-flowing"
 
 
 def analyse(points, prorating="efce", fallback="end-point"):
-    """(results, warnings): one row per material, level, replicate and `which` (incipient,
-    steady: the tau columns the data have) with yieldlocus.analyse_locus's values (kPa), the
-    angles phi_lin, phi_e, phi_sf in degrees, the fallback named; warnings for R^2 < 0.9, a
-    negative slope or cohesion, and every end-point fallback.  fallback='raise' turns a
-    fallback into a ValueError that names the replicate."""
+    """The yield locus of every replicate of every consolidation level (ASTM D7891: the linear
+    locus, the UYS and MPS circles, the effective locus; yieldlocus.analyse_locus).
+
+    Parameters
+    ----------
+    points : DataFrame
+        Tidy shear points (shearcell_io.read_input), stresses in kPa.
+    prorating : str
+        The prorating of the shear points to the pre-shear stress (yieldlocus).
+    fallback : {'end-point', 'raise'}
+        The MPS circle when the pre-shear point lies above the locus; 'raise' turns a fallback
+        into a ValueError that names the replicate.
+
+    Returns
+    -------
+    results : DataFrame
+        One row per material, level, replicate and `which` (incipient, steady: the tau columns
+        the data have) with analyse_locus's values (kPa), phi_lin, phi_e and phi_sf in degrees
+        and the fallback named.
+    warnings : list of str
+        R^2 < 0.9, a negative slope or cohesion, and every end-point fallback.
+    """
     rows, warnings = [], []
     for which, col in WHICH.items():
         if col not in points or points[col].isna().all():
@@ -69,10 +97,21 @@ def analyse(points, prorating="efce", fallback="end-point"):
 
 
 def summary(results):
-    """Per (material, level, which): the replicate means and SDs of tau_c, mu_i, phi_lin,
-    phi_e, sigma_c, sigma_1, ffc; ffc_se_fit, the fit's propagated SE of one test (the mean
-    over replicates), and ffc_sd_reps, the SD over replicates (NaN with one); the fallbacks
-    used."""
+    """The replicates of each consolidation level taken together.
+
+    Parameters
+    ----------
+    results : DataFrame
+        analyse's results.
+
+    Returns
+    -------
+    DataFrame
+        Per (material, level, which): the replicate means and SDs (ddof 1) of tau_c, mu_i,
+        phi_lin, phi_e, sigma_c, sigma_1 and ffc; *_se_fit, the fit's propagated SE of one test
+        (the mean over replicates); ffc_sd_reps, the SD over replicates (NaN with one); the
+        fallbacks used; the flow class.
+    """
     out = []
     for (mat, lev, which), g in results.groupby(["material", "level", "which"], sort=True):
         rec = {"material": mat, "level": lev, "which": which, "replicates": len(g),
@@ -92,11 +131,25 @@ def summary(results):
 
 
 def rst_check(rst, rel_tol=0.02):
-    """The RST table recomputed from its own (tau_c, phi_lin, sigma_pre, phi_sf): the locus
-    tau = tau_c + tan(phi_lin) sigma, the pre-shear point (sigma_pre, sigma_pre tan phi_sf),
-    then sigma_c, sigma_1, phi_e, ffc and ffrho = ffc rho_b / 1000 kg/m^3; each beside the
-    instrument's value with its relative difference, and 'agrees' when every one is within
-    rel_tol (the table's rounding is well inside 2 %)."""
+    """A ring-shear-tester results table (ASTM D6773, RST-CONTROL style) recomputed from its own
+    (tau_c, phi_lin, sigma_pre, phi_sf): the locus tau = tau_c + tan(phi_lin) sigma, the
+    pre-shear point (sigma_pre, sigma_pre tan phi_sf), then sigma_c, sigma_1, phi_e, ffc and
+    ffrho = ffc rho_b / 1000 kg/m^3.
+
+    Parameters
+    ----------
+    rst : DataFrame
+        The table (shearcell_io.read_input, kind 'rst').
+    rel_tol : float
+        The relative difference within which a recomputed value agrees with the instrument's
+        (the table's rounding is well inside 2 %).
+
+    Returns
+    -------
+    DataFrame
+        Per row: each recomputed value beside the instrument's with its relative difference,
+        and 'agrees' when every one is within rel_tol.
+    """
     rows = []
     for _, r in rst.iterrows():
         mu = math.tan(math.radians(r.phi_lin))

@@ -20,8 +20,23 @@ def _md(df, floatfmt=4):
 
 
 def read_compare(path, materials):
-    """The published (or any) tables to compare with, matched by material name; an
-    InputError names a material of the file that the data do not have."""
+    """The published (or any) tables to compare with, matched by material name.
+
+    Parameters
+    ----------
+    path : str
+    materials : iterable of str
+        The materials the data have.
+
+    Returns
+    -------
+    DataFrame
+
+    Raises
+    ------
+    InputError
+        Naming a material of the file that the data do not have, or a missing file.
+    """
     if not os.path.isfile(path):
         raise io.InputError("--compare %s: no such file" % path)
     try:
@@ -39,7 +54,30 @@ def read_compare(path, materials):
 
 
 def prepare(path, fmt="auto", columns=None, units=None, prorating="efce", fallback="end-point", compare=None):
-    """Everything the page needs, computed before anything is written."""
+    """Everything the page needs, computed before anything is written: the input read and
+    checked, the loci, the summary and the RST check.
+
+    Parameters
+    ----------
+    path : str
+    fmt : {'auto', 'points', 'timeseries', 'rst'}
+    columns, units : str or None
+        --columns and --units.
+    prorating : str
+    fallback : {'end-point', 'raise'}
+    compare : str or None
+        A table to compare with (read_compare).
+
+    Returns
+    -------
+    dict
+        data, prorating, source, warnings, compare, and rst (an RST table) or results and
+        summary (shear points).
+
+    Raises
+    ------
+    InputError
+    """
     data = io.read_input(path, fmt, columns, units)
     prep = {"data": data, "compare": None, "warnings": list(data.warnings), "prorating": prorating}
     source = "; ".join(data.source) if data.source else "user data from %s (the file states no source)" % data.path
@@ -61,7 +99,18 @@ def prepare(path, fmt="auto", columns=None, units=None, prorating="efce", fallba
 
 
 def terminal_lines(prep):
-    """One line per material and level (and per RST row), then the warnings."""
+    """What the command prints: one line per material and level (and per RST row), then the
+    warnings.
+
+    Parameters
+    ----------
+    prep : dict
+        prepare's.
+
+    Returns
+    -------
+    list of str
+    """
     out = []
     if prep["data"].kind == "rst":
         for r in prep["rst"].itertuples():
@@ -79,7 +128,20 @@ def terminal_lines(prep):
 
 
 def write(prep, out):
-    """The page, tables and figures in `out` (created here); returns the terminal lines."""
+    """The page (index.md, index.html), tables and figures of a shear-cell analysis.
+
+    Parameters
+    ----------
+    prep : dict
+        prepare's.
+    out : str
+        Made here (after everything was read and checked).
+
+    Returns
+    -------
+    list of str
+        The terminal lines.
+    """
     os.makedirs(out, exist_ok=True)
     data, source = prep["data"], prep["source"]
     md = ["# Shear-cell test: %s" % os.path.basename(data.path), "", "Data: %s." % source, ""]

@@ -31,7 +31,23 @@ LAW_DEVIATION_COLUMNS = {"law_dev_cases": "cases", "law_dev_at_mu_r": "measured_
 
 
 def run_row(r, path):
-    """The tidy row of one complete result file."""
+    """The tidy row of one complete result file: parameters, the steady-state stresses (the
+    lid's for the baffled box, as a shear cell measures them: the paper's section 2.3.2) in
+    Pa and in units of kn/d, tau/sigma, overlap, Z, the inertial number
+    I = gamma d / sqrt(sigma / rho) and its regime, cost, provenance and the contact law's
+    measured deviation from the LAMMPS reference.
+
+    Parameters
+    ----------
+    r : dict
+        The result (results.read).
+    path : str
+        Its file (the row's file column).
+
+    Returns
+    -------
+    dict
+    """
     p, d, st, c = r["params"], r["derived"], r["steady"], r["contact"]
     d_m, kn = d["d_m"], d["kn_target_N_m"]
     box = r["scene"] == "sbc_shear"
@@ -70,7 +86,17 @@ def run_row(r, path):
 
 
 def table_descriptions(path):
-    """The descriptions (result names) of the lines of a yade-batch study table."""
+    """The descriptions (result names) of the lines of a yade-batch study table.
+
+    Parameters
+    ----------
+    path : str
+
+    Returns
+    -------
+    list of str
+        In the table's order.
+    """
     names, header = set(), None
     with open(path) as f:
         for raw in f:
@@ -86,9 +112,21 @@ def table_descriptions(path):
 
 
 def load_study(folder):
-    """(runs, skipped): a DataFrame of the complete runs of `folder`, and a list of
-    (file, status, reason) for the files that are not complete, not readable, or not lines
-    of the folder's study.table when it has one (left from an earlier setting of the profile)."""
+    """The complete runs of a study folder as a tidy table.
+
+    Parameters
+    ----------
+    folder : str
+        Result files, and the study.table that made them if there is one.
+
+    Returns
+    -------
+    runs : DataFrame
+        One run_row per complete result file (of the table's lines when there is a table).
+    skipped : list of (str, str, str)
+        (file, status, reason) of the files left out: not complete, not readable, or not a
+        line of the folder's study.table (left from an earlier setting of the profile).
+    """
     rows, skipped = [], []
     table = os.path.join(folder, "study.table")
     wanted = table_descriptions(table) if os.path.exists(table) else None
@@ -110,8 +148,22 @@ def load_study(folder):
 
 
 def yield_loci(runs, min_points=3):
-    """Per (scene, mu_s, mu_r, gamma) with at least `min_points` filling fractions: the
-    simulated yield locus tau = tau_0 + mu_i sigma (Table 5 layout), with its CI and R^2."""
+    """The simulated yield locus of each series, tau = tau_0 + mu_i sigma by OLS over the
+    filling fractions (the paper's Table 5).
+
+    Parameters
+    ----------
+    runs : DataFrame
+        load_study's runs.
+    min_points : int
+        The fewest filling fractions a series needs.
+
+    Returns
+    -------
+    DataFrame
+        Per (scene, mu_s, mu_r, gamma): mu_i, mu_i_se, mu_i_ci95, tau0_Pa, r2, n, phi_min,
+        phi_max and the paper's regime (flow_regime).
+    """
     out = []
     for key, g in runs.groupby(SERIES, sort=True):
         if len(g) < min_points:
@@ -124,22 +176,52 @@ def yield_loci(runs, min_points=3):
 
 
 def inertial_regime(I):
-    """The regime of one run from its inertial number I = gamma d / sqrt(sigma/rho) (GDR
-    MiDi 2004): quasi-static below 1e-3, dense inertial up to 0.1, collisional above."""
+    """The regime of one run from its inertial number I = gamma d / sqrt(sigma / rho) (GDR
+    MiDi 2004).
+
+    Parameters
+    ----------
+    I : float
+
+    Returns
+    -------
+    str
+        'quasi-static' below 1e-3, 'dense inertial' up to 0.1, 'collisional' above.
+    """
     if I < 1e-3:
         return "quasi-static"
     return "dense inertial" if I < 0.1 else "collisional"
 
 
 def flow_regime(mu_i):
-    """The paper's regime boundary: mu_i < 0.325 inertial non-collisional, above elastic
-    quasi-static (section 3.2)."""
+    """The paper's regime of a series from its mu_i (section 3.2): below REGIME_BOUNDARY_MU_I
+    (0.325) inertial non-collisional, above elastic quasi-static.
+
+    Parameters
+    ----------
+    mu_i : float
+
+    Returns
+    -------
+    str
+    """
     return "elastic quasi-static" if mu_i > REGIME_BOUNDARY_MU_I else "inertial non-collisional"
 
 
 def paper_split(mu_s):
-    """The paper's split points of the two regression lines (phi <= lo, phi >= hi), or None
-    for mu_s = 0.1 (inertial at every filling fraction)."""
+    """The paper's split of a series into the two regression lines of tau/sigma against phi
+    (Table 4: phi <= lo and phi >= hi).
+
+    Parameters
+    ----------
+    mu_s : float
+
+    Returns
+    -------
+    (float, float) or None
+        (lo, hi): (0.59, 0.60) at mu_s 0.3, else (0.58, 0.59); None at mu_s 0.1 (inertial
+        at every filling fraction: no critical phi).
+    """
     if mu_s < 0.2:
         return None
     if mu_s < 0.4:
@@ -148,8 +230,19 @@ def paper_split(mu_s):
 
 
 def intersect(f1, f2):
-    """Intersection x* of two independent lines a1 + b1 x and a2 + b2 x, with the SE of x*
-    by the delta method: x* = (a2 - a1)/(b1 - b2)."""
+    """The intersection x* = (a2 - a1) / (b1 - b2) of two independent lines a1 + b1 x and
+    a2 + b2 x, with its SE by the delta method over both lines' covariances.
+
+    Parameters
+    ----------
+    f1, f2 : dict
+        stats.ols fits (a, b, se_a, se_b, cov_ab).
+
+    Returns
+    -------
+    (float, float)
+        x* and its SE (NaN for parallel lines, or a negative variance).
+    """
     db = f1["b"] - f2["b"]
     if db == 0:
         return math.nan, math.nan
@@ -188,14 +281,27 @@ def phi_c_bootstrap(phi, mu, se, lo, hi, n_boot=2000, seed=1):
 
 
 def critical_phi(runs, split="paper", n_boot=0):
-    """Per series: the critical filling fraction, the intersection of the regression lines
-    of tau/sigma against phi below and above the split (Table 4 layout).
+    """The critical filling fraction of each series (the paper's Table 4): the intersection of
+    the regression lines of tau/sigma against phi below and above the split.
 
-    split='paper' uses the paper's split points; split='auto' picks the split that
-    minimises the total squared residual of the two lines (each with >= 2 points).
-    A series without enough points on a side gets NaN with the reason in 'note'.
-    n_boot > 0 adds phi_c_boot_sd (robust SD) and phi_c_ci95_lo/hi by phi_c_bootstrap from the
-    points' mu_app_se."""
+    Parameters
+    ----------
+    runs : DataFrame
+        load_study's runs.
+    split : {'paper', 'auto'}
+        'paper': the paper's split points (paper_split); 'auto': the split that minimises the
+        total squared residual of the two lines (each with >= 2 points).
+    n_boot : int
+        > 0 adds phi_c_boot_sd (robust SD), phi_c_ci95_lo/hi and phi_c_boot_outside by
+        phi_c_bootstrap from the points' mu_app_se.
+
+    Returns
+    -------
+    DataFrame
+        Per series: phi_c, phi_c_se (intersect), the two lines (low_a, low_b, high_a,
+        high_b), n_low, n_high, split, and note (why phi_c is NaN, or that the lines meet
+        outside the simulated range).
+    """
     out = []
     for key, g in runs.groupby(SERIES, sort=True):
         g = g.sort_values("phi")
@@ -246,8 +352,22 @@ def critical_phi(runs, split="paper", n_boot=0):
 
 
 def deviations(ours, published, value, se_col, keys=("mu_s", "mu_r", "gamma")):
-    """Our values beside the published ones: difference, and whether it exceeds our
-    combined uncertainty (the paper gives none, so ours is all there is): |diff| > 2 SE."""
+    """Our values beside the published ones, matched on `keys`.
+
+    Parameters
+    ----------
+    ours, published : DataFrame
+        published names the rate gamma_1_s (the shipped tables' column).
+    value, se_col : str
+        The column compared and our SE of it.
+    keys : tuple of str
+
+    Returns
+    -------
+    DataFrame
+        The matched rows with value_paper, diff = ours - paper and exceeds_2se = |diff| >
+        2 SE (ours: the paper gives no uncertainty).
+    """
     pub = published.rename(columns={"gamma_1_s": "gamma"})
     m = pd.merge(ours, pub, on=list(keys), how="inner", suffixes=("", "_paper"))
     if m.empty:

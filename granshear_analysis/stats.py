@@ -11,9 +11,21 @@ MIN_BLOCKS = 8
 
 
 def block_levels(x):
-    """[(block_length, n_blocks, se, se_error)] of the Flyvbjerg-Petersen blocking levels:
-    the series averaged over neighbouring pairs again and again; se is the naive SE of the
-    mean at that level, std(blocks, ddof=1)/sqrt(n_blocks), and se_error = se/sqrt(2(n-1))."""
+    """The Flyvbjerg-Petersen blocking levels of a correlated series: the series averaged over
+    neighbouring pairs again and again; at each level the naive SE of the mean,
+
+        se = std(blocks, ddof=1) / sqrt(n_blocks),   se_error = se / sqrt(2 (n_blocks - 1)).
+
+    Parameters
+    ----------
+    x : array_like
+        The series, equally spaced in time.
+
+    Returns
+    -------
+    list of (int, int, float, float)
+        (block_length, n_blocks, se, se_error) per level, block length 1 first.
+    """
     blocks = np.asarray(x, dtype=float)
     out, length = [], 1
     while blocks.size >= 2:
@@ -54,7 +66,17 @@ def block_se(x, min_blocks=MIN_BLOCKS):
 
 
 def mean_se(x):
-    """{'mean', 'se', 'n', 'n_eff'} of a series, the SE from block_se."""
+    """The mean of a correlated series with its blocking SE (block_se).
+
+    Parameters
+    ----------
+    x : array_like
+
+    Returns
+    -------
+    dict
+        mean, se, n (samples), n_eff (the effective number of independent samples).
+    """
     x = np.asarray(x, dtype=float)
     se, n_eff = block_se(x)
     return {"mean": float(np.mean(x)) if x.size else float("nan"), "se": se,
@@ -62,8 +84,19 @@ def mean_se(x):
 
 
 def ratio_se(a, b):
-    """Ratio of means R = <a>/<b> with its SE by the delta method, correlations included:
-    the SE of R is the block SE of the mean of u_t = (a_t - R b_t) / <b>, whose mean is 0."""
+    """The ratio of means R = <a>/<b> with its SE by the delta method, correlations included:
+    the SE of R is the block SE of the mean of u_t = (a_t - R b_t) / <b>, whose mean is 0.
+
+    Parameters
+    ----------
+    a, b : array_like
+        Two series sampled together (tau and sigma of one run).
+
+    Returns
+    -------
+    dict
+        mean (R), se, n, n_eff.
+    """
     a = np.asarray(a, dtype=float)
     b = np.asarray(b, dtype=float)
     mb = float(np.mean(b))
@@ -73,11 +106,24 @@ def ratio_se(a, b):
 
 
 def slope_two_series(y_a, x_a, y_b, x_b):
-    """Slope m = (<y_a> - <y_b>) / (<x_a> - <x_b>) of the line through two runs' means (a
+    """The slope m = (<y_a> - <y_b>) / (<x_a> - <x_b>) of the line through two runs' means (a
     two-point yield locus: y = tau, x = sigma, m = mu_i), with its SE by the delta method,
     correlations within each run included: dm = (d<y_a - m x_a> - d<y_b - m x_b>) / dx, so
-    SE(m) = hypot(SE<y_a - m x_a>, SE<y_b - m x_b>) / |<x_a> - <x_b>|, each SE by blocking.
-    The two runs are independent."""
+
+        SE(m) = hypot(SE<y_a - m x_a>, SE<y_b - m x_b>) / |<x_a> - <x_b>|,
+
+    each SE by blocking.  The two runs are independent.
+
+    Parameters
+    ----------
+    y_a, x_a, y_b, x_b : array_like
+        The two runs' series.
+
+    Returns
+    -------
+    dict
+        mean (m) and se.
+    """
     y_a, x_a, y_b, x_b = (np.asarray(v, dtype=float) for v in (y_a, x_a, y_b, x_b))
     dx = float(np.mean(x_a) - np.mean(x_b))
     m = float(np.mean(y_a) - np.mean(y_b)) / dx
@@ -87,9 +133,20 @@ def slope_two_series(y_a, x_a, y_b, x_b):
 
 
 def ols(x, y):
-    """Ordinary least squares y = a + b x: {'a', 'b', 'se_a', 'se_b', 'cov_ab', 'r2', 'n',
-    'ci95_b'} (the 95 % half-width of b from Student t with n - 2 degrees of freedom).
-    With 2 points the line is exact and its errors are NaN."""
+    """Ordinary least squares y = a + b x, with the parameters' covariance from the residual
+    variance s^2 = sum r^2 / (n - 2).
+
+    Parameters
+    ----------
+    x, y : array_like
+        At least 2 points (with 2 the line is exact and its errors are NaN).
+
+    Returns
+    -------
+    dict
+        a, b, se_a, se_b, cov_ab, r2, n, ci95_b (the 95 % half-width of b from Student t
+        with n - 2 degrees of freedom).
+    """
     from scipy import stats as sps
     x, y = np.asarray(x, float), np.asarray(y, float)
     n = x.size
@@ -107,8 +164,21 @@ def ols(x, y):
 
 
 def autocovariance(a, b=None):
-    """Cross-covariance c_ab(t) = (1/n) sum_s (a_s - <a>)(b_{s+t} - <b>) for t = 0 .. n-1
-    (the biased estimator, by FFT); b = a gives the autocovariance."""
+    """The cross-covariance by FFT (the biased estimator),
+
+        c_ab(t) = (1/n) sum_s (a_s - <a>)(b_{s+t} - <b>),   t = 0 .. n-1.
+
+    Parameters
+    ----------
+    a : array_like
+    b : array_like or None
+        Sampled with a; None (or a itself) gives the autocovariance.
+
+    Returns
+    -------
+    ndarray
+        c_ab(t), length n.
+    """
     a = np.asarray(a, dtype=float) - np.mean(a)
     b = a if b is None else np.asarray(b, dtype=float) - np.mean(b)
     n = a.size
@@ -147,9 +217,25 @@ def iat_se(x, c=5.0):
 
 
 def mean_cov(a, b, c=5.0):
-    """The covariance of the means of two series sampled together (tau and sigma of one
-    run): cov(<a>, <b>) = (1/n) [c_ab(0) + sum_{t=1}^{M} (c_ab(t) + c_ba(t))], the window M
-    the larger of the two series' Sokal windows (iat); with b = a it is iat_se(a)^2."""
+    """The covariance of the means of two series sampled together (tau and sigma of one run),
+
+        cov(<a>, <b>) = (1/n) [c_ab(0) + sum_{t=1}^{M} (c_ab(t) + c_ba(t))],
+
+    the window M the larger of the two series' Sokal windows (iat); with b = a it is
+    iat_se(a)^2.
+
+    Parameters
+    ----------
+    a, b : array_like
+        Of equal length.
+    c : float
+        Sokal's window constant.
+
+    Returns
+    -------
+    float
+        cov(<a>, <b>); NaN for series shorter than 2.
+    """
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     if a.size < 2:
         return float("nan")

@@ -16,7 +16,24 @@ import numpy as np
 
 
 def q_global(bonds, l=6):
-    """Q_l of the bond directions `bonds` (n x 3, any lengths; zero rows ignored); NaN for none."""
+    """The global bond-orientational order Q_l (Steinhardt et al. 1983) of a set of bond
+    directions: with q_lm = <Y_lm(n_hat)> over the bonds,
+
+        Q_l = sqrt(4 pi / (2 l + 1) sum_m |q_lm|^2);
+
+    Q_6 is 0.575 for FCC and about 1/sqrt(n_bonds) for a disordered packing.
+
+    Parameters
+    ----------
+    bonds : array_like, shape (n, 3)
+        Bond (contact normal) vectors, any lengths; zero rows are ignored.
+    l : int
+
+    Returns
+    -------
+    float
+        Q_l; NaN without bonds.
+    """
     from scipy.special import sph_harm
     b = np.asarray(bonds, dtype=float).reshape(-1, 3)
     norm = np.linalg.norm(b, axis=1)

@@ -34,10 +34,23 @@ ON_LOCUS_REL_TOL = 1e-9
 
 
 def prorate(tau_shear, tau_pre, method="efce"):
-    """Prorated shear stresses, eq. 1: tau_pro,i = tau_shear,i * mean(tau_pre)/tau_pre,i.
+    """Prorated shear stresses (the paper's eq. 1; ASTM D7891):
 
-    `tau_pre` holds the pre-shear stress measured before each shear point.  method='none'
-    returns the shear stresses unchanged.  Equal pre-shears leave the values unchanged."""
+        tau_pro,i = tau_shear,i mean(tau_pre) / tau_pre,i,
+
+    tau_pre,i the pre-shear stress measured before shear point i; equal pre-shears leave
+    the values unchanged.
+
+    Parameters
+    ----------
+    tau_shear, tau_pre : array_like
+    method : {'efce', 'none'}
+        'none' returns the shear stresses unchanged.
+
+    Returns
+    -------
+    ndarray
+    """
     tau_shear = np.asarray(tau_shear, dtype=float)
     if method == "none":
         return tau_shear.copy()
@@ -72,10 +85,25 @@ class LinearFit:
 
 
 def fit_linear(sigma, tau):
-    """Ordinary least squares tau = tau_c + mu_i sigma with standard errors and R^2.
+    """Ordinary least squares tau = tau_c + mu_i sigma, the linear yield locus (the paper's
+    section 2.2 and Fig. 1; ASTM D7891 and D6773), with standard errors and R^2.
 
-    Needs at least 3 points with distinct sigma (2 would leave no residual to estimate the
-    errors from)."""
+    Parameters
+    ----------
+    sigma, tau : array_like
+        The shear points' normal and shear stresses, in one unit; at least 3 points with
+        distinct sigma (2 would leave no residual to estimate the errors from).
+
+    Returns
+    -------
+    LinearFit
+        tau_c, mu_i, their SEs and covariance, R^2 and n.
+
+    Raises
+    ------
+    ValueError
+        Fewer than 3 points, or all at one sigma.
+    """
     sigma = np.asarray(sigma, dtype=float)
     tau = np.asarray(tau, dtype=float)
     n = sigma.size
@@ -88,10 +116,22 @@ def fit_linear(sigma, tau):
 
 
 def uys_circle(tau_c, mu_i):
-    """Unconfined yield strength: the Mohr circle through the origin tangent to the locus.
+    """The unconfined yield strength: the Mohr circle through the origin tangent to the locus,
 
-    sigma_c = 2 tau_c (1 + sin phi)/cos phi = 2 tau_c (sqrt(1 + mu^2) + mu).
-    With tau_c <= 0 no such circle exists in compression: sigma_c = 0 (cohesionless)."""
+        sigma_c = 2 tau_c (1 + sin phi) / cos phi = 2 tau_c (sqrt(1 + mu_i^2) + mu_i),
+
+    with tan phi = mu_i.
+
+    Parameters
+    ----------
+    tau_c, mu_i : float
+        The locus's cohesion (a stress) and slope.
+
+    Returns
+    -------
+    float
+        sigma_c, in tau_c's unit; 0 when tau_c <= 0 (no such circle in compression: cohesionless).
+    """
     if tau_c <= 0:
         return 0.0
     return 2.0 * tau_c * (math.sqrt(1.0 + mu_i ** 2) + mu_i)
@@ -116,8 +156,8 @@ class MohrCircle:
 
 
 def mps_circle(tau_c, mu_i, sigma_p, tau_p, fallback="end-point"):
-    """Major principal stress: the circle through P = (sigma_p, tau_p) tangent to the locus
-    tau = tau_c + mu_i sigma.
+    """The major principal stress: the Mohr circle through the pre-shear point P = (sigma_p,
+    tau_p) tangent to the locus tau = tau_c + mu_i sigma.
 
     Through P: R^2 = (sigma_p - s)^2 + tau_p^2; tangent: R = (mu s + c)/sqrt(1 + mu^2).
     So s^2 - 2 A s + B = 0 with A = (1+mu^2) sigma_p + mu c, B = (1+mu^2)(sigma_p^2 +
@@ -130,6 +170,20 @@ def mps_circle(tau_c, mu_i, sigma_p, tau_p, fallback="end-point"):
     a silent NaN: with fallback='end-point' the circle tangent to the locus at sigma_p is
     returned (s = sigma_p + mu (c + mu sigma_p), R = (c + mu sigma_p) sqrt(1 + mu^2)) and
     flagged; fallback='raise' raises ValueError.
+
+    Parameters
+    ----------
+    tau_c, mu_i : float
+        The locus.
+    sigma_p, tau_p : float
+        The pre-shear point, in tau_c's unit.
+    fallback : {'end-point', 'raise'}
+
+    Returns
+    -------
+    MohrCircle
+        Centre s, radius R, tangent point (sigma_T, tau_T), method ('tangent' or
+        'end-point') and flag (why a fallback was needed, or '').
     """
     c, mu = tau_c, mu_i
     k = 1.0 + mu * mu
@@ -156,8 +210,26 @@ def mps_circle(tau_c, mu_i, sigma_p, tau_p, fallback="end-point"):
 
 
 def effective_locus(s, R):
-    """The effective yield locus, the line through the origin tangent to the circle (s, R):
-    sin phi_e = R/s = (sigma_1 - sigma_2)/(sigma_1 + sigma_2); returns (mu_e, phi_e_deg)."""
+    """The effective yield locus, the line through the origin tangent to the steady-state circle
+    (s, R):
+
+        sin phi_e = R / s = (sigma_1 - sigma_2) / (sigma_1 + sigma_2).
+
+    Parameters
+    ----------
+    s, R : float
+        The circle's centre and radius, 0 < R < s.
+
+    Returns
+    -------
+    (float, float)
+        mu_e = tan phi_e, and phi_e in degrees.
+
+    Raises
+    ------
+    ValueError
+        A circle not in compression.
+    """
     if not 0 < R < s:
         raise ValueError("the steady-state circle must lie in compression (0 < R < s)")
     phi_e = math.asin(R / s)
@@ -169,9 +241,20 @@ FLOW_CLASSES = ((1.0, "not flowing"), (2.0, "very cohesive"), (4.0, "cohesive"),
 
 
 def flowability(sigma1, sigma_c):
-    """ffc = sigma_1 / sigma_c and its Jenike/Schulze class (< 1 not flowing, 1-2 very
-    cohesive, 2-4 cohesive, 4-10 easy-flowing, > 10 free-flowing).  sigma_c <= 0 (no
-    cohesion) gives ffc = inf, free-flowing."""
+    """The flow function's value ffc = sigma_1 / sigma_c and its Jenike/Schulze class
+    (FLOW_CLASSES: < 1 not flowing, 1-2 very cohesive, 2-4 cohesive, 4-10 easy-flowing,
+    >= 10 free-flowing; a boundary value takes the upper class).
+
+    Parameters
+    ----------
+    sigma1, sigma_c : float
+        The major principal stress and the unconfined yield strength, in one unit.
+
+    Returns
+    -------
+    (float, str)
+        ffc (inf when sigma_c <= 0, no cohesion) and its class.
+    """
     ffc = math.inf if sigma_c <= 0 else sigma1 / sigma_c
     for upper, name in FLOW_CLASSES:
         if ffc < upper or upper == math.inf:
@@ -295,11 +378,41 @@ def analyse_locus(sigma, tau, sigma_p, tau_p, fallback="end-point"):
 # Warren-Spring curved locus: (tau/C)^n = (sigma + T)/T
 # --------------------------------------------------------------------------------------
 def warren_spring(sigma, C, T, n):
+    """The Warren-Spring curved locus, (tau / C)^n = (sigma + T) / T, solved for tau:
+
+        tau = C ((sigma + T) / T)^(1/n).
+
+    Parameters
+    ----------
+    sigma : array_like
+        Normal stresses.
+    C, T, n : float
+        Cohesion (tau at sigma = 0), tensile strength and shear index (n = 1: linear).
+
+    Returns
+    -------
+    ndarray
+        tau at each sigma.
+    """
     return C * ((np.asarray(sigma, dtype=float) + T) / T) ** (1.0 / n)
 
 
 def fit_warren_spring(sigma, tau, p0=None):
-    """Least-squares Warren-Spring fit (C, T, n) through the shear points."""
+    """Least-squares Warren-Spring fit (warren_spring) through the shear points, started from
+    the linear fit (C = tau_c, T = tau_c / mu_i, n = 1), n bounded to [0.3, 5].
+
+    Parameters
+    ----------
+    sigma, tau : array_like
+        At least 4 shear points.
+    p0 : (C, T, n) or None
+        The start; default from fit_linear.
+
+    Returns
+    -------
+    (float, float, float)
+        C, T, n.
+    """
     sigma = np.asarray(sigma, dtype=float)
     tau = np.asarray(tau, dtype=float)
     if sigma.size < 4:
@@ -321,7 +434,25 @@ def _ws_f(C, T, n):
 
 def ws_uys(C, T, n, sigma_max):
     """sigma_c of a Warren-Spring locus: the circle through the origin with centre
-    a = x + f f'(x) touching the curve at x, where f^2 = x^2 + 2 x f f'; sigma_c = 2a."""
+    a = x + f f'(x) touching the curve at x, where f^2 = x^2 + 2 x f f'; sigma_c = 2a.
+
+    Parameters
+    ----------
+    C, T, n : float
+        The locus (warren_spring).
+    sigma_max : float
+        The upper end of the bracket searched for the tangent point.
+
+    Returns
+    -------
+    float
+        sigma_c.
+
+    Raises
+    ------
+    ValueError
+        No tangent circle with its tangent point in [0, sigma_max].
+    """
     f, fp = _ws_f(C, T, n)
     g = lambda x: f(x) ** 2 - x ** 2 - 2 * x * f(x) * fp(x)    # g(0) = C^2 > 0
     lo, hi = 0.0, sigma_max
@@ -332,8 +463,23 @@ def ws_uys(C, T, n, sigma_max):
 
 
 def analyse_warren_spring(sigma, tau, sigma_p, tau_p):
-    """The curved-locus variant of analyse_locus: a Warren-Spring fit through the shear
-    points, sigma_c and sigma_1 by numerical tangency, mu_e from the MPS circle, ffc."""
+    """The curved-locus variant of analyse_locus: a Warren-Spring fit through the shear points,
+    sigma_c (ws_uys) and sigma_1 (ws_mps) by numerical tangency, mu_e from the MPS circle
+    (effective_locus), ffc.
+
+    Parameters
+    ----------
+    sigma, tau : array_like
+        At least 4 shear points.
+    sigma_p, tau_p : float
+        The pre-shear point.
+
+    Returns
+    -------
+    dict
+        ws_C, ws_T, ws_n, tau_c (= C), sigma_c, sigma1, sigma2, mps_centre, mps_radius, mu_e,
+        phi_e_deg, ffc, flow_class, mps_method, mps_flag, sigma_p, tau_p.
+    """
     C, T, n = fit_warren_spring(sigma, tau)
     sc = ws_uys(C, T, n, float(np.max(sigma)) + abs(sigma_p))
     s1, a, R, method = ws_mps(C, T, n, sigma_p, tau_p)

@@ -301,7 +301,9 @@ def main(argv=None):
         cmd = ["yade-batch", "-j", str(a.jobs), "--job-threads", "1", "--plot-update", "0", "--disable-pynotify",
                "--lines", ",".join(str(ln) for ln, _, _ in todo),
                "--log", os.path.join(logs, "@.log"), a.table, a.scene]
-        env = dict(os.environ, GRANSHEAR_RESULTS=os.path.abspath(a.results), OMP_NUM_THREADS="1")
+        # yade-batch imports the 'pipes' module, which warns of its removal in Python 3.13
+        env = dict(os.environ, GRANSHEAR_RESULTS=os.path.abspath(a.results), OMP_NUM_THREADS="1",
+                   PYTHONWARNINGS="ignore::DeprecationWarning")
         env.pop("DISPLAY", None)
         print("granshear: " + " ".join(cmd), flush=True)
         proc = subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL)
