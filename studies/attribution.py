@@ -59,21 +59,45 @@ DOC = os.path.join(ROOT, "docs", "PAPER_COMPARISON.md")
 
 
 def line(variant, phi, seed):
+    """One validated run of the screen: the base setting, the variant's change, phi and seed.
+
+    Returns
+    -------
+    dict
+        Validated parameters.
+    """
     return P.validate(dict(dict(SETTING, **BASE), **VARIANTS[variant][2], phi=phi, seed=seed))
 
 
 def design(seeds=(1, 2), variants=tuple(VARIANTS)):
     """[(variant, params)]: every variant at every phi, seed by seed (every variant's first
-    seed before any second one)."""
+    seed before any second one).
+
+    Returns
+    -------
+    list of (str, dict)
+    """
     return [(v, line(v, phi, s)) for s in seeds for v in variants for phi in PHI]
 
 
 def design_index(seeds=range(1, 11)):
-    """{run name: (variant, params)} of the screen's possible lines."""
+    """{run name: (variant, params)} of the screen's possible lines.
+
+    Returns
+    -------
+    dict
+    """
     return {P.run_name(p): (v, p) for v, p in design(seeds)}
 
 
 def rows_with_variant(path=RUN_TABLE):
+    """The screen's committed run table (studies/reference/attribution_runs.jsonl) with each row's variant.
+
+    Returns
+    -------
+    DataFrame
+        runtable.read's rows and a variant column.
+    """
     rows = runtable.read(path)
     if len(rows):
         idx = design_index()
@@ -85,7 +109,15 @@ def analyse(rows):
     """Per variant: the three-point mu_i (runtable.column, seeds averaged first, point SEs
     scaled by the seed scatter of the variant itself) and tau/sigma at phi 0.60 (the mean
     over seeds, SE from the seed scatter where there are 2 or more seeds); then each variant
-    against the base: differences, SEs, z and whether the effect counts."""
+    against the base: differences, SEs, z and whether the effect counts.
+
+    Returns
+    -------
+    DataFrame
+        One row per variant: seeds, runs, mu_app_060 and its SE, mu_i and its SE,
+        meets_se_target, scatter_from, cost; against the base d_mu_app_060, d_mu_i with SEs,
+        z_mu_i, counts, rule_met, cost_x_base, and the paired effect.
+    """
     if not len(rows):
         return pd.DataFrame()
     col = runtable.column(rows, series=["variant"], pool_by=["variant"])
@@ -151,7 +183,12 @@ def paired_effect(rows, variant, base="base"):
 def stress_readings(campaign_rows):
     """Cause 5 from the campaign's committed rows (no new runs): tau/sigma with sigma = s_zz
     (the project's), with sigma = p = tr(s)/3, each with and without the kinetic stress;
-    per run, then the mean over runs per (mu_r, law) with the SD over runs."""
+    per run, then the mean over runs per (mu_r, law) with the SD over runs.
+
+    Returns
+    -------
+    DataFrame
+    """
     if not len(campaign_rows):
         return pd.DataFrame()
     r = campaign_rows
@@ -183,6 +220,13 @@ def stress_readings(campaign_rows):
 
 
 def main(argv=None):
+    """The screen's CLI: table, collect, analyse.
+
+    Returns
+    -------
+    int
+        The exit code (2: bad input).
+    """
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
     t = sub.add_parser("table")
@@ -221,7 +265,13 @@ def main(argv=None):
 
 
 def write_doc(out=DOC):
-    """docs/PAPER_COMPARISON.md from the committed rows (granshear_analysis.attribution_report)."""
+    """docs/PAPER_COMPARISON.md from the committed rows (granshear_analysis.attribution_report).
+
+    Returns
+    -------
+    str
+        attribution_report.write's summary line.
+    """
     import campaign
     from granshear_analysis import attribution_report
     camp = runtable.read(campaign.RUN_TABLE)

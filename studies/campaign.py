@@ -57,19 +57,34 @@ ENGINES = {"yade": dict(table=RUN_TABLE, scene="lebc_shear.py", kind="lebc", res
 
 
 def line(mu_s, mu_r, law, phi, seed):
-    """One validated run of the campaign."""
+    """One validated run of the campaign.
+
+    Returns
+    -------
+    dict
+    """
     return P.validate(dict(SETTING, mu_s=mu_s, mu_r=mu_r, contact_law=law, phi=phi, gamma=GAMMA, seed=seed))
 
 
 def series_lines(mu_s, mu_r, law, seeds=(1,)):
-    """A series' seven phi at seed 1, then the replicates at REPLICATE_PHI."""
+    """A series' seven phi at seed 1, then the replicates at REPLICATE_PHI.
+
+    Returns
+    -------
+    list of dict
+    """
     out = [line(mu_s, mu_r, law, phi, 1) for phi in PHI]
     return out + [line(mu_s, mu_r, law, phi, s) for s in seeds if s != 1 for phi in REPLICATE_PHI]
 
 
 def extra_seeds(rows, mu_r, law):
     """Stage 3: for each series of (mu_r, law) whose SE(mu_i) in the run table is above its
-    target, one more seed at each of REPLICATE_PHI."""
+    target, one more seed at each of REPLICATE_PHI.
+
+    Returns
+    -------
+    list of dict
+    """
     out = []
     loci = runtable.column(rows) if len(rows) else None
     for mu_s in MU_S:
@@ -86,7 +101,13 @@ def extra_seeds(rows, mu_r, law):
 
 def design(stages, rows=None, engine="yade"):
     """The campaign's lines for `stages`, in the order they run: whole series first.  The
-    LAMMPS engine runs stage 1's frictvisco lines only."""
+    LAMMPS engine runs stage 1's frictvisco lines only.
+
+    Returns
+    -------
+    list of dict
+        Validated lines.
+    """
     if engine == "lammps":
         return [p for p in design([1], rows) if p["contact_law"] == "frictvisco"] if 1 in stages else []
     out = []
@@ -104,14 +125,25 @@ def design(stages, rows=None, engine="yade"):
 
 
 def missing(lines, held):
-    """The lines whose run name the run table does not hold."""
+    """The lines whose run name the run table does not hold.
+
+    Returns
+    -------
+    list of dict
+    """
     return [p for p in lines if P.run_name(p) not in held]
 
 
 def estimate_s(p, throughput, done=0.0, engine="yade", slowdown=None):
     """Estimated wall seconds of one run at this machine's throughput (particle-steps/s of
     its law, or LAMMPS's), what is left of it if a checkpoint holds `done` of its shear,
-    times the committed rows' slowdown at its phi (runtable.phi_slowdown; 1 where none)."""
+    times the committed rows' slowdown at its phi (runtable.phi_slowdown; 1 where none).
+
+    Returns
+    -------
+    float
+        s.
+    """
     steps = profiles.steps(p) if not done else P.shear_schedule(p, P.contact_values(p)["dt_s"])[0] * (1 - done)
     law = "lammps" if engine == "lammps" else p["contact_law"]
     factor = runtable.slowdown_at(slowdown or {}, "lammps_paper" if engine == "lammps" else law, p["phi"])
@@ -120,7 +152,12 @@ def estimate_s(p, throughput, done=0.0, engine="yade", slowdown=None):
 
 def fit(lines, seconds, jobs, time_left_s, factor=START_FACTOR):
     """The first lines, in order, that `jobs` parallel slots finish within time_left_s, each
-    started only while the time left exceeds `factor` x its estimate (seconds[i])."""
+    started only while the time left exceeds `factor` x its estimate (seconds[i]).
+
+    Returns
+    -------
+    list
+    """
     if time_left_s is None:
         return list(lines)
     slots, out = [0.0] * max(jobs, 1), []
@@ -136,7 +173,12 @@ def fit(lines, seconds, jobs, time_left_s, factor=START_FACTOR):
 def throughput_here(results):
     """({law: particle-steps/s}, source): the shear throughput of this machine's recent
     complete or checkpointed runs in `results` where there are some, else its benchmark
-    (results/bench.json), else the defaults (profiles.throughput)."""
+    (results/bench.json), else the defaults (profiles.throughput).
+
+    Returns
+    -------
+    (dict, str)
+    """
     tp, source = profiles.throughput(os.path.join(ROOT, "results", "bench.json"))
     seen = runtable.local_throughput(results)
     for law, rate in seen.items():
@@ -147,7 +189,12 @@ def throughput_here(results):
 
 
 def write_table(path, lines, results, what=None):
-    """The yade-batch table of `lines` (named by parameters.run_name); `what` says what they are."""
+    """The yade-batch table of `lines` (named by parameters.run_name); `what` says what they are.
+
+    Returns
+    -------
+    None
+    """
     cols = ["mu_s", "mu_r", "contact_law", "phi", "gamma", "seed"] + sorted(SETTING)
     profiles.write_lines(path, lines, cols, "granshear Table 5 campaign (studies/campaign.py): %s" % (
         what or "what %s lacks, whole series first" % os.path.relpath(RUN_TABLE, ROOT)))
@@ -155,7 +202,14 @@ def write_table(path, lines, results, what=None):
 
 def plan(stages, results, jobs, time_left_s, engine="yade"):
     """(lines to run now, every line still missing, throughput source): what the engine's run
-    table lacks for `stages`, resumed runs first (their checkpoints are here), sized to the time."""
+    table lacks for `stages`, resumed runs first (their checkpoints are here), sized to the time.
+
+    Returns
+    -------
+    (list, list, list of float, str)
+        The lines to run now, every missing line, their estimated seconds, the
+        throughput's source.
+    """
     rows = runtable.read(ENGINES[engine]["table"])
     held = set(rows.key) if len(rows) else set()
     yade_rows = runtable.read(RUN_TABLE)
@@ -171,7 +225,12 @@ def plan(stages, results, jobs, time_left_s, engine="yade"):
 
 def collect(results, engine="yade"):
     """Append the complete runs of `results` that the engine's run table lacks; returns the
-    keys added."""
+    keys added.
+
+    Returns
+    -------
+    list of str
+    """
     table_path = ENGINES[engine]["table"]
     design_lines = {P.run_name(p): p for p in design((1, 2, 4), engine=engine)}
     added = runtable.collect(results, table_path, design_lines)
@@ -184,7 +243,12 @@ def collect(results, engine="yade"):
 
 def cost_lines(stages, results, jobs):
     """The campaign's cost: every stage's lines, what the run table lacks, at this machine's
-    throughput and at the default one; the LAMMPS column of stage 1 too."""
+    throughput and at the default one; the LAMMPS column of stage 1 too.
+
+    Returns
+    -------
+    list of str
+    """
     rows = runtable.read(RUN_TABLE)
     tp, source = throughput_here(results)
     out = []
@@ -216,7 +280,13 @@ def paper_rel_sd(frontier_csv=profiles.FRONTIER_CSV):
     tc/50, window 6-12), from the committed frontier references: at mu_r > 0 case c1's
     scatter over its realizations (0.017 / 0.431), at mu_r = 0 case c3's one run, its block
     SE x BLOCK_SE_UNDERSTATES (no replicate yet).  Taken as the relative noise of each of the
-    paper's tau values at its sigma (runtable.column); {} without the table."""
+    paper's tau values at its sigma (runtable.column); {} without the table.
+
+    Returns
+    -------
+    dict
+        {mu_r: r}; empty without the frontier table.
+    """
     import pandas as pd
     if not os.path.exists(frontier_csv):
         return {}
@@ -234,7 +304,12 @@ def paper_rel_sd(frontier_csv=profiles.FRONTIER_CSV):
 
 def rest_cost(jobs):
     """What the 10 1/s column and Table 4 (at 10 1/s) would cost at the campaign's setting,
-    and the command that runs them on a cluster."""
+    and the command that runs them on a cluster.
+
+    Returns
+    -------
+    list of str
+    """
     tp, source = profiles.throughput(os.path.join(ROOT, "results", "bench.json"))
     lines10 = [dict(p, gamma=10.0) for p in design([1, 2, 4])]
     hours = sum(estimate_s(p, tp) for p in lines10) / 3600.0
@@ -246,7 +321,13 @@ def rest_cost(jobs):
 
 
 def report(out, jobs=2):
-    """The campaign's report from the committed run table (granshear_analysis.campaign_report)."""
+    """The campaign's report from the committed run table (granshear_analysis.campaign_report).
+
+    Returns
+    -------
+    str
+        campaign_report.write's summary line.
+    """
     import pandas as pd
     from granshear_analysis import campaign_report
     paper = pd.read_csv(os.path.join(ROOT, "data", "paper", "table5_mu_i.csv"), comment="#")
@@ -264,7 +345,13 @@ def report(out, jobs=2):
 def next_runs(proposals, path, law="cohfrict", jobs=2):
     """The calibration's proposals (mu_s, mu_r) as whole series at the campaign's setting
     (the seven phi, seed 1), written as a study table, with their cost; `make runs
-    TABLE=path` runs them.  Exit 2 on a proposal outside the parameters' ranges."""
+    TABLE=path` runs them.  Exit 2 on a proposal outside the parameters' ranges.
+
+    Returns
+    -------
+    int
+        The exit code.
+    """
     import pandas as pd
     try:
         t = pd.read_csv(proposals)
@@ -283,6 +370,13 @@ def next_runs(proposals, path, law="cohfrict", jobs=2):
 
 
 def main(argv=None):
+    """The campaign's CLI: run, collect, report, cost, next-runs.
+
+    Returns
+    -------
+    int
+        The exit code (1: lines left undone, 2: bad input).
+    """
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
     stages = dict(type=lambda s: [int(x) for x in s.split(",")], default=[1],

@@ -81,12 +81,22 @@ DESIGN = fr.Design(cases=CASES, quick_candidates=tuple(QUICK_CANDIDATES), quick_
 
 
 def in_use(name):
-    """True for a run variant that the quick or the paper_equivalent profile runs (any seed)."""
+    """True for a run variant that the quick or the paper_equivalent profile runs (any seed).
+
+    Returns
+    -------
+    bool
+    """
     return any(fixed_setting(name) == profiles.PROFILES[prof]["fixed"] for prof in ("quick", "paper_equivalent"))
 
 
 def profile_setting(profile):
-    """The run variant (seed 1) whose settings are the profile's ('dt15' for paper_equivalent), or None."""
+    """The run variant (seed 1) whose settings are the profile's ('dt15' for paper_equivalent), or None.
+
+    Returns
+    -------
+    str or None
+    """
     return next((n for n, _ in RUN_VARIANTS if "_seed" not in n and fixed_setting(n) == profiles.PROFILES[profile]["fixed"]),
                 None)
 
@@ -105,13 +115,23 @@ def run_order():
     """The run variants in the order a case runs them: the reference, then the settings of
     the profiles in use (the errors users meet first), then the rest as RUN_VARIANTS lists
     them.  A case as costly as the 10 1/s one (about 50 core-hours, several sessions) thus
-    measures what matters first."""
+    measures what matters first.
+
+    Returns
+    -------
+    list of (str, dict)
+    """
     rest = RUN_VARIANTS[1:]
     return RUN_VARIANTS[:1] + [v for v in rest if in_use(v[0])] + [v for v in rest if not in_use(v[0])]
 
 
 def table_lines():
-    """(description, params) of every run, cheapest cases first, each case in run_order()."""
+    """(description, params) of every run, cheapest cases first, each case in run_order().
+
+    Returns
+    -------
+    list of (str, dict)
+    """
     out = []
     for case in ("c1", "c2", "c3", "c4"):
         for name, over in run_order():
@@ -126,7 +146,12 @@ def remeasured(spec, known=None):
     none for '' or None, every one for '1' or 'all', else the comma-separated descriptions
     ('c1_fin,c1_dt15') or shell patterns ('c1_q-*': every quick seed of c1), each naming a
     run of the study (`known`: their descriptions, by default table_lines()'s; ValueError naming
-    those that name none)."""
+    those that name none).
+
+    Returns
+    -------
+    set of str
+    """
     import fnmatch
     known = known or [d for d, _ in table_lines()]
     if not spec:
@@ -145,7 +170,13 @@ def remeasured(spec, known=None):
 
 def write_table(path, remeasure=None, ref_dir=COMMITTED):
     """The study table: every run the committed tables do not hold, and those of them that
-    `remeasure` names (remeasured())."""
+    `remeasure` names (remeasured()).
+
+    Returns
+    -------
+    None
+        Prints what it wrote, and what the committed tables hold and are not run again.
+    """
     lines = table_lines()
     again = remeasured(remeasure, [d for d, _ in lines])
     held = held_runs(ref_dir)
@@ -212,7 +243,12 @@ def committed(ref_dir=COMMITTED):
     combined_rel_se_tau_dkn = |rel_diff_tau_dkn| / diff_tau_dkn_in_se is recomputed (errors():
     the difference over sqrt(se^2 + se_ref^2)/tau_ref, so the ratio; NaN where the difference
     is 0).  tau_dkn, its SE and rms_rel_error_tau_dkn of such rows cannot be recomputed and stay
-    NaN.  Rows of a case whose reference run is not measured yet have no reference."""
+    NaN.  Rows of a case whose reference run is not measured yet have no reference.
+
+    Returns
+    -------
+    (DataFrame, DataFrame)
+    """
     import pandas as pd
     path = os.path.join(ref_dir, "frontier.csv")
     if not os.path.exists(path):
@@ -238,7 +274,12 @@ def committed(ref_dir=COMMITTED):
 def held_runs(ref_dir=COMMITTED):
     """The descriptions ('c4_q-n500_seed2') of the runs whose rows the committed tables hold:
     they are not run again, so that a new machine repeats none of the hours measured.  A row
-    whose N or dt_frac is not its setting's any more (RUN_VARIANTS changed) holds nothing."""
+    whose N or dt_frac is not its setting's any more (RUN_VARIANTS changed) holds nothing.
+
+    Returns
+    -------
+    set of str
+    """
     df, _ = committed(ref_dir)
     if df.empty:
         return set()
@@ -256,7 +297,12 @@ def held_runs(ref_dir=COMMITTED):
 
 def measured_cases(ref_dir=COMMITTED, held=None):
     """The cases whose every run (RUN_VARIANTS, each seed) the committed tables hold (`held`:
-    held_runs(ref_dir), if the caller has it)."""
+    held_runs(ref_dir), if the caller has it).
+
+    Returns
+    -------
+    list of str
+    """
     held = held_runs(ref_dir) if held is None else held
     return [c for c in CASES if all("%s_%s" % (c, name) in held for name, _ in RUN_VARIANTS)]
 
@@ -269,7 +315,12 @@ def progress(folder, held=(), jobs=2):
     (held_runs: the committed tables hold it) counts as complete.  What is left is
     profiles.cost's default-throughput estimate of the runs not complete on `jobs` parallel
     jobs (core_hours, wall_hours, longest_run_hours), each resumed run counting what its
-    checkpoint leaves (run_batch.checkpoint_share); None when every run is complete."""
+    checkpoint leaves (run_batch.checkpoint_share); None when every run is complete.
+
+    Returns
+    -------
+    list of tuple
+    """
     out = []
     for case in CASES:
         descs = [(d, P.validate(p)) for d, p in table_lines() if d.startswith(case + "_")]
@@ -296,7 +347,12 @@ def progress(folder, held=(), jobs=2):
 def shear_throughput(r):
     """Particle-steps/s of a run's shear phase, from its result file: a complete run's own
     figure; a begun one's, its shear steps so far (gamma*t reached / (gamma dt)) over its wall
-    time less the build and the packing; None when there is too little to tell (a minute)."""
+    time less the build and the packing; None when there is too little to tell (a minute).
+
+    Returns
+    -------
+    float or None
+    """
     cost = r.get("cost") or {}
     if r.get("status") == "complete":
         return cost.get("shear_particle_steps_per_s")
@@ -311,7 +367,12 @@ def shear_throughput(r):
 def machine_speed(folder):
     """(median, n) over the runs in `folder` of shear_throughput / the default throughput of
     their contact law (profiles.DEFAULT_THROUGHPUT): how fast this machine runs them against
-    the estimate's assumption; None without a run to tell."""
+    the estimate's assumption; None without a run to tell.
+
+    Returns
+    -------
+    (float, int) or None
+    """
     ratios = []
     for _, r in _result_files(folder):
         rate, law = shear_throughput(r), (r.get("params") or {}).get("contact_law")
@@ -323,7 +384,12 @@ def machine_speed(folder):
 def progress_lines(folder, held=(), jobs=2):
     """The Markdown lines of progress(): one bullet per case, saying how many of its
     complete runs the committed tables hold (`held`) and what is left, by the estimate and,
-    where runs in `folder` show this machine's speed (machine_speed), at that speed."""
+    where runs in `folder` show this machine's speed (machine_speed), at that speed.
+
+    Returns
+    -------
+    list of str
+    """
     lines = []
     speed = machine_speed(folder)
     for case, done, total, begun, cost in progress(folder, held, jobs):
@@ -359,7 +425,12 @@ def variants(have, ref_name):
     """Every setting the runs of one case allow, as (setting, kind, run, selected series,
     wall_s, particle_steps): each run over its own window, and (ref_name not None) the
     reference's shorter windows (costing the fraction of the run they need) and sparser
-    samplings."""
+    samplings.
+
+    Returns
+    -------
+    iterator of tuple
+    """
     def sel(series, ws, we):
         return fr.window_variant(series, ws, we, lambda s: s)
 
@@ -381,14 +452,25 @@ def variants(have, ref_name):
 
 def estimated_wall_s(params):
     """The run's cost as studies/profiles.py estimates it from the default throughput (one
-    core): the measured wall time over this is the estimate's error on this machine."""
+    core): the measured wall time over this is the estimate's error on this machine.
+
+    Returns
+    -------
+    float
+        s.
+    """
     return profiles.cost([params], 1, bench_path=None)["core_hours"] * 3600.0
 
 
 def measured_row(case, setting, kind, run, series, wall, psteps, folder):
     """A setting's measurement, before any comparison: tau/sigma and tau d/kn with their
     block SEs over the selected series, its cost (wall time, particle-steps, and the
-    estimate scaled to the same fraction of the run) and where and when it was measured."""
+    estimate scaled to the same fraction of the run) and where and when it was measured.
+
+    Returns
+    -------
+    dict
+    """
     (mu, mu_se), (t, t_se) = _values(series, run["derived"]["d_m"], run["derived"]["kn_target_N_m"])
     return {"case": case, "setting": setting, "kind": kind, "N": run["params"]["N"],
             "dt_frac": run["params"]["dt_frac"], "mu_app": mu, "mu_app_se": mu_se, "tau_dkn": t, "tau_dkn_se": t_se,
@@ -406,7 +488,12 @@ def analyse(folder, ref_dir=COMMITTED):
     case's reference (compare(); a case without a reference run comes uncompared); {case:
     (reference name, {setting: selected series})} of the cases whose reference run is in
     `folder`, for the internal-friction table; and the cases some of whose rows come from the
-    committed tables."""
+    committed tables.
+
+    Returns
+    -------
+    (DataFrame, dict, list of str)
+    """
     import pandas as pd
     res = _results(folder)
     old = committed(ref_dir)[0] if ref_dir else fr.as_frame([])
@@ -434,7 +521,12 @@ def mu_i_or_committed(df, selected, taken, ref_dir=COMMITTED):
     """mu_i_table(df, selected) when both cases of MU_I_PAIR have their reference run in
     results/ (`selected`); otherwise, when the committed tables hold rows of both (`taken`),
     their committed mu_i table, which a fresh reference of one case alone (a REMEASURE)
-    does not replace; else an empty table."""
+    does not replace; else an empty table.
+
+    Returns
+    -------
+    DataFrame
+    """
     mu_i = mu_i_table(df, selected)
     if mu_i.empty and set(MU_I_PAIR) <= set(taken) and not set(MU_I_PAIR) <= set(selected):
         mu_i = committed(ref_dir)[1]
@@ -442,7 +534,12 @@ def mu_i_or_committed(df, selected, taken, ref_dir=COMMITTED):
 
 
 def profile_candidate():
-    """The quick candidate that the quick profile (studies/profiles.py) runs, or None."""
+    """The quick candidate that the quick profile (studies/profiles.py) runs, or None.
+
+    Returns
+    -------
+    str or None
+    """
     return next((c for c, q in QUICK_CANDIDATES.items() if q == profiles.PROFILES["quick"]["fixed"]), None)
 
 
@@ -453,7 +550,12 @@ def plot(df, rec, path):
     columns a committed row keeps).  Ringed: the paper_equivalent profile's setting (solid),
     and the case's own cheapest setting within the bound where that is another (dashed).  A
     quick candidate is one star at its seeds' rms difference from the reference and mean wall
-    time (the error of a single run, as the quick pick weighs it), its seeds faint beside it."""
+    time (the error of a single run, as the quick pick weighs it), its seeds faint beside it.
+
+    Returns
+    -------
+    None
+    """
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -516,6 +618,13 @@ def plot(df, rec, path):
 
 
 def main(argv=None):
+    """The frontier's CLI: table, analyse.
+
+    Returns
+    -------
+    int
+        The exit code (1: no complete runs yet, 2: bad input).
+    """
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
     tp = sub.add_parser("table")

@@ -54,7 +54,12 @@ SBC_REFERENCE = "viscel"
 
 
 def laws_of(mu_s, mu_r):
-    """[(law name in the table, parameter overrides)] run for one case."""
+    """[(law name in the table, parameter overrides)] run for one case.
+
+    Returns
+    -------
+    list of (str, dict)
+    """
     out = [("lammps", {}), ("cohfrict", dict(contact_law="cohfrict"))]
     if mu_r == 0:
         out.append(("frictvisco", dict(contact_law="frictvisco")))
@@ -66,7 +71,12 @@ def laws_of(mu_s, mu_r):
 
 def lines():
     """[(table, description, params)]: table 'yade' (lebc_shear.py), 'lammps' (lammps_shear.py)
-    or 'sbc' (sbc_shear.py)."""
+    or 'sbc' (sbc_shear.py).
+
+    Returns
+    -------
+    list of (str, str, dict)
+    """
     out = []
     for mu_s, phi in SBC_CASES:
         for law in SBC_LAWS:
@@ -85,6 +95,12 @@ def lines():
 
 
 def write_tables(folder):
+    """The three study tables of the comparison (yade.table, lammps.table, sbc.table) in `folder`.
+
+    Returns
+    -------
+    None
+    """
     os.makedirs(folder, exist_ok=True)
     rows = lines()
     for table in ("yade", "lammps", "sbc"):
@@ -98,7 +114,12 @@ def write_tables(folder):
 
 
 def collect(folder):
-    """The tidy table of the complete runs: case, law, quantities, cost, provenance."""
+    """The tidy table of the complete runs: case, law, quantities, cost, provenance.
+
+    Returns
+    -------
+    DataFrame
+    """
     rows = []
     for desc, r in results.complete(folder):
         p = r["params"]
@@ -111,6 +132,13 @@ def collect(folder):
 
 
 def analyse(folder, reference_out=None):
+    """The comparison's tables and figure from the complete runs of `folder`: deviations from LAMMPS per case and law, their summary, lawcompare.md (and into reference_out, to commit).
+
+    Returns
+    -------
+    int
+        The exit code (1: no complete runs, or no LAMMPS reference).
+    """
     allruns = collect(folder)
     if allruns.empty or not (allruns.law == REFERENCE).any():
         print("granshear: no complete reference (LAMMPS) runs in %s yet" % folder)
@@ -179,7 +207,12 @@ def analyse(folder, reference_out=None):
 
 def plot(runs, dev, path):
     """tau/sigma of every case and law with its standard error (top) and each law's
-    deviation from LAMMPS in combined SEs (bottom)."""
+    deviation from LAMMPS in combined SEs (bottom).
+
+    Returns
+    -------
+    None
+    """
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -211,6 +244,13 @@ def plot(runs, dev, path):
 
 
 def main(argv=None):
+    """The comparison's CLI: tables, analyse.
+
+    Returns
+    -------
+    int
+        The exit code.
+    """
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
     t = sub.add_parser("tables")

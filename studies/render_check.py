@@ -20,6 +20,12 @@ FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-
 
 
 def chromium(args, user_dir, timeout=120):
+    """Headless Chromium with the check's flags.
+
+    Returns
+    -------
+    subprocess.CompletedProcess
+    """
     exe = next((p for p in ("/usr/bin/chromium", "/usr/bin/chromium-browser") if os.path.exists(p)), None)
     if exe is None:
         raise FileNotFoundError("chromium is not installed (make render-check installs Debian's chromium)")
@@ -28,6 +34,13 @@ def chromium(args, user_dir, timeout=120):
 
 
 def main(argv=None):
+    """Open a report's index.html in headless Chromium: every figure loaded, and the screenshot not blank.
+
+    Returns
+    -------
+    int
+        The exit code (1: a figure missing or a blank screenshot, 2: no page or no Chromium).
+    """
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("page")
     ap.add_argument("--screenshot", default=None)

@@ -40,6 +40,12 @@ O.save(path)
 
 
 def record():
+    """Run n chunks, recording after each the stress s_yz and every position.
+
+    Returns
+    -------
+    list of (float, list of tuple)
+    """
     out = []
     for _ in range(n):
         O.run(chunk, True)

@@ -49,7 +49,13 @@ def line_status(results_dir, desc, params=None):
     'stale': complete, but made with other parameters than the line's `params` (the table
     changed since), so it is run again (yade_scripts/parameters.py param_diff).
     'running': a live process holds the run's lock (harness.run_is_live); a result file that
-    says 'running' without one is a run that died: 'incomplete'."""
+    says 'running' without one is a run that died: 'incomplete'.
+
+    Returns
+    -------
+    (str, str)
+        status and reason.
+    """
     path = os.path.join(results_dir, desc + ".json")
     live = harness.run_is_live(path)
     status, r, reason = results.read(path)
@@ -73,7 +79,12 @@ def line_status(results_dir, desc, params=None):
 
 
 def duration_s(text):
-    """Seconds of a duration: '5400', '90s', '90m', '2.5h'.  ValueError otherwise."""
+    """Seconds of a duration: '5400', '90s', '90m', '2.5h'.  ValueError otherwise.
+
+    Returns
+    -------
+    float
+    """
     m = re.fullmatch(r"\s*([0-9]*\.?[0-9]+)\s*([smh]?)\s*", str(text))
     if not m or float(m.group(1)) <= 0:
         raise ValueError("--time-limit %r: expected a positive duration such as 5400, 90m or 2.5h" % text)
@@ -95,7 +106,12 @@ def _processes():
 
 
 def descendants(pid):
-    """The processes below pid (its children, theirs, ...)."""
+    """The processes below pid (its children, theirs, ...).
+
+    Returns
+    -------
+    list of int
+    """
     procs, found, todo = _processes(), [], [pid]
     while todo:
         parent = todo.pop()
@@ -106,7 +122,12 @@ def descendants(pid):
 
 
 def living(pids):
-    """Those of pids that still run (a zombie has ended)."""
+    """Those of pids that still run (a zombie has ended).
+
+    Returns
+    -------
+    list of int
+    """
     procs = _processes()
     return [p for p in pids if p in procs and procs[p][1] != "Z"]
 
@@ -150,7 +171,13 @@ def stop_batch(proc, grace_s, poll_s=0.5):
 
 def checkpoint_share(results_dir, desc, params):
     """The share of a line's shear phase that its checkpoint holds (shear steps done over
-    the run's shear steps), 0 without a checkpoint made with the line's parameters."""
+    the run's shear steps), 0 without a checkpoint made with the line's parameters.
+
+    Returns
+    -------
+    float
+        In [0, 1].
+    """
     try:
         with open(os.path.join(results_dir, desc + ".ckpt.json")) as f:
             state = json.load(f)
@@ -163,7 +190,12 @@ def checkpoint_share(results_dir, desc, params):
 
 def estimate(todo, results_dir, jobs, bench, kind):
     """The estimated cost of the lines to run (profiles.cost), a resumed one's what is left
-    of it, in one line that names those."""
+    of it, in one line that names those.
+
+    Returns
+    -------
+    str
+    """
     done = [checkpoint_share(results_dir, d, p) for _, d, p in todo]
     c = profiles.cost([p for _, _, p in todo], jobs, bench, kind, done)
     resumed = ["%s %.0f %%" % (d, 100 * f) for (_, d, _), f in zip(todo, done) if f > 0]
@@ -196,7 +228,12 @@ class BatchProgress:
 
 def plan(rows, results_dir, table, verb):
     """The lines (lineno, description, params) still to run: neither complete nor running
-    in another process (those are named, not started again).  Prints the count."""
+    in another process (those are named, not started again).  Prints the count.
+
+    Returns
+    -------
+    list of (int, str, dict)
+    """
     status = {ln: line_status(results_dir, d, p)[0] for ln, d, p in rows}
     todo = [r for r in rows if status[r[0]] not in ("complete", "running")]
     live = [(ln, d) for ln, d, _ in rows if status[ln] == "running"]
@@ -209,7 +246,13 @@ def plan(rows, results_dir, table, verb):
 
 
 def summary(rows, results_dir):
-    """Print done / not done per line; return the list of lines not complete."""
+    """Print done / not done per line; return the list of lines not complete.
+
+    Returns
+    -------
+    list of (int, str, dict)
+        The lines not complete.
+    """
     counts, bad = {}, []
     for lineno, desc, params in rows:
         st, reason = line_status(results_dir, desc, params)
@@ -225,7 +268,13 @@ def summary(rows, results_dir):
 def pinned_tree(results):
     """A clean git worktree of HEAD under RESULTS/pinned/<revision> (made once per revision),
     for runs that must not pick up half-made edits and whose rows must name the code that made
-    them.  Says so if the working tree has uncommitted changes (they are not in the runs)."""
+    them.  Says so if the working tree has uncommitted changes (they are not in the runs).
+
+    Returns
+    -------
+    (str, str)
+        The worktree's path and the revision.
+    """
     rev = subprocess.run(["git", "-C", ROOT, "rev-parse", "HEAD"], capture_output=True, text=True,
                          check=True).stdout.strip()
     dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"],
@@ -241,7 +290,13 @@ def pinned_tree(results):
 
 
 def run_pinned(argv, results, scene):
-    """Run this driver again from the pinned tree of HEAD, its scene from there too."""
+    """Run this driver again from the pinned tree of HEAD, its scene from there too.
+
+    Returns
+    -------
+    int
+        The pinned driver's exit code.
+    """
     tree, rev = pinned_tree(results)
     print("granshear: running from the clean worktree %s (HEAD %s)" % (tree, rev[:10]), flush=True)
     rest = [a for a in argv if a != "--pinned"]
@@ -253,6 +308,13 @@ def run_pinned(argv, results, scene):
 
 
 def main(argv=None):
+    """The batch driver: validate the table, plan, estimate, run through yade-batch with a batch progress line and the time limit, summarise.
+
+    Returns
+    -------
+    int
+        The exit code (1: lines not complete, 2: a bad table).
+    """
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("table")
     ap.add_argument("results")

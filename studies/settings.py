@@ -56,7 +56,12 @@ RATE_PAIR = ("c4", "c1")     # gamma 10 and 100 1/s, same mu_s, mu_r, phi: the s
 def setting_overrides(name):
     """The parameters a setting of the table changes from FINEST: a run variant ('dt10',
     'N250', ...), a window of the reference ('fin_win6-9': a run to 9 averaged over 6..9) or
-    a sampling ('fin_sample0.05')."""
+    a sampling ('fin_sample0.05').
+
+    Returns
+    -------
+    dict
+    """
     variants = dict(RUN_VARIANTS)
     if name in variants:
         return dict(variants[name])
@@ -73,5 +78,10 @@ def setting_overrides(name):
 
 
 def fixed_setting(name):
-    """The settings a run variant fixes, its seed left out."""
+    """The settings a run variant fixes, its seed left out.
+
+    Returns
+    -------
+    dict
+    """
     return {k: v for k, v in dict(FINEST, **setting_overrides(name)).items() if k != "seed"}

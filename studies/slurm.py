@@ -48,20 +48,45 @@ TIME_PAD_S = 600
 
 
 def memory_mb(rows):
+    """The memory an array task asks for: a base plus a per-particle share for the largest N of the table.
+
+    Returns
+    -------
+    int
+        MB.
+    """
     return int(MEMORY_BASE_MB + MEMORY_PER_PARTICLE_MB * max(p["N"] for _, _, p in rows))
 
 
 def time_limit_s(rows, kind, margin, bench):
+    """The time limit an array task asks for: the longest line's estimated cost x margin, plus a pad.
+
+    Returns
+    -------
+    int
+        s.
+    """
     c = max(profiles.cost([p], 1, bench, kind)["longest_run_hours"] for _, _, p in rows)
     return int(math.ceil(c * 3600 * margin + TIME_PAD_S))
 
 
 def hms(s):
+    """Seconds as SLURM's D-HH:MM:SS.
+
+    Returns
+    -------
+    str
+    """
     return "%d-%02d:%02d:%02d" % (s // 86400, (s % 86400) // 3600, (s % 3600) // 60, s % 60)
 
 
 def array_script(table, results, lines, kind, mem, limit, a):
-    """The sbatch script of the array (written next to the results, for the record)."""
+    """The sbatch script of the array (written next to the results, for the record).
+
+    Returns
+    -------
+    str
+    """
     logs = os.path.join(results, "logs")
     head = ["#!/bin/bash",
             "#SBATCH --job-name=granshear-%s" % os.path.basename(os.path.normpath(results)),
@@ -98,6 +123,14 @@ def array_script(table, results, lines, kind, mem, limit, a):
 
 
 def submit(a):
+    """Submit the lines of a table that are not complete as one sbatch array.
+
+    Returns
+    -------
+    (int, str or None)
+        The exit code (1: sbatch failed, 2: a bad table) and the job id (None when nothing
+        was submitted).
+    """
     try:
         rows = P.check_table(a.table, a.scene_kind)
     except P.ParameterError as exc:
@@ -129,12 +162,24 @@ def submit(a):
 
 
 def in_queue(job):
+    """The squeue lines of a job (its array tasks still queued or running).
+
+    Returns
+    -------
+    list of str
+    """
     out = subprocess.run(["squeue", "-h", "-j", str(job), "-o", "%i %T"], capture_output=True, text=True)
     return [line for line in out.stdout.splitlines() if line.strip()]
 
 
 def wait(job, table, results, kind, timeout, poll_s=2.0):
-    """Poll squeue every poll_s until the array has left the queue, then summarise its lines."""
+    """Poll squeue every poll_s until the array has left the queue, then summarise its lines.
+
+    Returns
+    -------
+    int
+        The exit code (1: lines not complete, or the wait timed out).
+    """
     t0 = time.time()
     while in_queue(job):
         if time.time() - t0 > timeout:
@@ -146,6 +191,13 @@ def wait(job, table, results, kind, timeout, poll_s=2.0):
 
 
 def main(argv=None):
+    """The SLURM driver's CLI: submit [--wait], wait, summary.
+
+    Returns
+    -------
+    int
+        The exit code.
+    """
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
     s = sub.add_parser("submit")

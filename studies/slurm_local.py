@@ -16,6 +16,12 @@ import time
 
 
 def free_port():
+    """A TCP port free on 127.0.0.1 now.
+
+    Returns
+    -------
+    int
+    """
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]

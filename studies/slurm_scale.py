@@ -19,6 +19,13 @@ TABLE = ("description N phi strain_end window_start window_end sample_strain che
 
 
 def timed(cpus, folder):
+    """The wall time of the scale table on a local cluster of `cpus` CPUs.
+
+    Returns
+    -------
+    (float, int)
+        s, and the driver's exit code.
+    """
     with LocalCluster(cpus=cpus) as cl:
         os.environ["SLURM_CONF"] = cl.env["SLURM_CONF"]
         t = os.path.join(folder, "t.table")
@@ -31,6 +38,13 @@ def timed(cpus, folder):
 
 
 def main():
+    """The same table on 1 and on 2 CPUs: the wall times and their ratio.
+
+    Returns
+    -------
+    int
+        The exit code.
+    """
     with tempfile.TemporaryDirectory() as d:
         w1, rc1 = timed(1, d)
         w2, rc2 = timed(2, d)

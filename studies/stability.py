@@ -41,6 +41,13 @@ TIMEOUT_S = 900
 
 
 def run_case(name, over, out):
+    """One stiff case: its table, a run of the scene under a timeout, its outcome (complete, refused, guarded, hung) and values.
+
+    Returns
+    -------
+    dict
+        The case's row.
+    """
     p = dict(BASE, **over)
     desc = "case%02d" % [c[0] for c in CASES].index(name)
     folder = os.path.join(out, desc)
@@ -78,6 +85,12 @@ def run_case(name, over, out):
 
 
 def markdown(rows, note):
+    """The cases as a Markdown table, with the note below.
+
+    Returns
+    -------
+    str
+    """
     cols = ["case", "outcome", "max_overlap_d", "ke_end_over_ref", "tau_sigma", "tau_sigma_se", "wall_s", "message"]
     out = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     for r in rows:
@@ -87,6 +100,13 @@ def markdown(rows, note):
 
 
 def main(argv=None):
+    """Run every case (two at a time) and write stability.md.
+
+    Returns
+    -------
+    int
+        The exit code (1: a case ended otherwise than expected).
+    """
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("results", nargs="?", default=os.path.join("results", "stability"))
     ap.add_argument("--jobs", type=int, default=2)

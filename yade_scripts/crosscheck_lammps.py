@@ -73,6 +73,18 @@ rows = []
 
 
 def sample(done):
+    """Record one sample of the YADE side of the cross-check in `rows`: (step, s_zz, s_zy,
+    s_yz, contacts), the stress compression-positive.
+
+    Parameters
+    ----------
+    done : int
+        Steps done.
+
+    Returns
+    -------
+    None
+    """
     s = -np.array(utils.getStress())
     rows.append((done, s[2, 2], s[2, 1], s[1, 2], sum(1 for i in O.interactions if i.isReal)))
 

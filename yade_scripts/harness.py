@@ -58,7 +58,18 @@ def _say(msg):
 
 
 def read_params(scene):
-    """Validated parameters of this run, and its description (the result file's name)."""
+    """This run's parameters, from its yade-batch line (YADE_BATCH) or the command line.
+
+    Parameters
+    ----------
+    scene : {'lebc', 'sbc'}
+
+    Returns
+    -------
+    (dict, str, list of str)
+        The validated parameters, the description (the result file's name) and the names
+        given explicitly.  A refused parameter exits 2 (refuse) before anything is built.
+    """
     from yade import utils, O
     try:
         utils.readParamsFromTable(noTableOk=True, unknownOk=True, **parameters.DEFAULTS)
@@ -84,7 +95,16 @@ def read_params(scene):
 
 
 def refuse(exc):
-    """Print a parameter refusal and exit with status 2."""
+    """Print a parameter refusal and exit with status 2 (before anything is built or written).
+
+    Parameters
+    ----------
+    exc : ParameterError
+
+    Returns
+    -------
+    Does not return.
+    """
     _say("parameter error: %s" % exc)
     sys.exit(EXIT_BAD_PARAMS)
 
@@ -93,11 +113,29 @@ def dies_with_this_process(cmd):
     """`cmd` run under util-linux's `setpriv --pdeathsig TERM` (Essential in Debian): the kernel
     sends the child SIGTERM when this process ends in any way, SIGKILL too, so an engine it
     starts (LAMMPS) never runs on without its run.  The signal comes when the thread that
-    started the child ends: start it from the scene's own thread, as the scenes do."""
+    started the child ends: start it from the scene's own thread, as the scenes do.
+
+    Parameters
+    ----------
+    cmd : list of str
+
+    Returns
+    -------
+    list of str
+        The command to start.
+    """
     return ["setpriv", "--pdeathsig", "TERM", "--"] + list(cmd)
 
 
 def git_revision():
+    """The revision of the checkout the scene runs from.
+
+    Returns
+    -------
+    str
+        The commit hash, '+dirty' appended when tracked files differ from it; 'unknown'
+        outside a git checkout.
+    """
     try:
         rev = subprocess.run(["git", "-C", REPO, "rev-parse", "HEAD"], capture_output=True,
                              text=True, timeout=10).stdout.strip()
@@ -109,7 +147,13 @@ def git_revision():
 
 
 def cpu_model():
-    """This machine's CPU model, as /proc/cpuinfo names it ('unknown' where it does not)."""
+    """This machine's CPU model, as /proc/cpuinfo names it.
+
+    Returns
+    -------
+    str
+        'unknown' where /proc/cpuinfo does not name it.
+    """
     try:
         with open("/proc/cpuinfo") as f:
             for line in f:
@@ -121,6 +165,17 @@ def cpu_model():
 
 
 def provenance(description):
+    """The provenance of a run: YADE's version, the revision, Python, host, CPU, threads, the
+    batch line, the arguments and the start time (UTC).
+
+    Parameters
+    ----------
+    description : str
+
+    Returns
+    -------
+    dict
+    """
     import yade.config
     from yade import O
     return {"yade_version": yade.config.version, "git_revision": git_revision(),
@@ -131,13 +186,31 @@ def provenance(description):
 
 
 def lock_path(result_path):
-    """The lock file of a run: <description>.lock beside its result file <description>.json."""
+    """The lock file of a run, <description>.lock beside its result file <description>.json.
+
+    Parameters
+    ----------
+    result_path : str
+
+    Returns
+    -------
+    str
+    """
     return os.path.splitext(result_path)[0] + ".lock"
 
 
 def run_is_live(result_path):
-    """True if a process holds the lock of the run whose result file is result_path.  The
-    probe takes a shared lock for an instant; a run starting in that instant retries."""
+    """Whether a process holds the lock of a run.  The probe takes a shared lock for an
+    instant; a run starting in that instant retries.
+
+    Parameters
+    ----------
+    result_path : str
+
+    Returns
+    -------
+    bool
+    """
     try:
         fd = os.open(lock_path(result_path), os.O_RDONLY)
     except OSError:
@@ -153,7 +226,17 @@ def run_is_live(result_path):
 
 def write_json_atomic(path, data):
     """JSON written atomically (granshear_analysis.files.write_atomic: temporary file, fsync,
-    rename over path); NaN allowed, as the result files have it."""
+    rename over path); NaN allowed, as the result files have it.
+
+    Parameters
+    ----------
+    path : str
+    data : dict
+
+    Returns
+    -------
+    None
+    """
     from granshear_analysis.files import write_atomic
     write_atomic(path, json.dumps(data, allow_nan=True, separators=(",", ":")))
 
@@ -420,7 +503,18 @@ class Checkpoint:
 def inject_fault(O, strain):
     """Test hook: GRANSHEAR_FAULT='nan@S', 'kick@S' or 'escape@S' damages the state once
     gamma*t >= S (a NaN velocity, all velocities x 1000, the last body moved far above the
-    lid), so that each guard can be made to trip on purpose (tests/test_guards.py)."""
+    lid), so that each guard can be made to trip on purpose (tests/test_guards.py).
+
+    Parameters
+    ----------
+    O : yade.Omega
+    strain : float
+        gamma*t now.
+
+    Returns
+    -------
+    None
+    """
     spec = os.environ.get("GRANSHEAR_FAULT")
     if not spec:
         return
@@ -445,7 +539,19 @@ def advance(O, steps, every, on_chunk=None, start=0):
     """Run `steps` steps in chunks of `every`, calling on_chunk(steps_done) after each chunk.
     All sampling, guards and progress happen in on_chunk, between chunks, never inside the
     step loop; with on_chunk=None this is the bare YADE loop the benchmark compares with.
-    `start` is the number of steps already done (a resumed run)."""
+
+    Parameters
+    ----------
+    O : yade.Omega
+    steps, every : int
+    on_chunk : callable or None
+    start : int
+        The steps already done (a resumed run).
+
+    Returns
+    -------
+    None
+    """
     done = start
     while done < steps:
         k = min(every, steps - done)
@@ -532,9 +638,20 @@ class Scene:
 
 
 def run(scene):
-    """The life of one run of `scene` (Scene): build and pack, or resume from the checkpoint;
-    the shear loop to dv["shear_steps"]; finish; the steady-state means, the cost and the
-    complete result file (Run's context gives each other ending its file and exit status)."""
+    """The life of one run of `scene`: build and pack, or resume from the checkpoint; the shear
+    loop to dv["shear_steps"]; finish; the steady-state means, the cost and the complete
+    result file (Run's context gives each other ending its file and exit status).
+
+    Parameters
+    ----------
+    scene : Scene
+
+    Returns
+    -------
+    None
+        The process exits 0 with a complete result file; a refusal, a guard, a signal or an
+        error end it with the status and the marked partial file Run gives them.
+    """
     r, shear_steps = scene.run, scene.dv["shear_steps"]
     with r:
         start = start_or_resume(scene)
@@ -564,7 +681,16 @@ def start_or_resume(scene):
 
 
 def build_and_pack(scene):
-    """The build and pack phases of a new run, each timed (Run.phase, Run.end_phase)."""
+    """The build and pack phases of a new run, each timed (Run.phase, Run.end_phase).
+
+    Parameters
+    ----------
+    scene : Scene
+
+    Returns
+    -------
+    None
+    """
     r = scene.run
     r.phase("build")
     scene.build()
@@ -590,10 +716,25 @@ def _finish(scene, start):
 
 
 def shear_loop(scene, start):
-    """The shear steps from `start` to dv["shear_steps"], in chunks of one sample interval:
-    a sample at every sample_strain (Scene.sample, checked by the guards), progress, a
+    """The shear steps from `start` to dv["shear_steps"], in chunks of one sample interval: a
+    sample at every sample_strain (Scene.sample, checked by the guards), progress, a
     checkpoint every checkpoint_strain (with the reload discipline of Checkpoint).  A stop
-    signal received (Run.stop_signal) checkpoints at the next sample and raises Interrupted."""
+    signal received (Run.stop_signal) checkpoints at the next sample and raises Interrupted.
+
+    Parameters
+    ----------
+    scene : Scene
+    start : int
+        The steps already done.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    Interrupted
+    """
     O, r, p, dv = scene.O, scene.run, scene.p, scene.dv
     dt, shear_steps, sample_every = dv["dt_s"], dv["shear_steps"], dv["sample_every_steps"]
     ckpt_every = int(round(p["checkpoint_strain"] / p["sample_strain"])) if p["checkpoint_strain"] > 0 else 0

@@ -21,7 +21,20 @@ import numpy as np
 
 
 def wrapped_state(O, gamma):
-    """Positions wrapped into the sheared cell, velocities consistent with them, spins."""
+    """The YADE state for LAMMPS: positions wrapped into the sheared cell, velocities
+    consistent with them (v_y shifted by gamma times the height a wrap moved it: the mean
+flow there), spins.
+
+    Parameters
+    ----------
+    O : yade.Omega
+    gamma : float
+
+    Returns
+    -------
+    tuple
+        h (the cell matrix) and arrays of positions, velocities, spins, radii, masses.
+    """
     h = np.array(O.cell.hSize)
     hinv = np.linalg.inv(h)
     pos, vel, spin, rad, mass = [], [], [], [], []
@@ -43,7 +56,19 @@ def wrapped_state(O, gamma):
 
 
 def write_data(path, h, pos, vel, spin, rad, mass):
-    """A LAMMPS data file for atom_style sphere (id type diameter density x y z)."""
+    """A LAMMPS data file for atom_style sphere (id type diameter density x y z).
+
+    Parameters
+    ----------
+    path : str
+    h : matrix
+        The cell.
+    pos, vel, spin, rad, mass : array_like
+
+    Returns
+    -------
+    None
+    """
     L = h[0, 0]
     with open(path, "w") as f:
         f.write("granshear export: %d spheres, sheared periodic cell\n\n" % len(pos))
@@ -65,7 +90,21 @@ def pair_coeff(physics, kn, kt, cn, mu_s, mu_r=0.0, R=None, alpha_kr=2.0):
     Fr = -k_roll xi capped at mu_roll Fn, torque Reff n x Fr, with Reff = R/2.  YADE's
     elastic-plastic rolling has kr = alpha_kr R^2 kt per radian and the cap mu_r R Fn, so
     k_roll = kr / Reff^2 = 4 alpha_kr kt and mu_roll = 2 mu_r (measured on two spheres:
-    tests_lammps/test_lammps.py::test_lammps_rolling_matches_the_cohfrict_law)."""
+    tests_lammps/test_lammps.py::test_lammps_rolling_matches_the_cohfrict_law).
+
+    Parameters
+    ----------
+    physics : str
+    kn, kt, cn : float
+        The contact's stiffnesses (N/m) and normal dashpot (N s/m).
+    mu_s, mu_r : float
+    R : float or None
+    alpha_kr : float
+
+    Returns
+    -------
+    str
+    """
     if physics == "frictvisco":
         return "hooke %.17g %.17g tangential linear_history %.17g 0.0 %.17g damping velocity" % (kn, cn, kt, mu_s)
     if physics == "paper":
@@ -87,7 +126,23 @@ def write_input(path, data, out, dt, gamma, steps, every, coeff, skin, thermo=TH
     compression-positive pressure tensor of the pair virial, the contact count, the contact
     distances).  Each thermo line is flushed to the log as it is printed (`flush yes`): a
     LAMMPS stopped by a signal cannot flush, and its log would lose the last 4 kB block of
-    samples (a SIGTERM in the first seconds of the shear left none)."""
+    samples (a SIGTERM in the first seconds of the shear left none).
+
+    Parameters
+    ----------
+    path, data, out : str
+        The input, the data file, the output prefix.
+    dt, gamma : float
+    steps, every : int
+    coeff : str
+        pair_coeff's line.
+    skin : float
+    thermo : str
+
+    Returns
+    -------
+    None
+    """
     with open(path, "w") as f:
         f.write("""units si
 atom_style sphere
@@ -119,9 +174,19 @@ run {steps}
 
 
 def read_thermo_table(log):
-    """(column names, [rows of floats]) of the thermo output in a LAMMPS log (every run
-    block; a repeated first row of a block is kept once; a last line without its newline, cut
-    off by a LAMMPS that was stopped or died, is left out)."""
+    """The thermo output in a LAMMPS log (every run block; a repeated first row of a block is
+    kept once; a last line without its newline, cut off by a LAMMPS that was stopped or died,
+    is left out).
+
+    Parameters
+    ----------
+    log : str
+
+    Returns
+    -------
+    (list of str, list of list of float)
+        Column names, rows.
+    """
     names, rows, on = None, [], False
     with open(log) as f:
         for line in f:
@@ -147,11 +212,31 @@ def read_thermo_table(log):
 
 
 def read_thermo(log):
-    """[(step, pzz, pyz, pxz, pxy, contacts)] from a LAMMPS log written by write_input."""
+    """The stress samples of a LAMMPS log written by write_input.
+
+    Parameters
+    ----------
+    log : str
+
+    Returns
+    -------
+    list of tuple
+        (step, pzz, pyz, pxz, pxy, contacts).
+    """
     return read_thermo_table(log)[1]
 
 
 def lammps_version(log):
-    """The version line LAMMPS writes first in its log, e.g. 'LAMMPS (7 Jan 2022)'."""
+    """The version line LAMMPS writes first in its log.
+
+    Parameters
+    ----------
+    log : str
+
+    Returns
+    -------
+    str
+        E.g. 'LAMMPS (7 Jan 2022)'.
+    """
     with open(log) as f:
         return f.readline().strip()

@@ -81,7 +81,21 @@ class LammpsShear(LeesEdwardsShear):
 
 
 def to_rows(names, table, p, dt):
-    """Result rows (sampling.COLUMNS) from the LAMMPS thermo table."""
+    """Result rows (sampling.COLUMNS) from the LAMMPS thermo table.
+
+    Parameters
+    ----------
+    names : list of str
+        The thermo columns.
+    table : list of list of float
+    p : dict
+    dt : float
+
+    Returns
+    -------
+    list of dict
+        One row per sample.
+    """
     col = {n: k for k, n in enumerate(names)}
     nan = float("nan")
     out = []
@@ -103,7 +117,17 @@ def to_rows(names, table, p, dt):
 
 def main(scene):
     """Build and pack in YADE (the Lees-Edwards scene's hooks), export, shear in LAMMPS, read
-    its samples back; the result file and exit status as harness.Run gives them."""
+    its samples back; the result file and exit status as harness.Run gives them.
+
+    Parameters
+    ----------
+    scene : LammpsShear
+
+    Returns
+    -------
+    None
+        Exits with harness.Run's status.
+    """
     O, p, dv, run, rows, work = scene.O, scene.p, scene.dv, scene.run, scene.rows, scene.work
     dt, shear_steps, sample_every = dv["dt_s"], dv["shear_steps"], dv["sample_every_steps"]
     lmp = shutil.which("lmp")

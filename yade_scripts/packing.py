@@ -14,8 +14,20 @@ import numpy as np
 
 
 def radii(N, R, polydispersity, rng):
-    """N radii: all R (monodisperse, the paper's), or uniform in R (1 +- polydispersity),
-    drawn after the lattice's own draws so that a monodisperse run draws exactly as before."""
+    """N radii: all R (monodisperse, the paper's), or uniform in R (1 +- polydispersity), drawn
+    after the lattice's own draws so that a monodisperse run draws exactly as before.
+
+    Parameters
+    ----------
+    N : int
+    R, polydispersity : float
+    rng : numpy.random.Generator
+
+    Returns
+    -------
+    ndarray
+        m.
+    """
     if polydispersity == 0:
         return np.full(N, R)
     return R * (1.0 + polydispersity * rng.uniform(-1.0, 1.0, size=N))
@@ -55,10 +67,22 @@ def lattice(O, N, phi0, R, material, rng, v_rms, polydispersity=0.0):
 
 
 def shrink_steps(phi0, phi, rate, dt):
-    """Steps K and exact rate r of the isotropic shrink from phi0 to phi at about `rate`.
-
+    """The steps K and exact rate r of the isotropic shrink from phi0 to phi at about `rate`.
     YADE updates the cell as h <- (1 - r dt) h per step (measured), so after K steps the
     volume ratio is (1 - r dt)^(3K); r is chosen so that this equals phi0/phi exactly.
+
+    Parameters
+    ----------
+    phi0, phi : float
+        The lattice's and the target filling fraction.
+    rate : float
+        The nominal strain rate (1/s).
+    dt : float
+
+    Returns
+    -------
+    (int, float)
+        K and r.
     """
     ratio = (phi0 / phi) ** (1.0 / 3.0)           # linear size ratio L_end / L_0
     K = max(1, int(math.ceil(-math.log(ratio) / (rate * dt))))
@@ -67,12 +91,27 @@ def shrink_steps(phi0, phi, rate, dt):
 
 
 def shrink(O, phi0, phi, rate, dt, on_chunk=None, chunk=2000):
-    """Shrink the periodic cell isotropically from phi0 to phi; returns the steps taken.
+    """Shrink the periodic cell isotropically from phi0 to phi.
 
     The velocity-gradient assignment takes effect one step late (notes 1.1), so the cell is
     updated with the shrink rate during exactly K steps: K steps run with the rate assigned
-    make K - 1 updates, and the step after the caller's next velGrad assignment makes the
-    K-th.  `on_chunk(steps_done)` is called between chunks (guards, progress).
+    make K - 1 updates, and the step after the caller's next velGrad assignment makes the K-th.
+
+    Parameters
+    ----------
+    O : yade.Omega
+    phi0, phi : float
+        The lattice's and the target filling fraction (no shrink when phi <= phi0).
+    rate, dt : float
+        The nominal shrink rate (1/s) and the time step (shrink_steps).
+    on_chunk : callable or None
+        Called with the steps done between chunks (guards, progress).
+    chunk : int
+
+    Returns
+    -------
+    int
+        The steps taken.
     """
     from yade._minieigenHP import Matrix3
     if phi <= phi0:
@@ -90,28 +129,71 @@ def shrink(O, phi0, phi, rate, dt, on_chunk=None, chunk=2000):
 
 
 def start_shear(O, gamma):
-    """Assign the simple-shear velocity gradient v_y = gamma z as a whole matrix (assigning
-    one component does nothing, notes P2).  Flips keep the cell skew bounded (notes P5)."""
+    """Assign the simple-shear velocity gradient v_y = gamma z as a whole matrix (assigning one
+    component does nothing, notes P2).  Flips keep the cell skew bounded (notes P5).
+
+    Parameters
+    ----------
+    O : yade.Omega
+    gamma : float
+        1/s.
+
+    Returns
+    -------
+    None
+    """
     from yade._minieigenHP import Matrix3
     O.cell.velGrad = Matrix3(0, 0, 0, 0, 0, gamma, 0, 0, 0)
     O.cell.flipFlippable = True
 
 
 def sphere_volume(O, ids=None):
-    """Total volume of the spheres `ids` (all bodies if None)."""
+    """The total volume of some spheres.
+
+    Parameters
+    ----------
+    O : yade.Omega
+    ids : iterable of int or None
+        All bodies if None.
+
+    Returns
+    -------
+    float
+        m^3.
+    """
     bodies = O.bodies if ids is None else (O.bodies[i] for i in ids)
     return sum(4.0 / 3.0 * math.pi * b.shape.radius ** 3 for b in bodies)
 
 
 def solid_fraction(O):
-    """Sphere volume over cell volume."""
+    """The sphere volume over the cell volume.
+
+    Parameters
+    ----------
+    O : yade.Omega
+
+    Returns
+    -------
+    float
+    """
     return sphere_volume(O) / O.cell.volume
 
 
 def structure_indicator(O, select=None):
-    """<max_i |n_i|> over contact normals (of the interactions select() accepts): 1 for a
-    simple-cubic crystal, about 0.83 for an isotropic packing (0.831 measured, notes 1.2).
-    NaN without contacts."""
+    """<max_i |n_i|> over contact normals: 1 for a simple-cubic crystal, about 0.83 for an
+    isotropic packing (0.831 measured, notes 1.2).
+
+    Parameters
+    ----------
+    O : yade.Omega
+    select : callable or None
+        The interactions counted (all real ones if None).
+
+    Returns
+    -------
+    float
+        NaN without contacts.
+    """
     vals = [max(abs(x) for x in i.geom.normal) for i in O.interactions
             if i.isReal and (select is None or select(i))]
     return float(np.mean(vals)) if vals else float("nan")

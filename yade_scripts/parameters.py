@@ -26,19 +26,65 @@ MIN_CELL_DIAMETERS = 5.0         # smallest allowed cell side, in particle diame
 
 
 def particle_mass(d=DIAMETER_M, rho=DENSITY_KG_M3):
-    """m = rho * pi d^3 / 6  (5.8282e-8 kg for the paper's granules)."""
+    """The mass of one granule, m = rho pi d^3 / 6 (5.8282e-8 kg for the paper's: d 0.42 mm,
+    1.5 g/cm^3).
+
+    Parameters
+    ----------
+    d, rho : float
+        Diameter (m) and density (kg/m^3).
+
+    Returns
+    -------
+    float
+        kg.
+    """
     return rho * math.pi * d ** 3 / 6.0
 
 
 def damping_coefficient(k, m_eff, zeta=DAMPING_RATIO):
-    """Dashpot coefficient c = 2 zeta sqrt(k m_eff)  (0.02290 N s/m particle-particle)."""
+    """The dashpot coefficient of the linear spring-dashpot (the paper's eqs. 2 and 3),
+
+        c = 2 zeta sqrt(k m_eff)   (0.02290 N s/m particle-particle).
+
+    Parameters
+    ----------
+    k : float
+        Spring stiffness (N/m).
+    m_eff : float
+        Reduced mass (kg): m/2 for two equal spheres.
+    zeta : float
+        Damping ratio.
+
+    Returns
+    -------
+    float
+        N s/m.
+    """
     return 2.0 * zeta * math.sqrt(k * m_eff)
 
 
 def collision_time(k=KN_N_PER_M, m_eff=None, zeta=DAMPING_RATIO):
-    """Binary collision time of the linear spring-dashpot, tc = pi / (w0 sqrt(1 - zeta^2)),
-    w0 = sqrt(k / m_eff), without the attractive-force cut-off (2.514e-6 s for the paper).
-    The paper's time step is tc/50 (Campbell 2002)."""
+    """The binary collision time of the linear spring-dashpot without the attractive-force
+    cut-off,
+
+        tc = pi / (w0 sqrt(1 - zeta^2)),   w0 = sqrt(k / m_eff)   (2.514e-6 s for the paper);
+
+    the paper's time step is tc/50 (Campbell 2002).
+
+    Parameters
+    ----------
+    k : float
+        N/m.
+    m_eff : float or None
+        kg; default m/2 of the paper's granules.
+    zeta : float
+
+    Returns
+    -------
+    float
+        s.
+    """
     if m_eff is None:
         m_eff = particle_mass() / 2.0
     w0 = math.sqrt(k / m_eff)
@@ -46,14 +92,36 @@ def collision_time(k=KN_N_PER_M, m_eff=None, zeta=DAMPING_RATIO):
 
 
 def restitution_coefficient(zeta=DAMPING_RATIO):
-    """Normal restitution of the linear spring-dashpot without cut-off,
-    e = exp(-zeta pi / sqrt(1 - zeta^2))  (0.3723 for zeta = 0.3)."""
+    """The normal restitution of the linear spring-dashpot without cut-off,
+
+        e = exp(-zeta pi / sqrt(1 - zeta^2))   (0.3723 for zeta = 0.3).
+
+    Parameters
+    ----------
+    zeta : float
+
+    Returns
+    -------
+    float
+    """
     return math.exp(-zeta * math.pi / math.sqrt(1.0 - zeta ** 2))
 
 
 def contact_values(p):
-    """The particle and contact values of a validated run (SI): d, R, density, mass, kn
-    and kt (scaled by stiffness_scale), the damping ratio, tc for m_eff = m/2 and dt."""
+    """The particle and contact values of a run (SI): kn and kt scaled by stiffness_scale, tc
+    (collision_time) for m_eff = m/2, and dt = dt_frac tc.
+
+    Parameters
+    ----------
+    p : dict
+        A validated parameter set.
+
+    Returns
+    -------
+    dict
+        d_m, R_m, density_kg_m3, mass_kg, kn_target_N_m, kt_target_N_m, damping_ratio, tc_s,
+        dt_s.
+    """
     m = particle_mass()
     kn, kt = KN_N_PER_M * p["stiffness_scale"], KT_N_PER_M * p["stiffness_scale"]
     tc = collision_time(kn, m / 2.0, DAMPING_RATIO)
@@ -63,25 +131,62 @@ def contact_values(p):
 
 
 def cell_side(N, phi, d=DIAMETER_M):
-    """Side L of a cubic cell holding N spheres of diameter d at filling fraction phi."""
+    """The side of a cubic cell holding N spheres of diameter d at filling fraction phi,
+
+        L = (N pi d^3 / (6 phi))^(1/3).
+
+    Parameters
+    ----------
+    N : int
+    phi, d : float
+
+    Returns
+    -------
+    float
+        m.
+    """
     return (N * math.pi * d ** 3 / 6.0 / phi) ** (1.0 / 3.0)
 
 
 def shear_schedule(p, dt):
-    """(shear_steps, sample_every): the steps of the shear phase, round(strain_end / (gamma dt)),
-    and the steps between samples, round(sample_strain / (gamma dt)) but at least 1.  Every
-    scene and engine (YADE, LAMMPS) and the cost estimates count the steps this one way."""
+    """The step schedule of the shear phase: round(strain_end / (gamma dt)) steps, a sample every
+    round(sample_strain / (gamma dt)) steps but at least 1.  Every scene and engine (YADE,
+    LAMMPS) and the cost estimates count the steps this one way.
+
+    Parameters
+    ----------
+    p : dict
+        A validated parameter set.
+    dt : float
+        s.
+
+    Returns
+    -------
+    (int, int)
+        shear_steps, sample_every.
+    """
     return (int(round(p["strain_end"] / (p["gamma"] * dt))),
             max(1, int(round(p["sample_strain"] / (p["gamma"] * dt)))))
 
 
 def derived(p, scene="lebc"):
-    """The values a run derives from its parameters, computed once for every consumer: the
-    contact values (contact_values: d, R, m, kn, kt, tc, dt), the cell side L and height H
-    (a cube for the Lees-Edwards cell, sbc_geometry for the baffled box), the shear speed
-    across the cell v = gamma H (the image velocity, or the lid's), the shear schedule
-    (shear_schedule) with the strain per step gamma dt, the kinetic-energy guard's reference
-    1/2 N m (v^2 + v_rms^2), and the stress scale kn/d."""
+    """The values a run derives from its parameters, computed once for every consumer.
+
+    Parameters
+    ----------
+    p : dict
+        A validated parameter set.
+    scene : {'lebc', 'sbc'}
+        The Lees-Edwards cube, or the baffled box (sbc_geometry).
+
+    Returns
+    -------
+    dict
+        contact_values's, and L_m, H_m (the cell), v_shear_m_s = gamma H (the image velocity,
+        or the lid's), shear_steps and sample_every_steps (shear_schedule), strain_per_step =
+        gamma dt, ke_ref_J = 1/2 N m (v^2 + v_rms^2) (the kinetic-energy guard's reference) and
+        stress_scale_Pa = kn/d.
+    """
     cv = contact_values(p)
     if scene == "sbc":
         L, H = sbc_geometry(p["N"], p["phi"], p["aspect"])
@@ -100,11 +205,24 @@ BAFFLE_THICKNESS_D = 1.0         # their thickness along the flow, one diameter 
 
 
 def sbc_geometry(N, phi, aspect, d=DIAMETER_M):
-    """(L, H) of the baffled box: N spheres fill the free volume between the base and lid
-    planes, baffles excluded, at filling fraction phi:
-        N pi d^3/6 / phi = L^2 H - 2 L t h,   H = aspect L,
-    t and h the baffle thickness and height (one baffle across the cell on base and lid).
-    Solved for L by bisection (the right side grows monotonically for L above the root)."""
+    """The baffled box's size: N spheres fill the free volume between the base and lid planes,
+    baffles excluded, at filling fraction phi,
+
+        N pi d^3 / (6 phi) = L^2 H - 2 L t h,   H = aspect L,
+
+    t and h the baffle thickness and height (one baffle across the cell on base and lid);
+    solved for L by bisection (the right side grows monotonically for L above the root).
+
+    Parameters
+    ----------
+    N : int
+    phi, aspect, d : float
+
+    Returns
+    -------
+    (float, float)
+        L and H (m).
+    """
     v = N * math.pi * d ** 3 / 6.0 / phi
     t, h = BAFFLE_THICKNESS_D * d, BAFFLE_HEIGHT_D * d
     f = lambda L: aspect * L ** 3 - 2.0 * L * t * h - v
@@ -117,12 +235,21 @@ def sbc_geometry(N, phi, aspect, d=DIAMETER_M):
 
 
 def run_name(p):
-    """The name of a run, its result file's stem: every parameter a study varies between
-    its lines, the seed and the resolved contact law among them, e.g.
-    mus0.5_mur0_phi0.60_g100_N2000_frictvisco_s1 (A2_... for the baffled box at H/L = 2).
-    A rolling law other than the contact law's own at that mu_r (species.resolve's 'auto') and
-    a scaled rolling stiffness are named too: ..._cohfrict_own_spin_s1, ..._cohfrict_kr10_s1.
-    `p` is a validated parameter set (validate), so replicates and laws never collide."""
+    """The name of a run, its result file's stem: every parameter a study varies between its
+    lines, the seed and the resolved contact law among them, e.g.
+    mus0.5_mur0_phi0.60_g100_N2000_frictvisco_s1 (A2_... for the baffled box at H/L = 2).  A
+    rolling law other than the contact law's own at that mu_r (species.resolve's 'auto') and a
+    scaled rolling stiffness are named too: ..._cohfrict_own_spin_s1, ..._cohfrict_kr10_s1.
+
+    Parameters
+    ----------
+    p : dict
+        A validated parameter set (validate), so replicates and laws never collide.
+
+    Returns
+    -------
+    str
+    """
     own = species.resolve(p["contact_law"], "auto", p["mu_r"], scene="sbc")[1]   # the law's own: no scene check
     variant = ("_" + p["rolling_law"] if p["rolling_law"] != own else "") + \
         ("_kr%g" % p["kr_scale"] if p["kr_scale"] != 1.0 else "") + \
@@ -133,7 +260,16 @@ def run_name(p):
 
 
 def min_particles(phi):
-    """Smallest N whose cubic cell at phi is MIN_CELL_DIAMETERS diameters wide."""
+    """The smallest N whose cubic cell at phi is MIN_CELL_DIAMETERS diameters wide.
+
+    Parameters
+    ----------
+    phi : float
+
+    Returns
+    -------
+    int
+    """
     return int(math.ceil(MIN_CELL_DIAMETERS ** 3 * 6.0 * phi / math.pi))
 
 
@@ -207,9 +343,19 @@ RUN_CONTROL = ("keep_checkpoint",)
 
 
 def param_diff(old, new):
-    """[(name, old value, new value)] of the parameters that make two runs different runs
-    (all but RUN_CONTROL); a parameter missing from `old` (added since it was written) counts
-    as its default, which is the behaviour the old run had."""
+    """The parameters that make two runs different runs (all but RUN_CONTROL); a parameter
+    missing from `old` (added since it was written) counts as its default, which is the
+    behaviour the old run had.
+
+    Parameters
+    ----------
+    old, new : dict
+
+    Returns
+    -------
+    list of (str, object, object)
+        (name, old value, new value); empty for the same run.
+    """
     a, b = dict(DEFAULTS, **old), dict(DEFAULTS, **new)
     return [(k, a.get(k), b.get(k)) for k in sorted(set(a) | set(b))
             if k not in RUN_CONTROL and a.get(k) != b.get(k)]
@@ -253,11 +399,25 @@ def _check_one(name, value):
 
 
 def validate(given, scene="lebc"):
-    """Check a parameter set and return it complete, with 'auto' laws resolved.
+    """Check a parameter set and complete it, with 'auto' laws resolved.
 
-    `given` maps names to values (from a table line or the command line); missing names
-    take their defaults.  Raises ParameterError naming the parameter, the value and the
-    allowed range.  `scene` is 'lebc' (Lees-Edwards cell) or 'sbc' (baffled box).
+    Parameters
+    ----------
+    given : dict
+        Names to values (from a table line or the command line); missing names take their
+        defaults.
+    scene : {'lebc', 'sbc'}
+        The Lees-Edwards cell or the baffled box.
+
+    Returns
+    -------
+    dict
+        Every parameter.
+
+    Raises
+    ------
+    ParameterError
+        Naming the parameter, the value and the allowed range.
     """
     unknown = sorted(set(given) - set(SPEC))
     if unknown:
@@ -316,7 +476,21 @@ def validate(given, scene="lebc"):
 
 def rotation_step(p):
     """omega_r dt of the elastic-plastic rolling spring: kr = ALPHA_KR kr_scale R^2 kt on
-    I = (2/5) m R^2, so omega_r = sqrt(5 ALPHA_KR kr_scale kt / (2 m)), against dt = dt_frac tc."""
+    I = (2/5) m R^2, so
+
+        omega_r = sqrt(5 ALPHA_KR kr_scale kt / (2 m)),
+
+    against dt = dt_frac tc (leapfrog is stable below 2; validate allows MAX_ROTATION_STEP).
+
+    Parameters
+    ----------
+    p : dict
+        A validated parameter set.
+
+    Returns
+    -------
+    float
+    """
     cv = contact_values(p)
     omega = math.sqrt(species.ALPHA_KR * p["kr_scale"] * cv["kt_target_N_m"] / (0.4 * cv["mass_kg"]))
     return omega * cv["dt_s"]
@@ -326,11 +500,19 @@ def rotation_step(p):
 # yade-batch tables (the same format and evaluation rules as yade.utils.readParamsFromTable)
 # ---------------------------------------------------------------------------------------
 def read_table(path):
-    """Read a yade-batch parameter table: [(line_number, description, {name: value})].
+    """Read a yade-batch parameter table.  The first non-comment line holds the column names;
+    values are evaluated with the math module's namespace, '*' means the default, and '!NAME'
+    columns (environment variables of yade-batch) are skipped.
 
-    The first non-comment line holds the column names; values are evaluated with the math
-    module's namespace, '*' means the default, and '!NAME' columns (environment variables of
-    yade-batch) are skipped.  Line numbers are those a text editor shows, as YADE_BATCH uses.
+    Parameters
+    ----------
+    path : str
+
+    Returns
+    -------
+    list of (int, str, dict)
+        (line number, description, {name: value}); line numbers are those a text editor
+        shows, as YADE_BATCH uses.
     """
     rows, header = [], None
     with open(path) as f:
@@ -364,8 +546,23 @@ def read_table(path):
 
 
 def check_table(path, scene="lebc"):
-    """Validate every line of a table; return [(line, description, params)] or raise one
-    ParameterError listing every bad line, so a batch is refused before its first job."""
+    """Validate every line of a table, so a batch is refused before its first job.
+
+    Parameters
+    ----------
+    path : str
+    scene : {'lebc', 'sbc'}
+
+    Returns
+    -------
+    list of (int, str, dict)
+        (line, description, validated params).
+
+    Raises
+    ------
+    ParameterError
+        One, listing every bad line.
+    """
     good, errors, seen = [], [], {}
     for lineno, desc, values in read_table(path):
         if desc in seen:
@@ -381,7 +578,12 @@ def check_table(path, scene="lebc"):
 
 
 def describe():
-    """The parameter table as Markdown (for the docs and --help)."""
+    """The parameter table as Markdown (for the docs and --help).
+
+    Returns
+    -------
+    str
+    """
     out = ["| name | default | unit | allowed | meaning |", "|---|---|---|---|---|"]
     for name, spec in SPEC.items():
         typ, default, unit, *_rest, doc = spec

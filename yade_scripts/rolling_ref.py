@@ -73,9 +73,22 @@ class OwnSpinTorque:
 
 
 def install(O, p, cv):
-    """The PyRunner of the own-spin torque for run parameters p (its state registered in
-    yade's __main__; call again after loading a checkpoint), to go between the
-    InteractionLoop and NewtonIntegrator."""
+    """The PyRunner of the own-spin torque (eq. 5 on each particle's own spin,
+    T = -mu_r R S_b w / |w|), its state registered in yade's __main__ (call again after
+    loading a checkpoint), to go between the InteractionLoop and NewtonIntegrator.
+
+    Parameters
+    ----------
+    O : yade.Omega
+    p : dict
+        A validated parameter set (mu_r, rolling_law).
+    cv : dict
+        parameters.contact_values(p).
+
+    Returns
+    -------
+    yade.PyRunner
+    """
     import __main__
     from yade.wrapper import PyRunner
     inertia = 0.4 * cv["mass_kg"] * cv["R_m"] ** 2

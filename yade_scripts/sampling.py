@@ -169,10 +169,22 @@ class WallSampler(Sampler):
 
 
 def steady_state(series, window_start, window_end):
-    """Means and block-averaged SEs over window_start <= strain <= window_end.
+    """Means and block-averaged SEs over window_start <= strain <= window_end: tau = -s_yz,
+    sigma = s_zz, p = tr(s)/3, mu_app = tau/sigma (ratio of means, delta-method SE), plus the
+    kinetic yz and zz stresses, Z, overlaps, sliding fraction and kinetic energy (and the
+    lid's and base's stresses for the baffled box).
 
-    tau = -s_yz, sigma = s_zz, p = tr(s)/3, mu_app = tau/sigma (ratio of means, delta-method
-    SE), plus the kinetic yz and zz stresses, Z, overlaps, sliding fraction and kinetic energy.
+    Parameters
+    ----------
+    series : dict
+        {column: samples}, a strain column among them.
+    window_start, window_end : float
+        gamma*t.
+
+    Returns
+    -------
+    dict
+        {quantity: mean_se's or ratio_se's dict}, with window and n_samples.
     """
     from granshear_analysis.stats import mean_se, ratio_se
     strain = np.asarray(series["strain"])

@@ -79,12 +79,26 @@ class LawError(ValueError):
 
 
 def resolve(contact_law, rolling_law, mu_r, scene="lebc", accept_lebc_defect=False):
-    """Resolve 'auto' and check the combination; return (contact_law, rolling_law).
+    """Resolve 'auto' and check the combination: auto is frictvisco when mu_r == 0, cohfrict with
+    elastic_plastic rolling when mu_r > 0 (the stock laws that pass the boundary-pair test;
+    see the module docstring).  A law that fails the boundary-pair test is refused under
+    Lees-Edwards unless accept_lebc_defect (a measurement of the defect itself, issue 3).
 
-    auto: frictvisco when mu_r == 0, cohfrict with elastic_plastic rolling when mu_r > 0
-    (the stock laws that pass the boundary-pair test; see the module docstring).
-    A law that fails the boundary-pair test is refused under Lees-Edwards unless
-    accept_lebc_defect (a measurement of the defect itself, issue 3).
+    Parameters
+    ----------
+    contact_law, rolling_law : str
+    mu_r : float
+    scene : {'lebc', 'sbc'}
+    accept_lebc_defect : bool
+
+    Returns
+    -------
+    (str, str)
+        contact_law, rolling_law.
+
+    Raises
+    ------
+    ParameterError
     """
     from errors import ParameterError
     if contact_law not in ("auto",) + tuple(LAWS):
@@ -124,23 +138,50 @@ def resolve(contact_law, rolling_law, mu_r, scene="lebc", accept_lebc_defect=Fal
 
 
 def material_args(p, dv):
-    """The arguments of material() and wall_material() for run parameters p and their
-    derived values dv (parameters.derived): the law, the frictions, the target stiffnesses,
-    the damping ratio, the particle's mass, density and radius, the rolling-stiffness scale."""
+    """The arguments of material() and wall_material() for a run: the law, the frictions, the
+    target stiffnesses, the damping ratio, the particle's mass, density and radius, the
+    rolling-stiffness scale.
+
+    Parameters
+    ----------
+    p : dict
+        A validated parameter set.
+    dv : dict
+        Its derived values (parameters.derived).
+
+    Returns
+    -------
+    tuple
+        Positional arguments of material().
+    """
     return (p["contact_law"], p["rolling_law"], p["mu_s"], p["mu_r"], dv["kn_target_N_m"], dv["kt_target_N_m"],
             dv["damping_ratio"], dv["mass_kg"], dv["density_kg_m3"], dv["R_m"], p["kr_scale"])
 
 
 def material(law, rolling_law, mu_s, mu_r, kn, kt, zeta, m, rho, R, kr_scale=1.0):
-    """The YADE material giving a particle-particle contact of stiffness kn, kt, damping
-    ratio zeta (reduced mass m/2, as SPEC.md asks) and friction mu_s, for two identical
-    spheres of radius R.  YADE combines two materials in series (harmonic mean), so:
+    """The YADE material giving a particle-particle contact of stiffness kn, kt, damping ratio
+    zeta (reduced mass m/2, as SPEC.md asks) and friction mu_s (the paper's eqs. 2-4), for two
+    identical spheres of radius R.  YADE combines two materials in series (harmonic mean), so:
 
     * FrictViscoMat / CohFrictMat: kn = E R, kt = poisson * kn  ->  E = kn/R, poisson = kt/kn;
       CohFrictMat's rolling stiffness kr = alphaKr R^2 kt, alphaKr = ALPHA_KR kr_scale (its
       moment only with rolling_law='elastic_plastic'; the own-spin torques are rolling_ref's);
       FrictViscoMat's betan is the damping ratio itself (cn = betan * 2 sqrt(m_eff kn)).
     * ViscElMat: contact value = x1 x2 / (x1 + x2)  ->  material value = 2 x contact value.
+
+    Parameters
+    ----------
+    law, rolling_law : str
+    mu_s, mu_r : float
+    kn, kt : float
+        The contact's target stiffnesses (N/m).
+    zeta, m, rho, R : float
+        Damping ratio, particle mass (kg), density (kg/m^3), radius (m).
+    kr_scale : float
+
+    Returns
+    -------
+    yade.Material
     """
     from yade.wrapper import FrictViscoMat, CohFrictMat, ViscElMat
     phi_f = math.atan(mu_s)
@@ -167,15 +208,23 @@ WALL_FRICTION_SHARE = 0.6        # wall mu_s and mu_r are 60 % of the particle v
 
 def wall_material(law, rolling_law, mu_s, mu_r, kn, kt, zeta, m, rho, R, kr_scale=1.0):
     """The material of walls (base, lid, baffles): friction and rolling 60 % of the particle
-    values, the same stiffness, and damping ratio zeta with the particle mass as the
-    effective mass (the wall's mass is infinite).
+    values, the same stiffness, and damping ratio zeta with the particle mass as the effective
+    mass (the wall's mass is infinite).
 
-    YADE takes the smaller friction angle and the smaller rolling cap of the two materials,
-    so 60 % values on the wall give the 60 % rule.  FrictViscoMat computes the critical
-    damping from the dynamic body's mass alone when the other is fixed, so betan = zeta is
-    right as it is.  ViscElMat combines cn in series whatever the masses: the naive wall cn
-    would give zeta/sqrt(2); the wall material gets cn_w with
-    1/(1/(2 cn_pp) + 1/cn_w) = 2 zeta sqrt(kn m), i.e. cn_w = 4.83 cn_pp (tests/test_walls.py).
+    YADE takes the smaller friction angle and the smaller rolling cap of the two materials, so
+    60 % values on the wall give the 60 % rule.  FrictViscoMat computes the critical damping
+    from the dynamic body's mass alone when the other is fixed, so betan = zeta is right as it
+    is.  ViscElMat combines cn in series whatever the masses: the naive wall cn would give
+    zeta/sqrt(2); the wall material gets cn_w with 1/(1/(2 cn_pp) + 1/cn_w) = 2 zeta sqrt(kn m),
+    i.e. cn_w = 4.83 cn_pp (tests/test_walls.py).
+
+    Parameters
+    ----------
+    As material().
+
+    Returns
+    -------
+    yade.Material
     """
     mat = material(law, rolling_law, WALL_FRICTION_SHARE * mu_s, WALL_FRICTION_SHARE * mu_r,
                    kn, kt, zeta, m, rho, R, kr_scale)
@@ -189,8 +238,18 @@ def wall_material(law, rolling_law, mu_s, mu_r, kn, kt, zeta, m, rho, R, kr_scal
 
 
 def interaction_loop(law, walls=False):
-    """The InteractionLoop with the geometry, physics and law functors of `law`; with
-    walls=True also the box-sphere geometry (base, lid and baffle tiles are boxes)."""
+    """The InteractionLoop with the geometry, physics and law functors of `law`.
+
+    Parameters
+    ----------
+    law : str
+    walls : bool
+        Also the box-sphere geometry (base, lid and baffle tiles are boxes).
+
+    Returns
+    -------
+    yade.InteractionLoop
+    """
     from yade.wrapper import Ig2_Box_Sphere_ScGeom, Ig2_Box_Sphere_ScGeom6D
     loop = _interaction_loop(law)
     if walls:
@@ -225,8 +284,19 @@ def _interaction_loop(law):
 
 
 def extra_engines(law, O, mu_s):
-    """Engines a law needs between the InteractionLoop and NewtonIntegrator (none for the
-    stock laws; the boundary correction for viscel_fixed)."""
+    """The engines a law needs between the InteractionLoop and NewtonIntegrator (none for the
+    stock laws; the boundary correction for viscel_fixed).
+
+    Parameters
+    ----------
+    law : str
+    O : yade.Omega
+    mu_s : float
+
+    Returns
+    -------
+    list of yade.Engine
+    """
     if law != "viscel_fixed":
         return []
     import viscel_fix
@@ -234,11 +304,23 @@ def extra_engines(law, O, mu_s):
 
 
 def rolling_engines(p, O, cv):
-    """The engines of a reference rolling law between the InteractionLoop and
-    NewtonIntegrator: the own-spin torque of rolling_ref for rolling_law own_spin and
-    own_spin_literal, none otherwise (cohfrict's elastic-plastic moment is in its law).
-    Called before a checkpoint is restored too: it registers the Python state the saved
-    PyRunner finds."""
+    """The engines of a reference rolling law between the InteractionLoop and NewtonIntegrator:
+    the own-spin torque of rolling_ref for rolling_law own_spin and own_spin_literal, none
+    otherwise (cohfrict's elastic-plastic moment is in its law).  Called before a checkpoint
+    is restored too: it registers the Python state the saved PyRunner finds.
+
+    Parameters
+    ----------
+    p : dict
+        A validated parameter set.
+    O : yade.Omega
+    cv : dict
+        parameters.contact_values(p).
+
+    Returns
+    -------
+    list of yade.Engine
+    """
     if p["rolling_law"] not in ("own_spin", "own_spin_literal"):
         return []
     import rolling_ref
@@ -250,10 +332,23 @@ MEASURED_TABLE = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__
 
 
 def measured_deviation(law, mu_r, path=MEASURED_TABLE):
-    """The measured deviation of `law` from the LAMMPS paper-like reference (make
-    law-comparison; the committed summary studies/reference/lawcompare_summary.csv), for the
-    measured mu_r nearest to this run's: mean relative deviation of tau/sigma, sigma d/kn, the
-    mean overlap and Z over the cases, and chi2 per case of tau/sigma.  None if not measured."""
+    """The measured deviation of a law from the LAMMPS paper-like reference (make
+    law-comparison; the committed summary studies/reference/lawcompare_summary.csv), at the
+    measured mu_r nearest to this run's.
+
+    Parameters
+    ----------
+    law : str
+    mu_r : float
+    path : str
+
+    Returns
+    -------
+    dict or None
+        source, measured_in, measured_at_mu_r, cases, and the mean and median relative
+        deviations of tau/sigma, sigma d/kn, the mean overlap and Z over the cases with
+        chi2 per case of tau/sigma; None if not measured.
+    """
     import csv
     if not os.path.exists(path):
         return None
@@ -274,8 +369,21 @@ def measured_deviation(law, mu_r, path=MEASURED_TABLE):
 
 
 def read_back(O, select=None):
-    """The contact values YADE actually uses, read from the first real interaction (for
-    which select(interaction) is true, if given)."""
+    """The contact values YADE actually uses, read from the first real interaction.
+
+    Parameters
+    ----------
+    O : yade.Omega
+    select : callable or None
+        Which interactions count (select(interaction) true).
+
+    Returns
+    -------
+    dict or None
+        phys_class, and those of kn, ks, cn, cs, kr, ktw, maxRollPl, maxTwistPl,
+        tangensOfFrictionAngle, momentRotationLaw, mR the law's physics has; None without a
+        real interaction.
+    """
     for i in O.interactions:
         if not i.isReal or (select is not None and not select(i)):
             continue
@@ -291,12 +399,22 @@ def read_back(O, select=None):
 
 
 def contact_force_on_2(O, i, law):
-    """Total contact force on body 2 of interaction i (eq. 2-4 as the law applies it).
+    """The total contact force on body 2 of interaction i (the paper's eqs. 2-4 as the law
+    applies them).  FrictViscoPhys stores the viscous normal force inside normalForce and
+    CohFrictPhys has no dashpot, so normalForce + shearForce is the total.  ViscElPhys does
+    not store its tangential dashpot force cs*vs (SPEC.md, notes section 2): it is recomputed
+    here exactly as the law does, from the state seen by the last interaction loop.
 
-    FrictViscoPhys stores the viscous normal force inside normalForce and CohFrictPhys has
-    no dashpot, so normalForce + shearForce is the total.  ViscElPhys does not store its
-    tangential dashpot force cs*vs (SPEC.md, notes section 2): it is recomputed here exactly
-    as the law does, from the state seen by the last interaction loop.
+    Parameters
+    ----------
+    O : yade.Omega
+    i : yade.Interaction
+    law : str
+
+    Returns
+    -------
+    yade.Vector3
+        N.
     """
     from yade._minieigenHP import Vector3
     ph = i.phys

@@ -128,15 +128,35 @@ class BoundaryFix:
 
 def friction(ph):
     """The true friction coefficient of a contact: the active correction's mu where the stock
-    law's cap is disabled (a boundary contact, marked NO_CAP), the stored one elsewhere."""
+    law's cap is disabled (a boundary contact, marked NO_CAP), the stored one elsewhere.
+
+    Parameters
+    ----------
+    ph : yade.ViscElPhys
+
+    Returns
+    -------
+    float
+    """
     tan = ph.tangensOfFrictionAngle
     return _ACTIVE["fix"].tan if tan == NO_CAP else tan
 
 
 def true_force_on_2(O, i):
-    """The corrected law's total contact force on body 2 (for the stress): the stored
-    (true) normal and elastic shear forces plus the tangential dashpot with the true
-    relative velocity when the contact does not slide."""
+    """The corrected law's total contact force on body 2 (for the stress): the stored (true)
+    normal and elastic shear forces plus the tangential dashpot with the true relative
+    velocity when the contact does not slide.
+
+    Parameters
+    ----------
+    O : yade.Omega
+    i : yade.Interaction
+
+    Returns
+    -------
+    yade.Vector3
+        N.
+    """
     from yade._minieigenHP import Vector3
     ph, g = i.phys, i.geom
     cd = Vector3(*i.cellDist)
@@ -154,9 +174,20 @@ _ACTIVE = {}
 
 
 def install(O, mu):
-    """Register the engine's state where its PyRunner finds it (yade's __main__), and
-    return the PyRunner to put between the InteractionLoop and NewtonIntegrator.  Call it
-    again after loading a checkpoint (the PyRunner is saved with the scene, the state not)."""
+    """Register the engine's state where its PyRunner finds it (yade's __main__).  Call it again
+    after loading a checkpoint (the PyRunner is saved with the scene, the state not).
+
+    Parameters
+    ----------
+    O : yade.Omega
+    mu : float
+        The sliding friction coefficient the correction caps at.
+
+    Returns
+    -------
+    yade.PyRunner
+        To put between the InteractionLoop and NewtonIntegrator.
+    """
     import __main__
     from yade.wrapper import PyRunner
     fix = BoundaryFix(O, mu)
