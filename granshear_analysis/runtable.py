@@ -377,12 +377,15 @@ def collect(folder, path, design, windows=WINDOWS):
     return append(path, new, design)
 
 
-def local_throughput(folder):
+def local_throughput(folder, slowdown=None):
     """This machine's throughput from the complete runs of a folder.
 
     Parameters
     ----------
     folder : str
+    slowdown : dict or None
+        phi_slowdown's factors: each run's rate is then taken times the factor at its phi
+        (slowdown_at), the rate of a typical run of its law, whatever phi the runs here had.
 
     Returns
     -------
@@ -393,45 +396,57 @@ def local_throughput(folder):
     for _, r in results.complete(folder):
         rate = r.get("cost", {}).get("shear_particle_steps_per_s")
         if rate:
-            seen.setdefault(r["params"]["contact_law"], []).append(rate)
+            law = r["params"]["contact_law"]
+            f = slowdown_at(slowdown, law, r["params"]["phi"]) if slowdown else 1.0
+            seen.setdefault(law, []).append(rate * f)
     return {law: float(np.median(v)) for law, v in seen.items()}
 
 
-def phi_slowdown(rows):
-    """How much longer a run at each phi takes than its law's typical run, from the committed
-    rows: {(law, phi): median rate of the law's rows / median rate of its rows at phi}, the
-    rates being each row's shear particle-steps/s over the median of the rows of the same law
-    and CPU model (so that machines of different speed do not mix).  A jammed cell (phi >=
-    0.59) has about twice the contacts of a flowing one and runs several times slower; a
-    phi-blind estimate understates its runs.
+def phi_slowdown(rows, iterations=20):
+    """How much longer a run at each phi takes than a typical run, from the committed rows.
+
+    The rate of a row is modelled as base(law, CPU model) / f(phi): one shape f over phi for
+    every law (the slowdown is the contacts': a jammed cell, phi >= 0.59, has about twice the
+    contacts of a flowing one and runs several times slower), one base rate per law and
+    machine (so that machines of different speed, and laws measured at different phi, do not
+    mix).  Fitted by alternating medians,
+
+        base = median over the (law, CPU) rows of rate f(phi),
+        f(phi) = median over the rows at phi of base / rate,
+
+    f normalised to a median of 1 over the phi measured.  An estimate is then work f(phi) / base,
+    base from local_throughput(folder, slowdown) or a benchmark.
 
     Parameters
     ----------
     rows : DataFrame
         read()'s table (columns contact_law, phi, cpu_model, particle_steps_per_s).
+    iterations : int
 
     Returns
     -------
     dict of (str, float) -> float
-        Also ('*', phi): all laws pooled, for a law without rows at phi (the slowdown is the
-        contacts', much the same for every law).  slowdown_at() looks a run up.
+        {('*', phi): f(phi)}; slowdown_at() looks a run up.
     """
     if rows is None or not len(rows):
         return {}
     r = rows[["contact_law", "phi", "cpu_model", "particle_steps_per_s"]].dropna()
-    rel = r.particle_steps_per_s / r.groupby(["contact_law", "cpu_model"]).particle_steps_per_s.transform("median")
-    r = r.assign(rel=rel, phi=r.phi.round(4))
-    out = {}
-    for law, g in list(r.groupby("contact_law")) + [("*", r)]:
-        typical = float(g.rel.median())
-        for phi, h in g.groupby("phi"):
-            out[(law, float(phi))] = typical / float(h.rel.median())
-    return out
+    if r.empty:
+        return {}
+    r = r.assign(phi=r.phi.round(4))
+    rate, keys = r.particle_steps_per_s, [r.contact_law, r.cpu_model]
+    f = r.phi.map(lambda _: 1.0)
+    for _ in range(iterations):
+        base = (rate * f).groupby(keys).transform("median")
+        f_phi = (base / rate).groupby(r.phi).median()
+        f = r.phi.map(f_phi)
+    f_phi = f_phi / float(f_phi.median())
+    return {("*", float(phi)): float(v) for phi, v in f_phi.items()}
 
 
 def slowdown_at(slowdown, law, phi, reach=0.015):
-    """The factor of phi_slowdown for a run of `law` at `phi`: the law's own, else all laws' at
-    that phi, else all laws' at the nearest phi within `reach`, else 1.
+    """The factor of phi_slowdown for a run of `law` at `phi`: a law's own where a table has
+    one, else all laws' at that phi, else at the nearest phi within `reach`, else 1.
 
     Parameters
     ----------

@@ -170,21 +170,25 @@ def fit(lines, seconds, jobs, time_left_s, factor=START_FACTOR):
     return out
 
 
-def throughput_here(results):
-    """({law: particle-steps/s}, source): the shear throughput of this machine's recent
-    complete or checkpointed runs in `results` where there are some, else its benchmark
-    (results/bench.json), else the defaults (profiles.throughput).
+def throughput_here(results, slowdown=None):
+    """({law: particle-steps/s}, source): the shear throughput of this machine's complete
+    runs in `results` where there are some (each scaled to a typical run by `slowdown`, the
+    committed rows' runtable.phi_slowdown, so that runs made at flowing phi do not pass for
+    jammed ones), else its benchmark (results/bench.json), else the defaults
+    (profiles.throughput).
 
     Returns
     -------
     (dict, str)
     """
     tp, source = profiles.throughput(os.path.join(ROOT, "results", "bench.json"))
-    seen = runtable.local_throughput(results)
+    seen = runtable.local_throughput(results, slowdown)
     for law, rate in seen.items():
         tp[law] = rate
     if seen:
-        source = "this machine's runs in %s (%s)" % (results, ", ".join("%s %.3g" % kv for kv in sorted(seen.items())))
+        source = "this machine's runs in %s (%s%s)" % (results, ", ".join("%s %.3g" % kv for kv in sorted(seen.items())),
+                                                        ", a typical run's: each run's rate x the slowdown at its phi"
+                                                        if slowdown else "")
     return tp, source
 
 
@@ -217,8 +221,8 @@ def plan(stages, results, jobs, time_left_s, engine="yade"):
     done = [run_batch.checkpoint_share(results, P.run_name(p), p) for p in todo]
     order = sorted(range(len(todo)), key=lambda i: (done[i] == 0, i))
     todo, done = [todo[i] for i in order], [done[i] for i in order]
-    tp, source = throughput_here(results)
-    slow = runtable.phi_slowdown(rows)
+    slow = runtable.phi_slowdown(rows) or runtable.phi_slowdown(yade_rows)   # the contacts' shape
+    tp, source = throughput_here(results, slow)
     secs = [estimate_s(p, tp, f, engine, slow) for p, f in zip(todo, done)]
     return fit(todo, secs, jobs, time_left_s), todo, secs, source
 
@@ -250,14 +254,15 @@ def cost_lines(stages, results, jobs):
     list of str
     """
     rows = runtable.read(RUN_TABLE)
-    tp, source = throughput_here(results)
+    yade_slow = runtable.phi_slowdown(rows)
+    tp, source = throughput_here(results, yade_slow)
     out = []
     for engine, st in [("yade", s) for s in sorted(stages)] + ([("lammps", 1)] if 1 in stages else []):
         held_rows = runtable.read(ENGINES[engine]["table"])
         held = set(held_rows.key) if len(held_rows) else set()
         lines = design([st], rows if len(rows) else None, engine)
         todo = missing(lines, held)
-        slow = runtable.phi_slowdown(held_rows)
+        slow = runtable.phi_slowdown(held_rows) or yade_slow
         here = sum(estimate_s(p, tp, 0.0, engine, slow) for p in todo) / 3600.0
         dflt = sum(estimate_s(p, profiles.DEFAULT_THROUGHPUT, 0.0, engine, slow) for p in todo) / 3600.0
         out.append("stage %d%s: %d lines, %d in the run table, %d to run: %.1f core-hours here (%.1f h on %d cores),"
@@ -265,10 +270,9 @@ def cost_lines(stages, results, jobs):
                                                          len(lines), len(lines) - len(todo), len(todo),
                                                          here, here / jobs, jobs, dflt))
     out.append("throughput: " + source)
-    slow = runtable.phi_slowdown(rows)
-    if slow:
-        out.append("slowdown by phi (committed rows, runtable.phi_slowdown): " + ", ".join(
-            "%s %.2f x%.2f" % (law, phi, f) for (law, phi), f in sorted(slow.items()) if law != "*"))
+    if yade_slow:
+        out.append("slowdown by phi (committed rows, every law, runtable.phi_slowdown): " + ", ".join(
+            "%.2f x%.2f" % (phi, f) for (_, phi), f in sorted(yade_slow.items())))
     return out
 
 

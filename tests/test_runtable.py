@@ -285,18 +285,44 @@ def test_the_one_result_reader_on_complete_incomplete_and_half_written_files(tmp
 
 def test_phi_slowdown_from_rows_of_two_machines():
     """A machine twice as fast runs every phi twice as fast: the slowdown by phi is the same
-    from either machine's rows, relative to the law's typical run; a law without rows at a
-    phi takes all laws' factor there, or the nearest phi's within reach, else 1."""
+    from either machine's rows; a phi without rows takes the nearest phi's factor within
+    reach, else 1."""
     import pandas as pd
     base = {0.56: 4.0, 0.58: 2.0, 0.60: 1.0}
     rows = pd.DataFrame([dict(contact_law="frictvisco", phi=phi, cpu_model=cpu, particle_steps_per_s=rate * speed)
                          for cpu, speed in (("slow", 1.0), ("fast", 2.0)) for phi, rate in base.items()])
     slow = rt.phi_slowdown(rows)
-    assert slow[("frictvisco", 0.58)] == pytest.approx(1.0)
-    assert slow[("frictvisco", 0.60)] == pytest.approx(2.0) and slow[("frictvisco", 0.56)] == pytest.approx(0.5)
-    assert rt.slowdown_at(slow, "cohfrict", 0.60) == pytest.approx(2.0)          # all laws' at that phi
+    assert rt.slowdown_at(slow, "frictvisco", 0.58) == pytest.approx(1.0)
+    assert rt.slowdown_at(slow, "frictvisco", 0.60) == pytest.approx(2.0)
+    assert rt.slowdown_at(slow, "frictvisco", 0.56) == pytest.approx(0.5)
+    assert rt.slowdown_at(slow, "cohfrict", 0.60) == pytest.approx(2.0)          # every law's shape
     assert rt.slowdown_at(slow, "frictvisco", 0.61) == pytest.approx(2.0)        # the nearest phi, 0.60
     assert rt.slowdown_at(slow, "frictvisco", 0.64) == 1.0 and rt.phi_slowdown(rows.iloc[0:0]) == {}
+
+
+def test_a_law_measured_only_where_the_cell_flows_is_not_taken_for_fast_everywhere(tmp_path):
+    """cohfrict measured only at phi 0.56, twice as fast as frictvisco there: its estimate at
+    the jammed phi 0.60 is half frictvisco's measured time there, not a quarter (the rate
+    of a run at a flowing phi is scaled to a typical run's before it stands for the law)."""
+    import pandas as pd
+    fv = {0.56: 4.0e5, 0.58: 2.0e5, 0.60: 1.0e5}
+    rows = pd.DataFrame([dict(contact_law="frictvisco", phi=phi, cpu_model="c", particle_steps_per_s=r)
+                         for phi, r in fv.items()] +
+                        [dict(contact_law="cohfrict", phi=0.56, cpu_model="c", particle_steps_per_s=8.0e5)])
+    slow = rt.phi_slowdown(rows)
+    folder = str(tmp_path / "res")
+    ps = [campaign.line(0.5, 0.0, "frictvisco", phi, 1) for phi in fv] + [campaign.line(0.5, 0.0, "cohfrict", 0.56, 1)]
+    os.makedirs(folder)
+    for p, rate in zip(ps, list(fv.values()) + [8.0e5]):
+        r = fake_result(p)
+        r["cost"]["shear_particle_steps_per_s"] = rate
+        with open(os.path.join(folder, P.run_name(p) + ".json"), "w") as f:
+            json.dump(r, f)
+    tp = rt.local_throughput(folder, slow)
+    p_fv, p_cf = campaign.line(0.5, 0.0, "frictvisco", 0.60, 1), campaign.line(0.5, 0.0, "cohfrict", 0.60, 1)
+    t_fv, t_cf = (campaign.estimate_s(p, tp, 0.0, "yade", slow) for p in (p_fv, p_cf))
+    assert t_cf / t_fv == pytest.approx(0.5)
+    assert t_fv == pytest.approx(campaign.profiles.steps(p_fv) * p_fv["N"] / fv[0.60])   # its measured rate
 
 
 def test_block_window_and_the_shorter_run_trade():
