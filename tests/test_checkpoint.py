@@ -10,12 +10,15 @@ import pytest
 from conftest import PROBES, SCRIPTS, run_yade, spawn_yade
 
 SCENE = os.path.join(SCRIPTS, "lebc_shear.py")
-ARGS = ["N=150", "phi=0.6", "mu_s=0.5", "mu_r=0.1", "strain_end=0.4", "window_start=0.2",
+ARGS = ["N=150", "phi=0.6", "mu_s=0.5", "mu_r=0.1", "dt_frac=0.0667", "strain_end=0.4", "window_start=0.2",
         "window_end=0.4", "sample_strain=0.01", "checkpoint_strain=0.1", "seed=5"]
 SCENES = {"lebc": (SCENE, ARGS),
           # the own-spin reference torque is a PyRunner with Python state: resumed bitwise too
-          "lebc_own_spin": (SCENE, ARGS + ["rolling_law=own_spin"]),
-          "sbc": (os.path.join(SCRIPTS, "sbc_shear.py"), ARGS[:4] + ["strain_end=0.3", "window_start=0.1",
+          # (a Python loop every step: half the strain, a checkpoint at every 0.05 of it)
+          "lebc_own_spin": (SCENE, ARGS[:5] + ["strain_end=0.2", "window_start=0.1",
+                                              "window_end=0.2", "sample_strain=0.01", "checkpoint_strain=0.05",
+                                              "seed=5", "rolling_law=own_spin"]),
+          "sbc": (os.path.join(SCRIPTS, "sbc_shear.py"), ARGS[:5] + ["strain_end=0.3", "window_start=0.1",
                                                                   "window_end=0.3", "sample_strain=0.01",
                                                                   "checkpoint_strain=0.1", "seed=5", "pack_rate=1000"])}
 
