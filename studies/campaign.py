@@ -151,8 +151,11 @@ def estimate_s(p, throughput, done=0.0, engine="yade", slowdown=None):
 
 
 def fit(lines, seconds, jobs, time_left_s, factor=START_FACTOR):
-    """The first lines, in order, that `jobs` parallel slots finish within time_left_s, each
-    started only while the time left exceeds `factor` x its estimate (seconds[i]).
+    """The first lines, in order, that `jobs` parallel slots run within time_left_s: a line
+    goes to the least loaded slot while the time left there exceeds `factor` x its estimate
+    (seconds[i]); a line longer than that still starts on an idle slot, since it checkpoints
+    at the time limit and the next `make reproduce` resumes it (else a line longer than a
+    session would never start, and the lines after it wait behind it).
 
     Returns
     -------
@@ -163,7 +166,7 @@ def fit(lines, seconds, jobs, time_left_s, factor=START_FACTOR):
     slots, out = [0.0] * max(jobs, 1), []
     for p, s in zip(lines, seconds):
         k = min(range(len(slots)), key=slots.__getitem__)
-        if time_left_s - slots[k] < factor * s:
+        if time_left_s - slots[k] < factor * s and slots[k] > 0:
             break
         slots[k] += s
         out.append(p)

@@ -114,7 +114,11 @@ def test_fit_sizes_to_the_time_left():
     secs = [1000.0] * 10
     # two slots, 3000 s: each slot starts a run only with 1.3 x 1000 s left -> 2 per slot
     assert campaign.fit(lines, secs, 2, 3000.0) == [0, 1, 2, 3]
-    assert campaign.fit(lines, secs, 2, 1200.0) == []
+    # a line longer than the time left starts on an idle slot (it checkpoints at the limit,
+    # and the next session resumes it); a busy slot takes no such line
+    assert campaign.fit(lines, secs, 2, 1200.0) == [0, 1]
+    assert campaign.fit(lines, [500.0, 5000.0, 100.0], 1, 3000.0) == [0]
+    assert campaign.fit(lines, [5000.0, 100.0], 1, 3000.0) == [0]
     assert campaign.fit(lines, secs, 2, None) == lines
 
 
