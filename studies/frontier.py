@@ -102,13 +102,13 @@ def profile_setting(profile):
 
 
 DESIGN = dataclasses.replace(DESIGN, proxy=profile_setting("paper_equivalent"))
-(compare, pareto, mu_i_table, rate_table, rate_lines, provisional_table, proxy_check, provisional_lines, quick_points,
- quick_table, recommend_quick, recommend) = (functools.partial(f, design=DESIGN) for f in (
-    fr.compare, fr.pareto, fr.mu_i_table, fr.rate_table, fr.rate_lines, fr.provisional_table, fr.proxy_check,
-    fr.provisional_lines, fr.quick_points, fr.quick_table, fr.recommend_quick, fr.recommend))
+# (the script's own use and its tests': the page is fr.page, in main)
+(compare, pareto, mu_i_table, rate_table, rate_lines, provisional_table, quick_points, quick_table, recommend_quick,
+ recommend) = (functools.partial(f, design=DESIGN) for f in (
+    fr.compare, fr.pareto, fr.mu_i_table, fr.rate_table, fr.rate_lines, fr.provisional_table, fr.quick_points,
+    fr.quick_table, fr.recommend_quick, fr.recommend))
 finest, candidate, setting_group, is_realization = DESIGN.finest, DESIGN.candidate, DESIGN.setting_group, fr.is_realization
-_mean_se_over_runs, equivalence_candidates, paper_equivalent_all_cases = (
-    fr.mean_se_over_runs, fr.equivalence_candidates, fr.paper_equivalent_all_cases)
+equivalence_candidates, paper_equivalent_all_cases = fr.equivalence_candidates, fr.paper_equivalent_all_cases
 
 
 def run_order():
