@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 
 from . import html, runtable as rt
-from .files import write_csv
+from .files import write_atomic, write_csv
 from .simulation import critical_phi
 
 LABEL_LAW = {"frictvisco": "frictvisco (normal dashpot, no tangential dashpot)",
@@ -26,13 +26,15 @@ LABEL_LAW = {"frictvisco": "frictvisco (normal dashpot, no tangential dashpot)",
              "lammps_paper": "LAMMPS reference: hooke + linear_history, both dashpots (the paper's model at mu_r 0)"}
 
 
-def paper_column(col, paper, gamma=100.0):
+def paper_column(col, paper, gamma=100.0, n_phi_full=7):
     """Our mu_i per series beside the paper's Table 5,
 
         diff = ours - paper,   z = diff / sqrt(mu_i_se^2 + mu_i_se_paper^2),
 
     mu_i_se_paper the paper's own likely noise (runtable.column), and whether the series
-    meets its SE target (SE(mu_i) <= SE_TARGET[mu_r], from a measured seed scatter).
+    meets its SE target (SE(mu_i) <= SE_TARGET[mu_r], from a measured seed scatter).  A
+    series short of its n_phi_full filling fractions has a slope over those it has, not the
+    paper's estimand: it is shown, with diff and z left blank.
 
     Parameters
     ----------
@@ -41,6 +43,8 @@ def paper_column(col, paper, gamma=100.0):
     paper : DataFrame
         Table 5 (data/paper).
     gamma : float
+    n_phi_full : int
+        The filling fractions of a whole series (the paper's seven).
 
     Returns
     -------
@@ -50,7 +54,8 @@ def paper_column(col, paper, gamma=100.0):
         return col
     pub = paper[np.isclose(paper.gamma_1_s, gamma)][["mu_s", "mu_r", "mu_i"]].rename(columns={"mu_i": "mu_i_paper"})
     m = col.merge(pub, on=["mu_s", "mu_r"], how="left")
-    m["diff"] = m.mu_i - m.mu_i_paper
+    m["complete"] = m.n_phi >= n_phi_full
+    m["diff"] = (m.mu_i - m.mu_i_paper).where(m.complete)
     se_p = m["mu_i_se_paper"] if "mu_i_se_paper" in m else 0.0
     m["z"] = m["diff"] / np.sqrt(m.mu_i_se ** 2 + se_p ** 2)
     return m
@@ -262,21 +267,22 @@ def figures(points, col, crit, paper, out, label):
     return {k: v for k, v in made.items() if v}
 
 
-def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), source="", targets=None):
+def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), source="", targets=None,
+          n_phi_full=7):
     """The campaign's page (index.md), its tables (CSV) and figures, in `out`.  Returns a
-    one-line summary."""
+    one-line summary.  The comparison with the paper and the effects take whole series only
+    (n_phi_full filling fractions)."""
     os.makedirs(out, exist_ok=True)
     if not len(rows):
-        text = "# Table 5 at 100 1/s: the campaign\n\nThe run table (%s) holds no runs yet.\n" % source
-        with open(os.path.join(out, "index.md"), "w") as f:
-            f.write(text)
+        write_atomic(os.path.join(out, "index.md"),
+                     "# Table 5 at 100 1/s: the campaign\n\nThe run table (%s) holds no runs yet.\n" % source)
         return "wrote %s (no runs yet)" % os.path.join(out, "index.md")
     col = rt.column(rows, paper_rel_sd)
-    pc = paper_column(col, paper)
+    pc = paper_column(col, paper, n_phi_full=n_phi_full)
     if len(pc) and targets:
         pc["target"] = [targets.get(m, math.nan) for m in pc.mu_r]
-        pc["meets_target"] = (pc.mu_i_se <= pc.target) & (pc.scatter_from != "none")   # one seed: a floor
-    eff = effects(col, paper)
+        pc["meets_target"] = (pc.mu_i_se <= pc.target) & (pc.scatter_from != "none") & pc.complete   # one seed: a floor
+    eff = effects(col[col.n_phi >= n_phi_full] if len(col) else col, paper)
     summary, per = window_check(rows, col)
     pts = as_points(rows)
     crit = critical_phi(pts, split="paper", n_boot=2000) if len(pts) else pd.DataFrame()
@@ -300,7 +306,7 @@ def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), so
           "scatter (`scatter_from` none: the runs' own SEs, a floor)." % (", ".join("%.4f at mu_r %g" % (v, k) for k, v in sorted(paper_rel_sd.items()))
                                            if isinstance(paper_rel_sd, dict) else paper_rel_sd), ""]
     if len(pc):
-        show = pc[[c for c in ("mu_s", "mu_r", "contact_law", "n_phi", "n_runs", "mu_i", "mu_i_se", "mu_i_se_resid",
+        show = pc[[c for c in ("mu_s", "mu_r", "contact_law", "n_phi", "complete", "n_runs", "mu_i", "mu_i_se", "mu_i_se_resid",
                                "mu_i_paper", "mu_i_se_paper", "diff", "z", "target", "meets_target", "chi2",
                                "scatter_from") if c in pc]]
         md += ["## The column", "", _md(show), ""]
@@ -341,7 +347,6 @@ def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), so
     md += ["## Figures", ""] + ["![%s](%s)" % (k, os.path.basename(v)) for k, v in sorted(figs.items())] + [""]
     if cost_text:
         md += ["## What the rest would cost", ""] + ["- " + c for c in cost_text] + [""]
-    with open(os.path.join(out, "index.md"), "w") as f:
-        f.write("\n".join(md))
+    write_atomic(os.path.join(out, "index.md"), "\n".join(md))
     html.write_beside(os.path.join(out, "index.md"))
     return "wrote %s (%d runs, %d series fitted, %d figures)" % (os.path.join(out, "index.md"), len(rows), len(col), len(figs))

@@ -11,7 +11,7 @@ import os
 import pandas as pd
 
 from . import html, plots, sheartest, shearcell_io as io
-from .files import write_csv
+from .files import write_atomic, write_csv
 
 
 def _md(df, floatfmt=4):
@@ -195,8 +195,7 @@ def write(prep, out):
     if prep["warnings"]:
         md += ["## Warnings", ""] + ["- " + w for w in prep["warnings"]] + [""]
     md += ["## Figures", ""] + ["![%s](%s)" % (n, os.path.basename(f)) for n, f in figs if f]
-    with open(os.path.join(out, "index.md"), "w") as fh:
-        fh.write("\n".join(md) + "\n")
+    write_atomic(os.path.join(out, "index.md"), "\n".join(md) + "\n")
     html.write_beside(os.path.join(out, "index.md"))
     return terminal_lines(prep)
 

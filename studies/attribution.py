@@ -276,8 +276,8 @@ def write_doc(out=DOC):
     from granshear_analysis import attribution_report
     camp = runtable.read(campaign.RUN_TABLE)
     col = runtable.column(camp, campaign.paper_rel_sd()) if len(camp) else pd.DataFrame()
-    if len(col):
-        col = col[["mu_s", "mu_r", "contact_law", "n_phi", "n_runs", "mu_i", "mu_i_se"]]
+    if len(col):     # whole series only: a slope over fewer phi is not Table 5's estimand
+        col = col[col.n_phi >= len(campaign.PHI)][["mu_s", "mu_r", "contact_law", "n_phi", "n_runs", "mu_i", "mu_i_se"]]
     laws = pd.read_csv(os.path.join(HERE, "reference", "lawcompare_summary.csv"))
     laws = laws[laws.law.isin(["frictvisco", "cohfrict"])][["law", "mu_r", "cases", "mu_app_median_rel",
                                                             "mu_app_chi2_per_case"]]

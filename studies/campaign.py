@@ -346,7 +346,7 @@ def report(out, jobs=2):
         rows = pd.concat([rows, lmp], ignore_index=True)
     return campaign_report.write(rows, out, paper, paper_rel_sd(), setting,
                                  cost_lines([1, 2, 3, 4], os.path.join(ROOT, "results", "reproduce"), jobs) + rest_cost(jobs),
-                                 os.path.relpath(RUN_TABLE, ROOT), SE_TARGET)
+                                 os.path.relpath(RUN_TABLE, ROOT), SE_TARGET, n_phi_full=len(PHI))
 
 
 def next_runs(proposals, path, law="cohfrict", jobs=2):

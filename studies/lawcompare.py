@@ -41,7 +41,7 @@ import parameters as P  # noqa: E402
 import profiles  # noqa: E402
 from granshear_analysis import lawcompare as lc  # noqa: E402
 from granshear_analysis import results  # noqa: E402
-from granshear_analysis.files import save_figure, write_csv  # noqa: E402
+from granshear_analysis.files import save_figure, write_atomic, write_csv  # noqa: E402
 from granshear_analysis.frontier import table_markdown  # noqa: E402
 
 MU_S, MU_R, PHI = (0.3, 0.5, 0.9), (0.0, 0.1), (0.58, 0.60, 0.62)
@@ -198,8 +198,7 @@ def analyse(folder, reference_out=None):
         write_csv(allruns, os.path.join(d, "lawcompare_runs.csv"))
         write_csv(dev, os.path.join(d, "lawcompare_deviations.csv"))
         write_csv(summ, os.path.join(d, "lawcompare_summary.csv"))
-        with open(os.path.join(d, "lawcompare.md"), "w") as f:
-            f.write("\n".join(md))
+        write_atomic(os.path.join(d, "lawcompare.md"), "\n".join(md))
     plot(runs, dev, os.path.join(out, "lawcompare.png"))
     print("\n".join(md[:12]))
     return 0

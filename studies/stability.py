@@ -22,7 +22,9 @@ SCENE = os.path.join(ROOT, "yade_scripts", "lebc_shear.py")
 sys.path.insert(0, ROOT)
 import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 import profiles  # noqa: E402
+import pandas as pd  # noqa: E402
 from granshear_analysis import results  # noqa: E402
+from granshear_analysis.files import write_atomic, write_csv  # noqa: E402
 BASE = dict(N=200, phi=0.60, mu_s=0.5, mu_r=0.1, gamma=100.0, strain_end=0.6, window_start=0.3,
             window_end=0.6, sample_strain=0.01, checkpoint_strain=0.0)
 CASES = [
@@ -126,13 +128,8 @@ def main(argv=None):
         se = math.hypot(big["tau_sigma_se"], base["tau_sigma_se"])
         note += ("  dt = tc/5 against tc/50: tau/sigma differs by %.4f, %.1f combined SE (one short run each;"
                  " the error-against-run-time study, issue 7, measures it properly)." % (d, abs(d) / se))
-    import csv
-    with open(os.path.join(a.results, "stability.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=sorted({k for r in rows for k in r}))
-        w.writeheader()
-        w.writerows(rows)
-    with open(os.path.join(a.results, "stability.md"), "w") as f:
-        f.write("# Stiff and extreme cases\n\n" + markdown(rows, note))
+    write_csv(pd.DataFrame(rows, columns=sorted({k for r in rows for k in r})), os.path.join(a.results, "stability.csv"))
+    write_atomic(os.path.join(a.results, "stability.md"), "# Stiff and extreme cases\n\n" + markdown(rows, note))
     print("wrote %s" % os.path.join(a.results, "stability.md"))
     bad = [r for r in rows if r["outcome"].startswith(("CRASHED", "HUNG"))]
     return 1 if bad else 0

@@ -251,6 +251,16 @@ def test_report_column_and_effects_on_synthetic_rows(tmp_path):
     assert "3 series fitted" in line and "## The column" in text and "fig7_mu_i_column.png" in text
     for name in ("fig7_mu_i_column.png", "fig4_tau_vs_phi_cohfrict.png", "fig10_loci_frictvisco_mus0.5.png"):
         assert os.path.getsize(os.path.join(out, name)) > 10000
+    # a series short of its seven phi (cohfrict mu_r 0 cut to the three lowest) is shown, but
+    # not set against the paper, and it makes no effect
+    cut = rows[~((rows.contact_law == "cohfrict") & (rows.mu_r == 0.0) & (rows.phi > 0.585))]
+    col = rt.column(cut, paper_rel_sd=0.04)
+    pc = cr.paper_column(col, paper).set_index(["mu_r", "contact_law"])
+    assert not pc.loc[(0.0, "cohfrict"), "complete"] and math.isnan(pc.loc[(0.0, "cohfrict"), "z"])
+    assert pc.loc[(0.0, "frictvisco"), "complete"] and math.isfinite(pc.loc[(0.0, "frictvisco"), "z"])
+    cr.write(cut, out, paper, 0.04, "synthetic", [], "runs.jsonl", campaign.SE_TARGET)
+    eff = pd.read_csv(os.path.join(out, "effects.csv"))
+    assert not eff.effect.str.contains("cohfrict both|cohfrict - frictvisco").any()
 
 
 def test_lammps_column_design_and_rows():
