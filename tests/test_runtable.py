@@ -190,7 +190,6 @@ def test_scatter_factor_of_the_ratio_is_a_floor_under_both():
             rows.loc[i, "mu_app"] = rows.loc[i, "tau_Pa"] / rows.loc[i, "sigma_Pa"]
     kt, ks, dof = rt.scatter_factor(rows)
     assert dof == 2 and kt == ks
-    r = rows.mu_app.iloc[0]
     assert kt == pytest.approx(float(np.mean([np.var(rows[rows.phi == p].mu_app, ddof=1) for p in (0.61, 0.62)]))
                                / float(np.mean(rows[rows.phi >= 0.61].mu_app_se ** 2)), rel=1e-9)
     assert kt == pytest.approx(16.0, rel=0.05)

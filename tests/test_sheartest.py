@@ -10,7 +10,7 @@ import pytest
 from scipy.optimize import brentq
 
 from granshear_analysis import __main__ as cli
-from granshear_analysis import sheartest, shearcell_io as io, yieldlocus as yl
+from granshear_analysis import sheartest, shearcell_io as io
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 POINTS = os.path.join(ROOT, "data", "ft4", "points.csv")
