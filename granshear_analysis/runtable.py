@@ -397,7 +397,7 @@ def local_throughput(folder, slowdown=None):
         rate = r.get("cost", {}).get("shear_particle_steps_per_s")
         if rate:
             law = r["params"]["contact_law"]
-            f = slowdown_at(slowdown, law, r["params"]["phi"]) if slowdown else 1.0
+            f = slowdown_at(slowdown, r["params"]["phi"]) if slowdown else 1.0
             seen.setdefault(law, []).append(rate * f)
     return {law: float(np.median(v)) for law, v in seen.items()}
 
@@ -425,8 +425,8 @@ def phi_slowdown(rows, iterations=20):
 
     Returns
     -------
-    dict of (str, float) -> float
-        {('*', phi): f(phi)}; slowdown_at() looks a run up.
+    dict of float -> float
+        {phi: f(phi)}; slowdown_at() looks a run up.
     """
     if rows is None or not len(rows):
         return {}
@@ -435,24 +435,23 @@ def phi_slowdown(rows, iterations=20):
         return {}
     r = r.assign(phi=r.phi.round(4))
     rate, keys = r.particle_steps_per_s, [r.contact_law, r.cpu_model]
-    f = r.phi.map(lambda _: 1.0)
+    f = pd.Series(1.0, index=r.index)
     for _ in range(iterations):
         base = (rate * f).groupby(keys).transform("median")
         f_phi = (base / rate).groupby(r.phi).median()
         f = r.phi.map(f_phi)
     f_phi = f_phi / float(f_phi.median())
-    return {("*", float(phi)): float(v) for phi, v in f_phi.items()}
+    return {float(phi): float(v) for phi, v in f_phi.items()}
 
 
-def slowdown_at(slowdown, law, phi, reach=0.015):
-    """The factor of phi_slowdown for a run of `law` at `phi`: a law's own where a table has
-    one, else all laws' at that phi, else at the nearest phi within `reach`, else 1.
+def slowdown_at(slowdown, phi, reach=0.015):
+    """The factor of phi_slowdown at `phi` (the same for every law): that phi's, else the
+    nearest phi's within `reach`, else 1.
 
     Parameters
     ----------
     slowdown : dict
         phi_slowdown's factors.
-    law : str
     phi, reach : float
 
     Returns
@@ -460,11 +459,8 @@ def slowdown_at(slowdown, law, phi, reach=0.015):
     float
     """
     phi = round(float(phi), 4)
-    if (law, phi) in slowdown:
-        return slowdown[(law, phi)]
-    pooled = {f: v for (k, f), v in slowdown.items() if k == "*"}
-    near = min(pooled, key=lambda f: abs(f - phi), default=None)
-    return pooled[near] if near is not None and abs(near - phi) <= reach + 1e-9 else 1.0
+    near = min(slowdown, key=lambda f: abs(f - phi), default=None)
+    return slowdown[near] if near is not None and abs(near - phi) <= reach + 1e-9 else 1.0
 
 
 def locus_gradient(x, y):

@@ -146,7 +146,7 @@ def estimate_s(p, throughput, done=0.0, engine="yade", slowdown=None):
     """
     steps = profiles.steps(p) if not done else P.shear_schedule(p, P.contact_values(p)["dt_s"])[0] * (1 - done)
     law = "lammps" if engine == "lammps" else p["contact_law"]
-    factor = runtable.slowdown_at(slowdown or {}, "lammps_paper" if engine == "lammps" else law, p["phi"])
+    factor = runtable.slowdown_at(slowdown or {}, p["phi"])
     return steps * p["N"] / throughput[law] * factor
 
 
@@ -275,7 +275,7 @@ def cost_lines(stages, results, jobs):
     out.append("throughput: " + source)
     if yade_slow:
         out.append("slowdown by phi (committed rows, every law, runtable.phi_slowdown): " + ", ".join(
-            "%.2f x%.2f" % (phi, f) for (_, phi), f in sorted(yade_slow.items())))
+            "%.2f x%.2f" % kv for kv in sorted(yade_slow.items())))
     return out
 
 

@@ -305,12 +305,12 @@ def test_phi_slowdown_from_rows_of_two_machines():
     rows = pd.DataFrame([dict(contact_law="frictvisco", phi=phi, cpu_model=cpu, particle_steps_per_s=rate * speed)
                          for cpu, speed in (("slow", 1.0), ("fast", 2.0)) for phi, rate in base.items()])
     slow = rt.phi_slowdown(rows)
-    assert rt.slowdown_at(slow, "frictvisco", 0.58) == pytest.approx(1.0)
-    assert rt.slowdown_at(slow, "frictvisco", 0.60) == pytest.approx(2.0)
-    assert rt.slowdown_at(slow, "frictvisco", 0.56) == pytest.approx(0.5)
-    assert rt.slowdown_at(slow, "cohfrict", 0.60) == pytest.approx(2.0)          # every law's shape
-    assert rt.slowdown_at(slow, "frictvisco", 0.61) == pytest.approx(2.0)        # the nearest phi, 0.60
-    assert rt.slowdown_at(slow, "frictvisco", 0.64) == 1.0 and rt.phi_slowdown(rows.iloc[0:0]) == {}
+    assert rt.slowdown_at(slow, 0.58) == pytest.approx(1.0)
+    assert rt.slowdown_at(slow, 0.60) == pytest.approx(2.0)
+    assert rt.slowdown_at(slow, 0.56) == pytest.approx(0.5)
+    assert set(slow) == set(base)                                          # one shape, every law's
+    assert rt.slowdown_at(slow, 0.61) == pytest.approx(2.0)                # the nearest phi, 0.60
+    assert rt.slowdown_at(slow, 0.64) == 1.0 and rt.phi_slowdown(rows.iloc[0:0]) == {}
 
 
 def test_a_law_measured_only_where_the_cell_flows_is_not_taken_for_fast_everywhere(tmp_path):
