@@ -106,10 +106,11 @@ def write_tables(folder):
     for table in ("yade", "lammps", "sbc"):
         cols = sorted(set().union(*(p.keys() for t, _, p in rows if t == table)))
         path = os.path.join(folder, table + ".table")
-        mine = [(desc, dict(P.DEFAULTS, **p)) for t, desc, p in rows if t == table]   # a column
-        profiles.write_lines(path, [p for _, p in mine], cols,                        # some lines leave
+        # a column some lines leave out takes its default there
+        mine = [(desc, dict(P.DEFAULTS, **p)) for t, desc, p in rows if t == table]
+        profiles.write_lines(path, [p for _, p in mine], cols,
                              "granshear contact-law comparison (studies/lawcompare.py), %s scene" % table,
-                             names=[d for d, _ in mine])                               # out: its default
+                             names=[d for d, _ in mine])
         print("wrote %s" % path)
 
 
