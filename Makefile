@@ -159,12 +159,17 @@ reproduce-lammps: | setup setup-lammps
 
 ## attribution: the screen of the candidate causes of the gap to the paper (studies/attribution.py,
 ##              issue 20): runs what studies/reference/attribution_runs.jsonl lacks for SEEDS, from a
-##              clean worktree of HEAD, collects the rows, writes docs/PAPER_COMPARISON.md
+##              clean worktree of HEAD, collects the rows, writes docs/PAPER_COMPARISON.md;
+##              SCENE=lammps: its readings in LAMMPS with the paper's dashpots (LAMMPS_VARIANTS,
+##              into attribution_lammps_runs.jsonl)
 SEEDS ?= 1,2
-attribution: | setup
-	$(PYTHON) studies/attribution.py table $(RESULTS)/attribution/study.table --seeds $(SEEDS)
-	-$(PYTHON) studies/run_batch.py $(RESULTS)/attribution/study.table $(RESULTS)/attribution --jobs $(JOBS) --pinned $(LIMIT)
-	$(PYTHON) studies/attribution.py collect $(RESULTS)/attribution
+ATTRIBUTION_ENGINE := $(if $(filter lammps,$(SCENE)),lammps,yade)
+ATTRIBUTION_DIR := $(RESULTS)/attribution$(if $(filter lammps,$(SCENE)),_lammps)
+attribution: | setup $(if $(filter lammps,$(SCENE)),setup-lammps)
+	$(PYTHON) studies/attribution.py table $(ATTRIBUTION_DIR)/study.table --seeds $(SEEDS) --engine $(ATTRIBUTION_ENGINE)
+	-$(PYTHON) studies/run_batch.py $(ATTRIBUTION_DIR)/study.table $(ATTRIBUTION_DIR) --jobs $(JOBS) --pinned $(LIMIT) \
+	  $(if $(filter lammps,$(SCENE)),--scene $(SCRIPT) --scene-kind lammps)
+	$(PYTHON) studies/attribution.py collect $(ATTRIBUTION_DIR) --engine $(ATTRIBUTION_ENGINE)
 	$(PYTHON) studies/attribution.py analyse
 
 ## calibrate: which (mu_s, mu_r) match MATERIAL's measured mu_i (and solid fraction) in DATA, against the

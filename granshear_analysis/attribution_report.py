@@ -360,11 +360,12 @@ def rate_unit_reading(rows, paper, cell_side_m, jammed_phi=0.59):
 READINGS = ("base", "own_spin", "R/2", "kr0.1")     # the screened readings of eq. 5 at mu_r 0.1
 
 
-def readings_rows(screen, paper, paper_se, z_differs, readings=READINGS):
+def readings_rows(screen, paper, paper_se, z_differs, readings=READINGS, baselines=None):
     """The readings of eq. 5 side by side against Table 5 at the screen's setting: each
     reading's mu_i at mu_r 0.1 against the paper's, and its rolling effect, mu_i minus the
-    screen's mu_r 0 (which cancels the gap at mu_r 0, common to every reading), against the
-    paper's effect; z = difference / sqrt(ours^2 + the paper's noise^2), each difference
+    mu_r 0 of its own model and dt where the screen has it (`baselines`), else the screen's
+    "mu_r0" (which cancels the gap at mu_r 0, common to every reading), against the paper's
+    effect; z = difference / sqrt(ours^2 + the paper's noise^2), each difference
     "differs" at |z| >= z_differs (the screen's own rule), else "agrees"; "not yet" while the
     reading's SE misses the screen's target (meets_se_target), as the rule says.
 
@@ -379,24 +380,30 @@ def readings_rows(screen, paper, paper_se, z_differs, readings=READINGS):
         The paper's likely noise on each.
     z_differs : float
     readings : tuple of str
+    baselines : dict or None
+        {reading: the variant that is its mu_r 0}; "mu_r0" for the others.
 
     Returns
     -------
     DataFrame
         variant, reading, seeds, mu_i, mu_i_se, table5, z_value, value, rolling_effect,
-        rolling_effect_se, table5_effect, z_effect, effect.
+        rolling_effect_se, effect_from (the mu_r 0 variant subtracted), table5_effect,
+        z_effect, effect.
     """
     cols = ["variant", "reading", "seeds", "mu_i", "mu_i_se", "table5", "z_value", "value", "rolling_effect",
-            "rolling_effect_se", "table5_effect", "z_effect", "effect"]
-    if not len(screen) or "mu_r0" not in set(screen.variant):
+            "rolling_effect_se", "effect_from", "table5_effect", "z_effect", "effect"]
+    have = set(screen.variant) if len(screen) else set()
+    if "mu_r0" not in have:
         return pd.DataFrame(columns=cols)
-    r0 = screen[screen.variant == "mu_r0"].iloc[0]
     p_effect, p_effect_se = paper[0] - paper[1], math.hypot(*paper_se)
     out = []
     for v in readings:
         if v not in set(screen.variant):
             continue
         r = screen[screen.variant == v].iloc[0]
+        b = (baselines or {}).get(v, "mu_r0")
+        b = b if b in have else "mu_r0"
+        r0 = screen[screen.variant == b].iloc[0]
         z_v = (r.mu_i - paper[0]) / math.hypot(r.mu_i_se, paper_se[0])
         eff, eff_se = r.mu_i - r0.mu_i, math.hypot(r.mu_i_se, r0.mu_i_se)
         z_e = (eff - p_effect) / math.hypot(eff_se, p_effect_se)
@@ -406,7 +413,8 @@ def readings_rows(screen, paper, paper_se, z_differs, readings=READINGS):
         out.append({"variant": v, "reading": "the default: elastic-plastic on the relative rotation, kr = 2 R^2 kt"
                     if v == "base" else r.reading, "seeds": int(r.seeds), "mu_i": r.mu_i, "mu_i_se": r.mu_i_se,
                     "table5": paper[0], "z_value": z_v, "value": verdict(z_v),
-                    "rolling_effect": eff, "rolling_effect_se": eff_se, "table5_effect": p_effect, "z_effect": z_e,
+                    "rolling_effect": eff, "rolling_effect_se": eff_se, "effect_from": b,
+                    "table5_effect": p_effect, "z_effect": z_e,
                     "effect": verdict(z_e)})
     return pd.DataFrame(out, columns=cols)
 
@@ -572,8 +580,9 @@ def _readings_section(readings, z_counts, paper_se_text, pairs=None):
         return []
     md = ["## The readings of eq. 5 side by side, against Table 5", "",
           "Each reading's mu_i at mu_r 0.1 against Table 5's at the screen's mu_s and rate, and its rolling "
-          "effect (mu_i minus the screen's mu_r 0: the gap at mu_r 0, common to every reading, cancels) "
-          "against the paper's; a difference counts at |z| >= %g, as in the rule. %s" % (z_counts, paper_se_text),
+          "effect (mu_i minus the mu_r 0 named in `effect_from`, the reading's own model and dt where the screen "
+          "has it: the gap at mu_r 0, common to every reading, cancels) against the paper's; a difference counts "
+          "at |z| >= %g, as in the rule. %s" % (z_counts, paper_se_text),
           "", _md(readings), ""]
     if pairs is not None and len(pairs):
         md += ["- %s - %s: %+.4f +- %.4f in mu_i (z %+.1f): %s. The same reading of eq. 5 in two models: %s "

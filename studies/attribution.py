@@ -57,8 +57,12 @@ VARIANTS = {
 LAMMPS_VARIANTS = {
     "own_spin_lammps": ("1, 2, 6", "eq. 5 on the particle's own spin, limited, with the paper's dashpots"
                         " (LAMMPS, tc/50)", settings.SCREEN_LAMMPS_OWN_SPIN),
+    "mu_r0_lammps": ("scale", "no rolling friction, the paper's dashpots (LAMMPS, tc/50)",
+                     dict(mu_r=0.0, dt_frac=settings.LAMMPS_OWN_SPIN_DT_FRAC)),
 }
 LAMMPS_PAIRS = (("own_spin_lammps", "own_spin"),)      # (LAMMPS reading, its YADE counterpart)
+# each reading's mu_r 0 in the same model and dt, its rolling effect's baseline ("mu_r0" otherwise)
+ROLLING_BASELINE = {"own_spin_lammps": "mu_r0_lammps"}
 SE_TARGET = 0.01
 Z_COUNTS = 3.0
 RUN_TABLE = os.path.join(HERE, "reference", "attribution_runs.jsonl")
@@ -258,29 +262,33 @@ def main(argv=None):
     t = sub.add_parser("table")
     t.add_argument("path")
     t.add_argument("--seeds", default="1,2")
-    t.add_argument("--variants", default=",".join(VARIANTS))
+    t.add_argument("--variants", default=None, help="comma-separated (default: every variant of the engine)")
+    t.add_argument("--engine", choices=("yade", "lammps"), default="yade",
+                   help="lammps: the readings in LAMMPS (LAMMPS_VARIANTS), for lammps_shear.py")
     k = sub.add_parser("collect")
     k.add_argument("results")
     k.add_argument("--engine", choices=("yade", "lammps"), default="yade",
-                   help="lammps: the LAMMPS readings (results of `make study PROFILE=own_spin_lammps SCENE=lammps`)")
+                   help="lammps: the LAMMPS readings (results of `make attribution SCENE=lammps`)")
     a_ = sub.add_parser("analyse")
     a_.add_argument("--out", default=DOC)
     a = ap.parse_args(argv)
     if a.cmd == "table":
+        known, table = (LAMMPS_VARIANTS, LAMMPS_RUN_TABLE) if a.engine == "lammps" else (VARIANTS, RUN_TABLE)
         try:
             seeds = [int(s) for s in a.seeds.split(",")]
-            wanted = a.variants.split(",")
-            bad = [v for v in wanted if v not in VARIANTS]
+            wanted = a.variants.split(",") if a.variants else list(known)
+            bad = [v for v in wanted if v not in known]
             if bad:
-                raise ValueError("--variants: unknown %s; known: %s" % (", ".join(bad), ", ".join(VARIANTS)))
+                raise ValueError("--variants: unknown %s for --engine %s; known: %s" % (
+                    ", ".join(bad), a.engine, ", ".join(known)))
         except ValueError as exc:
             print("granshear: %s; nothing was written" % exc)
             return 2
-        held = set(runtable.read(RUN_TABLE).key) if os.path.exists(RUN_TABLE) else set()
+        held = set(runtable.read(table).key) if os.path.exists(table) else set()
         lines = [p for _, p in design(seeds, wanted) if P.run_name(p) not in held]
-        cols = sorted(set().union(*[set(dict(dict(SETTING, **BASE), **VARIANTS[v][2])) for v in VARIANTS])) + ["phi", "seed"]
+        cols = sorted(set().union(*[set(dict(dict(SETTING, **BASE), **known[v][2])) for v in known])) + ["phi", "seed"]
         profiles.write_lines(a.path, lines, cols, "granshear attribution screen (studies/attribution.py): what %s lacks"
-                             % os.path.relpath(RUN_TABLE, ROOT))
+                             % os.path.relpath(table, ROOT))
         print("granshear: wrote %s (%d lines)" % (a.path, len(lines)))
         return 0
     if a.cmd == "collect":
@@ -343,7 +351,8 @@ def write_doc(out=DOC):
         se0 = float(ref.mu_i_se_paper.iloc[0])
         se1 = se0 * rel[BASE["mu_r"]] / rel[0.0] * p1 / p0
         readings = attribution_report.readings_rows(pd.concat([an, an_lmp], ignore_index=True), (p1, p0), (se1, se0),
-                                                    Z_COUNTS, attribution_report.READINGS + tuple(LAMMPS_VARIANTS))
+                                                    Z_COUNTS, attribution_report.READINGS + tuple(v for v, _ in LAMMPS_PAIRS),
+                                                    ROLLING_BASELINE)
         r0 = an[an.variant == "mu_r0"]
         readings_text = (
             "The paper's noise on its mu_i: %.4f at mu_r 0 (the campaign's propagation: one run per phi, each tau "

@@ -17,8 +17,9 @@ Stages, each a result on its own:
 4. mu_r = 0.2, as stages 2 and 3.
 Stages 2-4 wait on the screening of eq. 5's readings (issue 20); the default is stage 1.
 `--engine lammps` runs stages 1, 2 and 4 in the LAMMPS reference scene (the paper's springs
-and dashpots; at mu_r > 0 LAMMPS's rolling sds, the default reading of eq. 5) into a table of
-its own, about ten times cheaper here than YADE's cohfrict, and a stage 5 of its own: mu_r 0
+and dashpots; at mu_r > 0 LAMMPS's rolling sds, the default reading of eq. 5, about ten times
+cheaper here than YADE's cohfrict, then eq. 5 on the own spin at the paper's dt) into a table
+of its own, and a stage 5 of its own: mu_r 0
 at 0.6 x Table 5's mu_s, the test of a reading of the mu_r 0 gap with no free constant (the
 paper's particle-wall share of the friction taken for its particle-particle contacts).
 
@@ -48,6 +49,7 @@ import harness  # noqa: E402
 import parameters as P  # noqa: E402
 import profiles  # noqa: E402
 import run_batch  # noqa: E402
+import settings  # noqa: E402
 import species  # noqa: E402
 from granshear_analysis import files, paper as paper_tables, runtable  # noqa: E402
 
@@ -72,44 +74,52 @@ RUN_TABLE = os.path.join(HERE, "reference", "table5_runs.jsonl")
 # sheared in LAMMPS with hooke + linear_history and both dashpots: the paper's model at
 # mu_r = 0), into a table of its own.  LAMMPS's shear keeps no checkpoint: a line cut by the
 # time limit starts again, so none is started that does not fit.
-# LAMMPS's series per stage as (mu_r, packing law: the YADE law its cell is packed with, mu_s).
-# At mu_r > 0 LAMMPS adds its rolling sds, matched to cohfrict's spring and eq. 5's cap
-# (lammps_export.pair_coeff): the default reading of eq. 5 with both dashpots, so its mu_r 0 ->
-# 0.1 effect is measured within one law at about a tenth of cohfrict's cost here.  The own-spin
-# reading has no LAMMPS form; stage 3 (more seeds) is YADE's.  Stage 5 tests a reading of the
-# mu_r 0 gap with no free constant (issue 20): Table 5's mu_s as the particle-particle friction
-# at the paper's particle-wall share, 0.6 x its mu_s (0.3 is stage 1's own series).
+# LAMMPS's series per stage as (mu_r, model: the YADE law its cell is packed with, joined by
+# the rolling law of a reference reading, mu_s, the setting's changes from SETTING), run in
+# that order, each series whole before the next.  At mu_r > 0 LAMMPS adds its rolling sds,
+# matched to cohfrict's spring and eq. 5's cap (lammps_export.pair_coeff): the default reading
+# of eq. 5 with both dashpots, so its mu_r 0 -> 0.1 effect is measured within one law at about
+# a tenth of cohfrict's cost here.  Beside it, as in YADE's STAGES (the rule of issue 19), eq. 5
+# on the own spin with the paper's dashpots (lammps_own_spin.py) at the paper's dt, the one it
+# needs (settings.LAMMPS_OWN_SPIN_DT_FRAC): 3.3 x the steps and the Python torque every step, so
+# it runs after the default series.  Stage 3 (more seeds) is YADE's.  Stage 5 tests a reading of
+# the mu_r 0 gap with no free constant (issue 20): Table 5's mu_s as the particle-particle
+# friction at the paper's particle-wall share, 0.6 x its mu_s (0.3 is stage 1's own series).
 WALL_MU_S = tuple(m for m in (round(species.WALL_FRICTION_SHARE * v, 6) for v in MU_S) if m not in MU_S)
-LAMMPS_STAGES = {1: [(0.0, "frictvisco", MU_S)], 2: [(0.1, "cohfrict", MU_S)], 4: [(0.2, "cohfrict", MU_S)],
-                 5: [(0.0, "frictvisco", WALL_MU_S)]}
+LAMMPS_OWN_SPIN = dict(dt_frac=settings.LAMMPS_OWN_SPIN_DT_FRAC)
+LAMMPS_STAGES = {1: [(0.0, "frictvisco", MU_S, {})],
+                 2: [(0.1, "cohfrict", MU_S, {}), (0.1, "cohfrict+own_spin", MU_S, LAMMPS_OWN_SPIN)],
+                 4: [(0.2, "cohfrict", MU_S, {}), (0.2, "cohfrict+own_spin", MU_S, LAMMPS_OWN_SPIN)],
+                 5: [(0.0, "frictvisco", WALL_MU_S, {})]}
 ALL_STAGES = sorted(set(YADE_STAGES) | set(LAMMPS_STAGES))
 ENGINES = {"yade": dict(table=RUN_TABLE, scene="lebc_shear.py", kind="lebc", results="reproduce", checkpoints=True),
            "lammps": dict(table=os.path.join(HERE, "reference", "table5_lammps_runs.jsonl"),
                           scene="lammps_shear.py", kind="lammps", results="reproduce_lammps", checkpoints=False)}
 
 
-def line(mu_s, mu_r, law, phi, seed):
+def line(mu_s, mu_r, law, phi, seed, setting=None):
     """One validated run of the campaign; `law` a series' model, a contact law or
-    "<contact law>+<rolling law>" (runtable.series_law).
+    "<contact law>+<rolling law>" (runtable.series_law); `setting` the series' changes
+    from SETTING (LAMMPS_STAGES).
 
     Returns
     -------
     dict
     """
     contact, _, rolling = law.partition("+")
-    return P.validate(dict(SETTING, mu_s=mu_s, mu_r=mu_r, contact_law=contact, phi=phi, gamma=GAMMA, seed=seed,
-                           **({"rolling_law": rolling} if rolling else {})))
+    return P.validate(dict(SETTING, **(setting or {}), mu_s=mu_s, mu_r=mu_r, contact_law=contact, phi=phi,
+                           gamma=GAMMA, seed=seed, **({"rolling_law": rolling} if rolling else {})))
 
 
-def series_lines(mu_s, mu_r, law, seeds=(1,)):
+def series_lines(mu_s, mu_r, law, seeds=(1,), setting=None):
     """A series' seven phi at seed 1, then the replicates at REPLICATE_PHI.
 
     Returns
     -------
     list of dict
     """
-    out = [line(mu_s, mu_r, law, phi, 1) for phi in PHI]
-    return out + [line(mu_s, mu_r, law, phi, s) for s in seeds if s != 1 for phi in REPLICATE_PHI]
+    out = [line(mu_s, mu_r, law, phi, 1, setting) for phi in PHI]
+    return out + [line(mu_s, mu_r, law, phi, s, setting) for s in seeds if s != 1 for phi in REPLICATE_PHI]
 
 
 def extra_seeds(rows, mu_r, law):
@@ -136,8 +146,8 @@ def extra_seeds(rows, mu_r, law):
 
 def design(stages, rows=None, engine="yade"):
     """The campaign's lines for `stages`, in the order they run: whole series first.  The
-    LAMMPS engine runs the series of LAMMPS_STAGES, each from its highest phi down: the
-    jammed tau/sigma carries mu_i, so a series cut short still holds most of it.
+    LAMMPS engine runs the series of LAMMPS_STAGES in their order, each from its highest phi
+    down: the jammed tau/sigma carries mu_i, so a series cut short still holds most of it.
 
     Returns
     -------
@@ -145,9 +155,9 @@ def design(stages, rows=None, engine="yade"):
         Validated lines.
     """
     if engine == "lammps":
-        ranked = [((st, rank, p["seed"] != 1, -p["phi"]), p) for st in sorted(stages)
-                  for mu_r, law, mus in LAMMPS_STAGES.get(st, []) for rank, mu_s in enumerate(mus)
-                  for p in series_lines(mu_s, mu_r, law, seeds=(1, 2))]
+        ranked = [((st, k, rank, p["seed"] != 1, -p["phi"]), p) for st in sorted(stages)
+                  for k, (mu_r, law, mus, setting) in enumerate(LAMMPS_STAGES.get(st, []))
+                  for rank, mu_s in enumerate(mus) for p in series_lines(mu_s, mu_r, law, (1, 2), setting)]
         return [p for _, p in sorted(ranked, key=lambda t: t[0])]
     out = []
     for st in sorted(stages):
@@ -223,7 +233,9 @@ def throughput_here(results, slowdown=None, engine="yade"):
     of (last wins): the defaults (profiles.throughput), its benchmark (results/bench.json), the
     committed rows of every engine made on this CPU model (runtable.committed_throughput, each
     at its own table's slowdown: a new machine's results/ is empty, and the defaults measured
-    N 500 at one phi), its complete runs in `results` (each scaled to a typical run by
+    N 500 at one phi; the LAMMPS own-spin reading from the screen's N 500 rows until the
+    campaign has its own, pessimistic at N 2000, where LAMMPS's share of a step is larger than
+    the Python torque's), its complete runs in `results` (each scaled to a typical run by
     `slowdown`, the committed rows' runtable.phi_slowdown, so that runs made at flowing phi
     do not pass for jammed ones).  For YADE the source also says how the own-spin reading is
     costed until it runs here (model_rate).
@@ -235,8 +247,8 @@ def throughput_here(results, slowdown=None, engine="yade"):
     tp, source = profiles.throughput(os.path.join(ROOT, "results", "bench.json"))
     cpu = harness.cpu_model()
     committed, named_in_full = {}, False
-    for eng in ENGINES.values():
-        rows = runtable.read(eng["table"])
+    for table in [attribution.LAMMPS_RUN_TABLE] + [eng["table"] for eng in ENGINES.values()]:   # the last wins
+        rows = runtable.read(table)
         committed.update(runtable.committed_throughput(rows, cpu, runtable.phi_slowdown(rows)))
         named_in_full = named_in_full or (rows is not None and bool((rows.cpu_model == cpu).any()))
     if committed:

@@ -10,7 +10,7 @@ whatever else the tree holds stays uncommitted), the message naming the keys add
 * RESULTS/reproduce, RESULTS/confirm   the campaign (studies/reference/table5_runs.jsonl)
 * RESULTS/reproduce_lammps             its LAMMPS column (table5_lammps_runs.jsonl)
 * RESULTS/attribution                  the attribution screen (attribution_runs.jsonl)
-* RESULTS/own_spin_lammps              its readings in LAMMPS (attribution_lammps_runs.jsonl)
+* RESULTS/attribution_lammps           its readings in LAMMPS (attribution_lammps_runs.jsonl)
 
 Start it beside the runs (setsid nohup ... &); a folder that does not exist is passed over.
 Each collect runs as a fresh process of the repository's CLI (campaign.py collect,
@@ -39,7 +39,7 @@ SOURCES = [("reproduce", [CAMPAIGN, "collect", "--engine", "yade"], campaign.RUN
            ("reproduce_lammps", [CAMPAIGN, "collect", "--engine", "lammps"], campaign.ENGINES["lammps"]["table"],
             "Campaign LAMMPS"),
            ("attribution", [ATTRIBUTION, "collect"], attribution.RUN_TABLE, "Attribution"),
-           ("own_spin_lammps", [ATTRIBUTION, "collect", "--engine", "lammps"], attribution.LAMMPS_RUN_TABLE,
+           ("attribution_lammps", [ATTRIBUTION, "collect", "--engine", "lammps"], attribution.LAMMPS_RUN_TABLE,
             "Attribution LAMMPS")]
 
 

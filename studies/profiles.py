@@ -39,8 +39,7 @@ import packing                       # noqa: E402  (pure-Python helpers only)
 import parameters as P               # noqa: E402
 from granshear_analysis.files import write_atomic  # noqa: E402
 
-from settings import (PAPER_SETTING, PHI_PAPER, QUICK_CANDIDATES, SCREEN_BASE, SCREEN_LAMMPS_OWN_SPIN,  # noqa: E402,F401
-                      SCREEN_PHI, SCREEN_SETTING, fixed_setting)                                        # (re-exported)
+from settings import PAPER_SETTING, PHI_PAPER, QUICK_CANDIDATES, fixed_setting  # noqa: E402,F401  (re-exported)
 
 QUICK_PROFILE = "q-t7.5"     # the quick candidate the quick profile runs (below)
 PROFILES = {
@@ -66,13 +65,6 @@ PROFILES = {
     # YADE's speed): `make study PROFILE=phic_rate SCENE=lammps`
     "phic_rate": dict(engine="lammps", grid=dict(mu_s=(0.5,), mu_r=(0.0,), phi=PHI_PAPER, gamma=(10.0, 100.0)),
                       fixed=dict(PAPER_SETTING, N=500, dt_frac=1.0 / 15.0, window_start=3.0)),
-    # Eq. 5 on the own spin with the paper's dashpots (LAMMPS, lammps_own_spin.py) beside the
-    # attribution screen's own_spin (YADE's cohfrict: no dashpots, tc/15): the screen's setting
-    # and base, seeds 1-3 (seed-major, as the screen), but dt tc/50, the paper's (the reading with the
-    # tangential dashpot needs <= tc/30): `make study PROFILE=own_spin_lammps SCENE=lammps`;
-    # studies/attribution.py collects its runs (--engine lammps)
-    "own_spin_lammps": dict(engine="lammps", grid=dict(seed=(1, 2, 3), phi=SCREEN_PHI),
-                            fixed=dict(SCREEN_SETTING, **SCREEN_BASE, **SCREEN_LAMMPS_OWN_SPIN)),
     # the baffled box (sbc_shear.py): H/L = 1, 2, 4 with N = 2000, 4000, 8000 (section 2.3.2)
     "sbc_paper": dict(scene="sbc",
                       grid=dict(size=((1.0, 2000), (2.0, 4000), (4.0, 8000)), mu_s=(0.5,), mu_r=(0.1,),

@@ -17,9 +17,12 @@ SCREEN_SETTING = dict(N=500, dt_frac=1.0 / 15.0, strain_end=8.0, window_start=3.
                       gamma=100.0, mu_s=0.5)
 SCREEN_PHI = (0.58, 0.60, 0.62)
 SCREEN_BASE = dict(mu_r=0.1, contact_law="cohfrict")
-# ... and its reading of eq. 5 on the own spin with the paper's dashpots, in LAMMPS
-# (lammps_own_spin.py): the paper's dt, as that reading with the tangential dashpot needs <= tc/30
-SCREEN_LAMMPS_OWN_SPIN = dict(dt_frac=1.0 / 50.0, rolling_law="own_spin")
+# Eq. 5 on the own spin with the paper's dashpots, in LAMMPS (lammps_own_spin.py), runs at the
+# paper's dt wherever it runs (the screen, the campaign's own-spin series): that reading with the
+# tangential dashpot needs <= tc/30, and its limited torque I |w| / dt moves with the step
+LAMMPS_OWN_SPIN_DT_FRAC = 1.0 / 50.0
+# ... the screen's reading of it
+SCREEN_LAMMPS_OWN_SPIN = dict(dt_frac=LAMMPS_OWN_SPIN_DT_FRAC, rolling_law="own_spin")
 
 # The accuracy-cost frontier (make error-vs-runtime): its reference cases
 CASES = {

@@ -137,6 +137,9 @@ def test_readings_side_by_side_against_hand_values():
     assert (r.value["own_spin"], r.effect["own_spin"]) == ("agrees", "agrees")
     assert r.value["R/2"].startswith("not yet") and r.effect["R/2"].startswith("not yet")
     assert attribution_report.readings_rows(an[an.variant != "mu_r0"], (0.36, 0.34), (0.01, 0.002), 3.0).empty
+    # a reading whose own mu_r 0 is not measured yet falls back to "mu_r0", and says so
+    b = attribution_report.readings_rows(an, (0.36, 0.34), (0.01, 0.002), 3.0, baselines={"own_spin": "x0"})
+    assert b.set_index("variant").effect_from["own_spin"] == "mu_r0"
 
 
 def test_dashpot_rows_against_hand_values():
@@ -303,17 +306,19 @@ def test_the_wall_reading_verdict_takes_each_laws_own_phi_c():
 
 
 def test_a_reading_in_lammps_beside_its_yade_counterpart(tmp_path):
-    """The LAMMPS reading's rows (their own table: the YADE variant's run names at tc/50) are
-    analysed like a variant; against Table 5 with the others, and against its YADE counterpart:
-    slopes 0.40 and 0.36 give +0.04 with the two SEs in quadrature, on the page."""
+    """The LAMMPS readings' rows (their own table: the YADE variants' run names at tc/50) are
+    analysed like variants; against Table 5 with the others, and against the YADE counterpart:
+    slopes 0.40 and 0.36 give +0.04 with the two SEs in quadrature, on the page; the own-spin
+    reading's rolling effect is taken from the LAMMPS mu_r 0 (slope 0.33: +0.07), not YADE's."""
     yade = screen_rows(tmp_path / "y", {"base": 0.45, "own_spin": 0.36, "mu_r0": 0.37})
     folder, path = str(tmp_path / "lmp"), str(tmp_path / "lmp.jsonl")
     os.makedirs(folder)
-    design = {}
+    design, slope = {}, {"own_spin_lammps": 0.40, "mu_r0_lammps": 0.33}
     for k, (v, p) in enumerate(attribution.design((1, 2, 3), tuple(attribution.LAMMPS_VARIANTS))):
-        assert p["dt_frac"] == pytest.approx(0.02) and p["rolling_law"] == "own_spin"
+        assert p["dt_frac"] == pytest.approx(0.02)
+        assert (p["rolling_law"], p["mu_r"]) == (("own_spin", 0.1) if v == "own_spin_lammps" else ("none", 0.0))
         sigma = 1000.0 * math.exp(30 * (p["phi"] - 0.58))
-        r = fake_result(dict(p, strain_end=8.0), tau=30 + 0.40 * sigma, sigma=sigma, seed=100 + k, n=801)
+        r = fake_result(dict(p, strain_end=8.0), tau=30 + slope[v] * sigma, sigma=sigma, seed=100 + k, n=801)
         r["series"]["strain"] = list(np.linspace(0, 8, 801))
         with open(os.path.join(folder, P.run_name(p) + ".json"), "w") as f:
             json.dump(r, f)
@@ -323,11 +328,19 @@ def test_a_reading_in_lammps_beside_its_yade_counterpart(tmp_path):
     rt.collect(folder, path, design, attribution.WINDOWS)
     lmp = attribution.analyse(attribution.rows_with_variant(path, attribution.lammps_design_index()),
                               attribution.LAMMPS_VARIANTS)
-    assert list(lmp.variant) == ["own_spin_lammps"] and "d_mu_i" not in lmp         # no base among them
+    assert list(lmp.variant) == ["own_spin_lammps", "mu_r0_lammps"] and "d_mu_i" not in lmp   # no base among them
     an = pd.concat([attribution.analyse(yade), lmp], ignore_index=True)
     readings = attribution_report.readings_rows(an, (0.362, 0.340), (0.0107, 0.0022), 3.0,
-                                                attribution_report.READINGS + ("own_spin_lammps",))
+                                                attribution_report.READINGS + ("own_spin_lammps",),
+                                                attribution.ROLLING_BASELINE)
     assert "own_spin_lammps" in set(readings.variant)
+    m = an.set_index("variant")
+    lr = readings.set_index("variant").loc["own_spin_lammps"]
+    assert lr.effect_from == "mu_r0_lammps"
+    assert lr.rolling_effect == pytest.approx(m.mu_i["own_spin_lammps"] - m.mu_i["mu_r0_lammps"])
+    assert lr.rolling_effect == pytest.approx(0.07, abs=0.004)
+    assert lr.rolling_effect_se == pytest.approx(math.hypot(m.mu_i_se["own_spin_lammps"], m.mu_i_se["mu_r0_lammps"]))
+    assert readings.set_index("variant").effect_from["own_spin"] == "mu_r0"
     pairs = attribution_report.reading_pairs(readings, attribution.LAMMPS_PAIRS, 3.0)
     r = readings.set_index("variant")
     (p,) = pairs.itertuples()

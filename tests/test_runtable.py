@@ -280,13 +280,20 @@ def test_report_column_and_effects_on_synthetic_rows(tmp_path):
 
 def test_lammps_column_design_and_rows():
     """The LAMMPS engine runs stage 1's lines packed with frictvisco, the rolling stages'
-    packed with cohfrict (no own-spin series, no stage 3); its rows are the series of the
-    engine's model, lammps_paper, not of the packing law."""
+    packed with cohfrict: the default reading's whole column first, then the own-spin
+    reading's at the paper's dt (no stage 3); its rows are the series of the engine's model,
+    lammps_paper, not of the packing law."""
     lines = campaign.design([1], engine="lammps")
     assert len(lines) == 45 and {p["contact_law"] for p in lines} == {"frictvisco"}
     rolling = campaign.design([2], engine="lammps")
-    assert len(rolling) == 45 and {(p["mu_r"], p["contact_law"], p["rolling_law"]) for p in rolling} == {
-        (0.1, "cohfrict", "elastic_plastic")}
+    assert len(rolling) == 90
+    assert {(p["mu_r"], p["contact_law"], p["rolling_law"], p["dt_frac"]) for p in rolling[:45]} == {
+        (0.1, "cohfrict", "elastic_plastic", 1 / 15)}
+    assert {(p["mu_r"], p["contact_law"], p["rolling_law"], p["dt_frac"]) for p in rolling[45:]} == {
+        (0.1, "cohfrict", "own_spin", 0.02)}
+    assert [(p["mu_s"], p["phi"], p["seed"]) for p in rolling[45:54]] == [(0.5, phi, 1) for phi in (
+        0.62, 0.61, 0.60, 0.59, 0.58, 0.57, 0.56)] + [(0.5, 0.62, 2), (0.5, 0.61, 2)]
+    assert len({P.run_name(p) for p in rolling}) == 90
     assert campaign.design([3], engine="lammps") == []
     both = campaign.design([2, 1], engine="lammps")
     assert both == lines + rolling                       # mu_r 0 first, whatever the order asked
