@@ -16,7 +16,9 @@ SCRIPT  := yade_scripts/$(SCENE)_shear.py
 REPORT  ?= report/$(PROFILE)
 DEB_PACKAGES := yade python3-numpy python3-scipy python3-pandas python3-matplotlib python3-pytest
 SLURM_PACKAGES := slurm-wlm munge
-LAMMPS_PACKAGES := lammps python3-lammps
+# python3-lammps: the own-spin torque in LAMMPS's Python; liblammps-dev ... g++: build/lmp_granshear,
+# LAMMPS with the tangential_spring=keep pair style (yade_scripts/lammps_pair)
+LAMMPS_PACKAGES := lammps python3-lammps liblammps-dev libfmt-dev libopenmpi-dev g++
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 # BACKEND=slurm submits the study as one SLURM job array (studies/slurm.py); options for a
 # real cluster: SLURM_PARTITION, SLURM_ACCOUNT, SLURM_EXTRA (more sbatch options),
@@ -54,6 +56,12 @@ setup-slurm:
 
 setup-lammps:
 	$(call install_missing,$(LAMMPS_PACKAGES),--no-install-recommends)
+	@$(MAKE) --no-print-directory build/lmp_granshear
+
+## build/lmp_granshear: Debian's LAMMPS library with the pair style granshear/lsd (tangential_spring)
+build/lmp_granshear: yade_scripts/lammps_pair/lmp_granshear.cpp
+	@mkdir -p build
+	mpicxx -O2 -std=c++14 -I/usr/include/lammps -o $@.$$$$.tmp $< -llammps && mv -f $@.$$$$.tmp $@
 
 ## study: the study of PROFILE (quick | paper | paper_equivalent) end to end: table, runs, report;
 ##        SCENE=sbc runs the baffled box's study of that profile instead.  The report is written

@@ -27,7 +27,7 @@ def _f(x, fmt="%+.3f"):
     return fmt % x if isinstance(x, (int, float)) and math.isfinite(x) else ""
 
 
-def attribution_rows(screen, setting_text):
+def attribution_rows(screen, setting_text, base="base"):
     """The attribution table's rows from the screen's analysis, one per variant but the base.
 
     Parameters
@@ -36,6 +36,8 @@ def attribution_rows(screen, setting_text):
         studies/attribution.py's analyse (per variant, against the base).
     setting_text : str
         The screen's setting, as the table's setting column says it.
+    base : str
+        The variant the others were compared with.
 
     Returns
     -------
@@ -44,7 +46,7 @@ def attribution_rows(screen, setting_text):
     """
     out = []
     for r in screen.itertuples():
-        if r.variant == "base":
+        if r.variant == base:
             continue
         out.append({"cause": r.cause, "reading": r.reading, "setting": setting_text + ", %d seed%s" % (
                         r.seeds, "s" if r.seeds > 1 else ""),
@@ -539,6 +541,22 @@ def _screen_section(screen, setting, setting_text, se_target, z_counts):
     return md
 
 
+def _lammps_screen_section(lmp, base, setting_text):
+    """The screen's variants in LAMMPS (the paper's springs and both dashpots) against their own
+    base there, the paper's model at mu_r 0 and the same dt: the causes YADE's laws cannot run."""
+    if lmp is None or not len(lmp) or "d_mu_i" not in lmp:
+        return []
+    return ["### The screen in LAMMPS, against its own mu_r 0", "",
+            "The same screen (%s) in LAMMPS with the paper's springs and both dashpots, each variant against "
+            "`%s` (the paper's model at mu_r 0, the same seeds and dt); the rule as above. The own-spin reading's "
+            "row is its rolling effect in this model; the readings' section below sets its value beside Table 5."
+            % (setting_text, base), "",
+            _md(attribution_rows(lmp, "N 500, tc/50 (LAMMPS)", base)), "",
+            _md(lmp[[c for c in ("variant", "seeds", "runs", "mu_app_060", "mu_app_060_se", "mu_i", "mu_i_se",
+                                 "scatter_from", "meets_se_target", "wall_s_per_run", "particle_steps_per_s",
+                                 "paired_seeds", "paired_d_mu_i", "paired_d_mu_i_se", "paired_z") if c in lmp]]), ""]
+
+
 def reading_pairs(readings, pairs, z_differs, models=None):
     """Each reading run in another engine against its counterpart (the same reading, another
     contact model): the difference of their mu_i, its SE (the two in quadrature) and z.
@@ -788,7 +806,8 @@ def _wall_reading_text(summary, phi_c):
 
 def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None, stress_source="", law_rows=None,
           campaign_col=None, paper_mu_i=None, order=None, rate_unit=None, readings=None, paper_se_text="",
-          dashpot=None, dashpot_loci=None, gap=None, rolling=None, phi_c=None, pairs=None):
+          dashpot=None, dashpot_loci=None, gap=None, rolling=None, phi_c=None, pairs=None, lammps_screen=None,
+          lammps_base="mu_r0_lammps"):
     """docs/PAPER_COMPARISON.md from the committed rows, one section function each: the gap
     and its shape over mu_s, the rule and the attribution table, the readings of eq. 5, the stress readings (cause 5),
     the dashpot (cause 6), order (cause 7), other readings (cause 8), what remains unexplained.
@@ -828,6 +847,9 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
         phi_c_readings: the critical filling fraction beside Table 4.
     pairs : DataFrame or None
         reading_pairs: a reading in LAMMPS against the same reading in YADE.
+    lammps_screen : DataFrame or None
+        studies/attribution.py's analyse of the LAMMPS variants, against `lammps_base`.
+    lammps_base : str
 
     Returns
     -------
@@ -841,6 +863,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
     md = (_gap_section(source, campaign_col)
           + _gap_shape_section(gap, phi_c)
           + _screen_section(screen, setting, setting_text, se_target, z_counts)
+          + _lammps_screen_section(lammps_screen, lammps_base, setting_text)
           + _readings_section(readings, z_counts, paper_se_text, pairs)
           + _stress_section(stress, stress_source)
           + _dashpot_section(law_rows, campaign_col, dashpot, dashpot_loci)

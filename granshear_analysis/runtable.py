@@ -53,7 +53,8 @@ def series_law(params, scene_law=None):
     """The model a run's series is of, the tidy table's contact_law: the contact law, or the
     LAMMPS scene's model (scene_law), joined by the rolling law where that is a reference
     reading of eq. 5 ("cohfrict+own_spin", "lammps_paper+own_spin": the same contact law,
-    another torque).
+    another torque), and by "keep" where the tangential spring keeps its stretch on sliding
+    ("lammps_paper+keep").
 
     Parameters
     ----------
@@ -67,7 +68,8 @@ def series_law(params, scene_law=None):
     str
     """
     rolling = params.get("rolling_law")
-    return (scene_law or params["contact_law"]) + ("+" + rolling if rolling in REFERENCE_ROLLING else "")
+    return ((scene_law or params["contact_law"]) + ("+" + rolling if rolling in REFERENCE_ROLLING else "")
+            + ("+keep" if params.get("tangential_spring") == "keep" else ""))
 
 
 def record_law(record):

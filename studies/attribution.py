@@ -59,7 +59,11 @@ LAMMPS_VARIANTS = {
                         " (LAMMPS, tc/50)", settings.SCREEN_LAMMPS_OWN_SPIN),
     "mu_r0_lammps": ("scale", "no rolling friction, the paper's dashpots (LAMMPS, tc/50)",
                      dict(mu_r=0.0, dt_frac=settings.LAMMPS_OWN_SPIN_DT_FRAC)),
+    "keep_lammps": ("8", "eqs. 3-4 with the tangential spring kept on sliding (the force capped only), the paper's"
+                    " dashpots, mu_r 0 (LAMMPS granshear/lsd, tc/50)",
+                    dict(mu_r=0.0, dt_frac=settings.LAMMPS_OWN_SPIN_DT_FRAC, tangential_spring="keep")),
 }
+LAMMPS_BASE = "mu_r0_lammps"     # the LAMMPS variants' comparisons: the paper's model at mu_r 0, tc/50
 LAMMPS_PAIRS = (("own_spin_lammps", "own_spin"),)      # (LAMMPS reading, its YADE counterpart)
 # each reading's mu_r 0 in the same model and dt, its rolling effect's baseline ("mu_r0" otherwise)
 ROLLING_BASELINE = {"own_spin_lammps": "mu_r0_lammps"}
@@ -128,7 +132,7 @@ def rows_with_variant(path=RUN_TABLE, index=None):
     return rows
 
 
-def analyse(rows, variants=VARIANTS):
+def analyse(rows, variants=VARIANTS, base="base"):
     """Per variant: the three-point mu_i (runtable.column, seeds averaged first, point SEs
     scaled by the seed scatter of the variant itself) and tau/sigma at phi 0.60 (the mean
     over seeds, SE from the seed scatter where there are 2 or more seeds); then each variant
@@ -139,7 +143,10 @@ def analyse(rows, variants=VARIANTS):
     rows : DataFrame
         rows_with_variant's.
     variants : dict
-        VARIANTS, or LAMMPS_VARIANTS (no base among them: no comparison columns).
+        VARIANTS, or LAMMPS_VARIANTS.
+    base : str
+        The variant the others are compared with ("base"; LAMMPS_BASE for LAMMPS_VARIANTS);
+        without its rows, no comparison columns.
 
     Returns
     -------
@@ -170,20 +177,20 @@ def analyse(rows, variants=VARIANTS):
                     "wall_s_per_run": float(g.wall_s.median()),
                     "particle_steps_per_s": float(g.particle_steps_per_s.median())})
     t = pd.DataFrame(out)
-    if t.empty or "base" not in set(t.variant):
+    if t.empty or base not in set(t.variant):
         return t
-    b = t[t.variant == "base"].iloc[0]
+    b = t[t.variant == base].iloc[0]
     t["d_mu_app_060"] = t.mu_app_060 - b.mu_app_060
     t["d_mu_app_060_se"] = np.hypot(t.mu_app_060_se, b.mu_app_060_se)
     t["d_mu_i"] = t.mu_i - b.mu_i
     t["d_mu_i_se"] = np.hypot(t.mu_i_se, b.mu_i_se)
     t["z_mu_i"] = t.d_mu_i / t.d_mu_i_se
     # the rule: both the variant and the base at SE(mu_i) <= SE_TARGET, and |z| >= Z_COUNTS
-    t["counts"] = (t.z_mu_i.abs() >= Z_COUNTS) & t.meets_se_target & bool(b.meets_se_target) & (t.variant != "base")
+    t["counts"] = (t.z_mu_i.abs() >= Z_COUNTS) & t.meets_se_target & bool(b.meets_se_target) & (t.variant != base)
     t["rule_met"] = t.meets_se_target & bool(b.meets_se_target)
     t["cost_x_base"] = t.wall_s_per_run / b.wall_s_per_run
-    t.loc[t.variant == "base", ["d_mu_app_060_se", "d_mu_i_se", "z_mu_i"]] = np.nan
-    paired = pd.DataFrame([dict(variant=v, **paired_effect(rows, v)) for v in t.variant])
+    t.loc[t.variant == base, ["d_mu_app_060_se", "d_mu_i_se", "z_mu_i"]] = np.nan
+    paired = pd.DataFrame([dict(variant=v, **paired_effect(rows, v, base)) for v in t.variant])
     return t.merge(paired, on="variant", how="left")
 
 
@@ -341,7 +348,7 @@ def write_doc(out=DOC):
     p1, p0 = paper_mu_i(BASE["mu_r"]), paper_mu_i(0.0)
     screen = rows_with_variant()
     an = analyse(screen)
-    an_lmp = analyse(rows_with_variant(LAMMPS_RUN_TABLE, lammps_design_index()), LAMMPS_VARIANTS)
+    an_lmp = analyse(rows_with_variant(LAMMPS_RUN_TABLE, lammps_design_index()), LAMMPS_VARIANTS, LAMMPS_BASE)
     readings, readings_text = None, ""
     ref = col[(col.mu_s == SETTING["mu_s"]) & (col.mu_r == 0) & (col.contact_law == "frictvisco")] if len(col) else col
     if len(ref) and p1 is not None and p0 is not None and {0.0, BASE["mu_r"]} <= set(rel):
@@ -383,7 +390,8 @@ def write_doc(out=DOC):
         dashpot_loci=attribution_report.dashpot_loci(series, len(campaign.PHI)),
         gap=attribution_report.gap_over_mu_s(series, paper, SETTING["gamma"], len(campaign.PHI),
                                              species.WALL_FRICTION_SHARE),
-        rolling=rolling_series(series, paper), phi_c=phi_c_beside_table4(every))
+        rolling=rolling_series(series, paper), phi_c=phi_c_beside_table4(every), lammps_screen=an_lmp,
+        lammps_base=LAMMPS_BASE)
 
 
 def phi_c_beside_table4(rows):

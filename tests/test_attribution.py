@@ -313,10 +313,11 @@ def test_a_reading_in_lammps_beside_its_yade_counterpart(tmp_path):
     yade = screen_rows(tmp_path / "y", {"base": 0.45, "own_spin": 0.36, "mu_r0": 0.37})
     folder, path = str(tmp_path / "lmp"), str(tmp_path / "lmp.jsonl")
     os.makedirs(folder)
-    design, slope = {}, {"own_spin_lammps": 0.40, "mu_r0_lammps": 0.33}
+    design, slope = {}, {"own_spin_lammps": 0.40, "mu_r0_lammps": 0.33, "keep_lammps": 0.30}
     for k, (v, p) in enumerate(attribution.design((1, 2, 3), tuple(attribution.LAMMPS_VARIANTS))):
         assert p["dt_frac"] == pytest.approx(0.02)
         assert (p["rolling_law"], p["mu_r"]) == (("own_spin", 0.1) if v == "own_spin_lammps" else ("none", 0.0))
+        assert p["tangential_spring"] == ("keep" if v == "keep_lammps" else "truncate")
         sigma = 1000.0 * math.exp(30 * (p["phi"] - 0.58))
         r = fake_result(dict(p, strain_end=8.0), tau=30 + slope[v] * sigma, sigma=sigma, seed=100 + k, n=801)
         r["series"]["strain"] = list(np.linspace(0, 8, 801))
@@ -327,8 +328,13 @@ def test_a_reading_in_lammps_beside_its_yade_counterpart(tmp_path):
     assert set(design) & set(attribution.design_index())                  # the same names: a table of its own
     rt.collect(folder, path, design, attribution.WINDOWS)
     lmp = attribution.analyse(attribution.rows_with_variant(path, attribution.lammps_design_index()),
-                              attribution.LAMMPS_VARIANTS)
-    assert list(lmp.variant) == ["own_spin_lammps", "mu_r0_lammps"] and "d_mu_i" not in lmp   # no base among them
+                              attribution.LAMMPS_VARIANTS, attribution.LAMMPS_BASE)
+    assert list(lmp.variant) == ["own_spin_lammps", "mu_r0_lammps", "keep_lammps"]
+    k = lmp.set_index("variant")                 # against the paper's model at mu_r 0: 0.30 - 0.33
+    assert k.d_mu_i["keep_lammps"] == pytest.approx(-0.03, abs=0.004)
+    assert k.d_mu_i["own_spin_lammps"] == pytest.approx(k.mu_i["own_spin_lammps"] - k.mu_i["mu_r0_lammps"])
+    page = "\n".join(attribution_report._lammps_screen_section(lmp, attribution.LAMMPS_BASE, "x"))
+    assert "against `mu_r0_lammps`" in page and "kept on sliding" in page and "| 8 |" in page
     an = pd.concat([attribution.analyse(yade), lmp], ignore_index=True)
     readings = attribution_report.readings_rows(an, (0.362, 0.340), (0.0107, 0.0022), 3.0,
                                                 attribution_report.READINGS + ("own_spin_lammps",),

@@ -115,6 +115,10 @@ def test_scene_matches_its_golden_run(tmp_path, name):
     with open(path) as f:
         golden = json.load(f)
     rtol = 0.0 if machine() == golden["machine"] else 1e-9
+    import parameters as P
+    # a parameter added since the baseline counts there as its default (parameters.param_diff's rule)
+    golden["result"]["params"] = dict({k: v for k, v in P.DEFAULTS.items() if k not in golden["result"]["params"]},
+                                      **golden["result"]["params"])
     diff = differences(comparable(run_case(name, tmp_path)), golden["result"], rtol)
     assert not diff, "%d differences from %s (taken at %s on %s; rtol %g), first: %s" % (
         len(diff), path, golden["revision"], golden["machine"]["cpu_model"], rtol, diff[:5])

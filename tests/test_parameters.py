@@ -37,6 +37,7 @@ def test_defaults_valid_and_auto_resolved():
     ({"phi_target": 0.6}, ["unknown parameter", "phi_target"]),
     ({"mu_s": "0.3"}, ["mu_s", "number"]),
     ({"gamma": float("nan")}, ["gamma", "finite"]),
+    ({"tangential_spring": "reset"}, ["tangential_spring", "reset", "truncate, keep"]),
 ])
 def test_refused(given, words):
     with pytest.raises(P.ParameterError) as exc:
@@ -74,6 +75,20 @@ def test_scene_refuses_before_building(tmp_path):
                  env={"GRANSHEAR_RESULTS": str(tmp_path)}, check=False)
     assert p.returncode == 2
     assert "parameter error: phi=0.8: outside the allowed range (0.0, 0.74)" in p.stdout
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_tangential_spring_kept_only_where_an_engine_has_it(tmp_path):
+    """keep names the run and is refused by YADE's scenes (exit 2, no result file): the baffled
+    box at validation, the Lees-Edwards scene when it starts (only LAMMPS's scene has it)."""
+    p = P.validate(dict(mu_r=0.0, tangential_spring="keep"))
+    assert P.run_name(p).endswith("_frictvisco_keep_s1")
+    assert P.run_name(P.validate(dict(mu_r=0.0))).endswith("_frictvisco_s1")
+    with pytest.raises(P.ParameterError, match="LAMMPS scene"):
+        P.validate(dict(mu_r=0.0, tangential_spring="keep", N=250), "sbc")
+    r = run_yade(os.path.join(SCRIPTS, "lebc_shear.py"), ["mu_r=0", "tangential_spring=keep"],
+                 env={"GRANSHEAR_RESULTS": str(tmp_path)}, check=False)
+    assert r.returncode == 2 and "tangential_spring='keep': lebc_shear has truncate only" in r.stdout
     assert list(tmp_path.iterdir()) == []
 
 

@@ -162,6 +162,99 @@ def test_own_spin_torque_on_two_spheres(tmp_path, omega, limited):
     assert -t1 == pytest.approx(want, rel=1e-9) and t2 == 0.0
 
 
+def sliding_probe(tmp_path, tangential_spring, v, n1, n2, dt=5e-8, gap=4.2e-4, mu_s=0.5, cn=0.0229, kn=5e4):
+    """Two fixed spheres (no integrator: the overlap stays, the velocities act) of the paper's
+    granules in the paper's contact (pair_coeff 'paper', mu_r 0), the first moving along x at v
+    for n1 steps, then at -v for n2: the force on the first along x at every step."""
+    import lammps_export as lx
+    exe, style = lx.pair_style(tangential_spring)
+    coeff = lx.pair_coeff("paper", kn, kn, cn, mu_s, 0.0, 0.2125e-3, tangential_spring=tangential_spring)
+    text = """units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+newton off
+region box block -1e-3 1e-3 -1e-3 1e-3 -1e-3 1e-3
+create_box 1 box
+comm_modify vel yes
+create_atoms 1 single 0 0 0
+create_atoms 1 single 0 0 {gap}
+set atom * diameter 4.25e-4
+set atom * density 1450
+group one id 1
+pair_style {style}
+pair_coeff * * {coeff}
+timestep {dt}
+compute fx all property/atom fx
+variable f1x equal c_fx[1]
+thermo_style custom step v_f1x
+thermo_modify format float %.17g
+thermo 1
+velocity all set 0 0 0
+velocity one set {v} 0 0
+run {n1}
+velocity one set {mv} 0 0
+run {n2}
+""".format(gap=gap, style=style, coeff=coeff, dt=dt, v=v, mv=-v, n1=n1, n2=n2)
+    (tmp_path / "in.slide").write_text(text)
+    subprocess.run([exe, "-in", "in.slide", "-screen", "none", "-log", "log.slide"], cwd=tmp_path, check=True,
+                   stdin=subprocess.DEVNULL, timeout=120)
+    import re
+    out = (tmp_path / "log.slide").read_text()
+    rows = re.findall(r"^\s*(\d+)\s+(\S+)\s*$", out, re.M)
+    f = {}
+    for step, fx in rows:        # the second run's setup repeats step n1 (at -v, not stepped): the first wins
+        f.setdefault(int(step), float(fx))
+    return [f[k] for k in sorted(f)]
+
+
+def test_tangential_spring_on_two_spheres_truncated_and_kept(tmp_path):
+    """The paper's tangential force, eqs. 3-4, on a contact moved at v along x for n1 steps and
+    back for n2, against the closed forms (u the spring's stretch, Ft = -kt u - ct v capped at
+    mu_s Fn, Fn = kn delta, ct = cn): step k of the first leg Ft = -kt v dt k - ct v, capped at
+    -mu_s Fn; back, truncate (the stretch reset to the cap on sliding, Cundall-Strack, LAMMPS's
+    pair granular) gives Ft = -mu_s Fn + 2 ct v + kt v dt k up to +mu_s Fn; keep (the stretch
+    is the whole displacement) gives Ft = -kt v dt (n1 - k) + ct v, capped at -mu_s Fn, which
+    stays at the cap until the displacement is undone.  granshear/lsd truncate and LAMMPS's pair
+    granular give the same forces to round-off."""
+    kn = kt = 5e4
+    R, gap, mu_s, cn, dt, v, n1, n2 = 0.2125e-3, 4.2e-4, 0.5, 0.0229, 5e-8, 0.1, 800, 1200
+    fn = kn * (2 * R - gap)
+    cap = mu_s * fn
+    slip = (cap - cn * v) / (kt * v * dt)               # steps to the cap on the first leg
+    assert 50 < slip < n1 and 2 * slip < n2 < n1 + slip    # the legs test what they say
+    want = {"truncate": [], "keep": []}
+    for k in range(1, n1 + 1):
+        f = max(-kt * v * dt * k - cn * v, -cap)
+        want["truncate"].append(f)
+        want["keep"].append(f)
+    for k in range(1, n2 + 1):
+        want["truncate"].append(min(-cap + 2 * cn * v + kt * v * dt * k, cap))
+        want["keep"].append(min(max(-kt * v * dt * (n1 - k) + cn * v, -cap), cap))
+    got = {t: sliding_probe(tmp_path / t, t, v, n1, n2, dt, gap, mu_s, cn, kn) for t in ("truncate", "keep")
+           if (tmp_path / t).mkdir() is None}
+    for t, w in want.items():
+        g = np.array(got[t][1:])                       # step 0: no displacement yet, the dashpot alone
+        assert g.shape == (n1 + n2,)
+        assert g == pytest.approx(np.array(w), rel=1e-9, abs=1e-9 * cap), t
+    assert got["keep"][n1 + 250] == pytest.approx(-cap) and got["truncate"][n1 + 250] > -cap / 2   # they part
+    # the style's truncate against LAMMPS's own pair granular
+    import lammps_export as lx
+    (tmp_path / "own").mkdir()
+    lsd = sliding_probe(tmp_path / "own", "truncate", v, n1, n2, dt, gap, mu_s, cn, kn)
+    text = (tmp_path / "own" / "in.slide").read_text().replace(
+        "pair_style granular", "pair_style granshear/lsd truncate").replace(
+        lx.pair_coeff("paper", kn, kt, cn, mu_s, 0.0, R), "%.17g %.17g %.17g 1.0 %.17g" % (kn, cn, kt, mu_s))
+    (tmp_path / "own" / "in.lsd").write_text(text)
+    subprocess.run([lx.GRANSHEAR_LMP, "-in", "in.lsd", "-screen", "none", "-log", "log.slide"], cwd=tmp_path / "own",
+                   check=True, stdin=subprocess.DEVNULL, timeout=120)
+    import re
+    mine = {}
+    for step, fx in re.findall(r"^\s*(\d+)\s+(\S+)\s*$", (tmp_path / "own" / "log.slide").read_text(), re.M):
+        mine.setdefault(int(step), float(fx))
+    assert np.array([mine[k] for k in sorted(mine)]) == pytest.approx(np.array(lsd), rel=1e-12, abs=1e-12 * cap)
+
+
 def test_lammps_own_spin_scene_and_its_asymmetric_stress(tmp_path):
     """rolling_law=own_spin in the reference scene: complete, named, no rolling sds; and the
     stress it logs is the hand sum s_ab = (1/V) sum F_a l_b over the contacts (pair/local's
@@ -237,6 +330,27 @@ def test_lammps_shear_scene(tmp_path):
     assert s["overlap_max_d"][0] == pytest.approx(y["overlap_max_d"], rel=1e-3)
     st = r["steady"]
     assert st["sigma_Pa"]["mean"] > 0 and st["tau_Pa"]["mean"] > 0 and 0.05 < st["mu_app"]["mean"] < 1.5
+
+
+def test_lammps_shear_scene_with_the_tangential_spring_kept(tmp_path):
+    """tangential_spring=keep in the reference scene: sheared by build/lmp_granshear's
+    granshear/lsd keep, named and recorded so; at mu_r > 0 refused (exit 2, nothing written)."""
+    bad = subprocess.run(**scene_args(tmp_path / "bad", "N=200", "mu_r=0.1", "tangential_spring=keep"),
+                         capture_output=True, text=True, timeout=300)
+    assert bad.returncode == 2 and "tangential_spring=keep with mu_r=0.1" in bad.stdout + bad.stderr
+    assert not (tmp_path / "bad").exists() or not os.listdir(tmp_path / "bad")
+    p = subprocess.run(**scene_args(tmp_path, "N=200", "mu_r=0", "phi=0.62", "tangential_spring=keep", "strain_end=0.2",
+                                    "window_start=0.1", "window_end=0.2", "sample_strain=0.01"),
+                       capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
+    (res,) = [f for f in os.listdir(tmp_path) if f.endswith(".json")]
+    assert res.endswith("_keep_s1.json")
+    with open(tmp_path / res) as f:
+        r = json.load(f)
+    assert r["status"] == "complete" and r["contact"]["tangential_spring"] == "keep"
+    assert r["contact"]["pair_style"] == "granshear/lsd keep" and "kept on sliding" in r["contact"]["deviation_from_paper"]
+    assert "granshear/lsd keep" in (tmp_path / (res[:-5] + ".lammps") / "in.shear").read_text()
+    assert r["steady"]["sigma_Pa"]["mean"] > 0 and 0.05 < r["steady"]["mu_app"]["mean"] < 1.5
 
 
 def test_lammps_shear_stops_on_sigterm(tmp_path):

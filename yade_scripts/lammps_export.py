@@ -84,8 +84,46 @@ def write_data(path, h, pos, vel, spin, rad, mass):
             f.write("%d %.17g %.17g %.17g %.17g %.17g %.17g\n" % (k, v[0], v[1], v[2], w[0], w[1], w[2]))
 
 
-def pair_coeff(physics, kn, kt, cn, mu_s, mu_r=0.0, R=None, alpha_kr=2.0):
-    """The pair_coeff line of `physics` for identical spheres of radius R.
+# LAMMPS with the pair style granshear/lsd (yade_scripts/lammps_pair/lmp_granshear.cpp, built by
+# `make setup-lammps`, or by ensure_granshear_lmp in a clean worktree): the paper's contact with
+# the tangential spring kept on sliding
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+GRANSHEAR_LMP = os.path.join(REPO, "build", "lmp_granshear")
+
+
+def ensure_granshear_lmp():
+    """Build GRANSHEAR_LMP from this tree's source where it is missing or older (make, a few
+    seconds; a pinned worktree of the campaign has no build folder).  Returns None, or make's
+    output where it failed.
+
+    Returns
+    -------
+    str or None
+    """
+    import subprocess
+    r = subprocess.run(["make", "-s", "-C", REPO, "build/lmp_granshear"], capture_output=True, text=True,
+                       stdin=subprocess.DEVNULL)
+    return None if r.returncode == 0 and os.path.exists(GRANSHEAR_LMP) else (r.stdout + r.stderr)[-1500:]
+
+
+def pair_style(tangential_spring="truncate"):
+    """(LAMMPS executable, pair_style) of a tangential spring reading: LAMMPS's pair granular
+    for truncate, granshear/lsd keep in build/lmp_granshear for keep.
+
+    Returns
+    -------
+    (str, str)
+    """
+    if tangential_spring == "truncate":
+        return "lmp", "granular"
+    if tangential_spring == "keep":
+        return GRANSHEAR_LMP, "granshear/lsd keep"
+    raise ValueError("tangential_spring %r: allowed truncate, keep" % tangential_spring)
+
+
+def pair_coeff(physics, kn, kt, cn, mu_s, mu_r=0.0, R=None, alpha_kr=2.0, tangential_spring="truncate"):
+    """The pair_coeff line of `physics` for identical spheres of radius R (its pair_style:
+    pair_style(tangential_spring)).
 
     LAMMPS's rolling sds: a rolling displacement xi = int Reff (w_i - w_j) x n dt, force
     Fr = -k_roll xi capped at mu_roll Fn, torque Reff n x Fr, with Reff = R/2.  YADE's
@@ -101,11 +139,19 @@ def pair_coeff(physics, kn, kt, cn, mu_s, mu_r=0.0, R=None, alpha_kr=2.0):
     mu_s, mu_r : float
     R : float or None
     alpha_kr : float
+    tangential_spring : str
+        keep: granshear/lsd's coefficients (kn cn kt, the tangential dashpot's ratio 1, mu_s;
+        the paper's physics at mu_r 0 only: it has no rolling resistance).
 
     Returns
     -------
     str
     """
+    if tangential_spring == "keep":
+        if physics != "paper" or mu_r > 0:
+            raise ValueError("tangential_spring keep: the paper's physics at mu_r 0 only (granshear/lsd has no"
+                             " rolling resistance)")
+        return "%.17g %.17g %.17g 1.0 %.17g" % (kn, cn, kt, mu_s)
     if physics == "frictvisco":
         return "hooke %.17g %.17g tangential linear_history %.17g 0.0 %.17g damping velocity" % (kn, cn, kt, mu_s)
     if physics == "paper":
@@ -162,7 +208,8 @@ def own_spin_lines(work, mu_r, dt, limited):
     return "\n".join(lines) + "\n"
 
 
-def write_input(path, data, out, dt, gamma, steps, every, coeff, skin, thermo=THERMO_CROSSCHECK, extra=""):
+def write_input(path, data, out, dt, gamma, steps, every, coeff, skin, thermo=THERMO_CROSSCHECK, extra="",
+                style="granular"):
     """The LAMMPS input: read the state, shear it, print `thermo` every `every` steps (the
     compression-positive pressure tensor of the pair virial, the contact count, the contact
     distances).  Each thermo line is flushed to the log as it is printed (`flush yes`): a
@@ -181,6 +228,8 @@ def write_input(path, data, out, dt, gamma, steps, every, coeff, skin, thermo=TH
     thermo : str
     extra : str
         More input lines before the thermo output (own_spin_lines).
+    style : str
+        The pair_style (pair_style()).
 
     Returns
     -------
@@ -194,7 +243,7 @@ box tilt large
 comm_modify vel yes
 newton off
 read_data {data}
-pair_style granular
+pair_style {style}
 pair_coeff * * {coeff}
 neighbor {skin:.17g} bin
 neigh_modify delay 0 every 1 check yes
@@ -212,7 +261,7 @@ thermo_modify format float %.17g norm no flush yes
 thermo {every}
 log {out}
 run {steps}
-""".format(data=data, coeff=coeff, skin=skin, dt=dt, gamma=gamma, every=every, out=out, steps=steps,
+""".format(data=data, style=style, coeff=coeff, skin=skin, dt=dt, gamma=gamma, every=every, out=out, steps=steps,
            thermo=thermo, extra=extra))
 
 

@@ -12,6 +12,9 @@ Phases:
                 cs = cn, the normal force clipped at 0, rolling sds with the eq. 5 cap
                 mu_r R abs(Fn) when mu_r > 0: lammps_export.pair_coeff('paper')), the same dt,
                 fix deform yz erate gamma remap v, up to gamma*t = strain_end.  With
+                tangential_spring keep (mu_r 0) the pair is build/lmp_granshear's
+                granshear/lsd keep instead: the same contact with the tangential spring kept on
+                sliding (the force capped only; yade_scripts/lammps_pair).  With
                 rolling_law own_spin (or own_spin_literal) eq. 5 acts on each particle's own
                 spin instead of rolling sds: lammps_own_spin.py, a fix python/invoke every step
                 (Debian's python3-lammps), packed in YADE with rolling_ref's same torque;
@@ -59,13 +62,20 @@ class LammpsShear(LeesEdwardsShear):
     """The Lees-Edwards scene's build and pack (its engines, with the run's contact_law but no
     own-spin torque: LAMMPS has its own rolling), then export and shear in LAMMPS (main)."""
     name = "lammps_shear"
+    TANGENTIAL_SPRINGS = ("truncate", "keep")      # keep: granshear/lsd (build/lmp_granshear)
 
     def __init__(self):
         super().__init__()                    # the parameters: refused first (exit 2) if invalid
-        if not shutil.which("lmp"):
-            harness.refuse(P.ParameterError("lammps_shear needs LAMMPS (lmp): `make setup-lammps` installs"
-                                            " Debian's lammps"))
         p, dv = self.p, self.dv
+        self.lmp, style = lx.pair_style(p["tangential_spring"])
+        failed = lx.ensure_granshear_lmp() if p["tangential_spring"] == "keep" else None
+        if failed or not shutil.which(self.lmp):
+            harness.refuse(P.ParameterError("lammps_shear with tangential_spring=%s needs %s: `make setup-lammps`"
+                                            " installs Debian's lammps and builds build/lmp_granshear%s"
+                                            % (p["tangential_spring"], self.lmp, ": " + failed if failed else "")))
+        if p["tangential_spring"] == "keep" and p["mu_r"] > 0:
+            harness.refuse(P.ParameterError("tangential_spring=keep with mu_r=%g: granshear/lsd has no rolling"
+                                            " resistance (mu_r 0 only)" % p["mu_r"]))
         self.own_spin = p["rolling_law"] in ("own_spin", "own_spin_literal")
         if self.own_spin and importlib.util.find_spec("lammps") is None:
             harness.refuse(P.ParameterError("rolling_law=%s with lammps_shear needs LAMMPS's Python module"
@@ -79,9 +89,13 @@ class LammpsShear(LeesEdwardsShear):
         self.cn = P.damping_coefficient(dv["kn_target_N_m"], dv["mass_kg"] / 2.0)
         # the own-spin torque replaces rolling sds: the pair has no rolling resistance then
         self.coeff = lx.pair_coeff("paper", dv["kn_target_N_m"], dv["kt_target_N_m"], self.cn, p["mu_s"],
-                                   0.0 if self.own_spin else p["mu_r"], dv["R_m"], species.ALPHA_KR)
-        springs = ("LAMMPS pair_style granular: the paper's springs and dashpots (tangential dashpot ="
-                   " normal, total normal force clipped at 0); ")
+                                   0.0 if self.own_spin else p["mu_r"], dv["R_m"], species.ALPHA_KR,
+                                   p["tangential_spring"])
+        self.style = style
+        springs = ("LAMMPS pair_style %s: the paper's springs and dashpots (tangential dashpot = normal, total"
+                   " normal force clipped at 0, the tangential spring %s); " % (
+                       style, "kept on sliding (the force capped only)" if p["tangential_spring"] == "keep"
+                       else "reset to the capped force on sliding"))
         if self.own_spin:
             rolling = ("eq. 5 on each particle's own spin (lammps_own_spin.py, Python every step)%s; |Fn| summed"
                        " from the per-atom virial, low by delta/2R" % (", limited to what stops the spin in one step"
@@ -91,7 +105,8 @@ class LammpsShear(LeesEdwardsShear):
                        " displacement, capped at the eq. 5 magnitude mu_r R abs(Fn), not eq. 5's constant torque"
                        " along the spin" % (4 * species.ALPHA_KR))
         self.run.result["contact"] = {
-            "engine": "lammps", "law": "lammps_paper", "packing_law": p["contact_law"], "pair_coeff": self.coeff,
+            "engine": "lammps", "law": "lammps_paper", "packing_law": p["contact_law"], "pair_style": style,
+            "pair_coeff": self.coeff, "tangential_spring": p["tangential_spring"],
             "rolling_law": p["rolling_law"] if self.own_spin else "rolling_sds" if p["mu_r"] > 0 else "none",
             "cn_N_s_m": self.cn,
             "deviation_from_paper": springs + rolling + "; no twisting resistance",
@@ -181,7 +196,7 @@ def main(scene):
     """
     O, p, dv, run, rows, work = scene.O, scene.p, scene.dv, scene.run, scene.rows, scene.work
     dt, shear_steps, sample_every = dv["dt_s"], dv["shear_steps"], dv["sample_every_steps"]
-    lmp = shutil.which("lmp")
+    lmp = shutil.which(scene.lmp)
     assert lmp, "checked in LammpsShear()"
     with run:
         harness.build_and_pack(scene)
@@ -196,7 +211,8 @@ def main(scene):
         own = lx.own_spin_lines(work, p["mu_r"], dt, p["rolling_law"] == "own_spin") if scene.own_spin else ""
         lx.write_input(os.path.join(work, "in.shear"), "state.data", "lammps.log", dt, p["gamma"], shear_steps,
                        sample_every, scene.coeff, skin=0.1 * dv["R_m"],
-                       thermo=lx.THERMO_SHEAR + (lx.THERMO_OWN_SPIN if scene.own_spin else ""), extra=own)
+                       thermo=lx.THERMO_SHEAR + (lx.THERMO_OWN_SPIN if scene.own_spin else ""), extra=own,
+                       style=scene.style)
         run.end_phase("export", 0)
 
         run.phase("shear")

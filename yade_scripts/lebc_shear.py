@@ -36,10 +36,14 @@ import species
 
 class LeesEdwardsShear(harness.Scene):
     name, kind = "lebc_shear", "lebc"
+    TANGENTIAL_SPRINGS = ("truncate",)        # YADE's laws reset the spring on sliding (Cundall-Strack)
 
     def __init__(self):
         super().__init__()
         p, dv = self.p, self.dv
+        if p["tangential_spring"] not in self.TANGENTIAL_SPRINGS:
+            harness.refuse(P.ParameterError("tangential_spring=%r: %s has %s only (keep: yade_scripts/lammps_shear.py)"
+                                            % (p["tangential_spring"], self.name, ", ".join(self.TANGENTIAL_SPRINGS))))
         self.lattice_phi = min(P.LATTICE_PHI, p["phi"])
         self.run.result["derived"] = dict(dv, lattice_phi=self.lattice_phi)
         self.run.result["contact"] = dict(self.contact_record(), fails_boundary_pair_test=not self.law["lebc_ok"])

@@ -239,7 +239,8 @@ def run_name(p):
     lines, the seed and the resolved contact law among them, e.g.
     mus0.5_mur0_phi0.60_g100_N2000_frictvisco_s1 (A2_... for the baffled box at H/L = 2).  A
     rolling law other than the contact law's own at that mu_r (species.resolve's 'auto') and a
-    scaled rolling stiffness are named too: ..._cohfrict_own_spin_s1, ..._cohfrict_kr10_s1.
+    scaled rolling stiffness are named too: ..._cohfrict_own_spin_s1, ..._cohfrict_kr10_s1, and
+    a tangential spring kept on sliding: ..._frictvisco_keep_s1.
 
     Parameters
     ----------
@@ -253,7 +254,8 @@ def run_name(p):
     own = species.resolve(p["contact_law"], "auto", p["mu_r"], scene="sbc")[1]   # the law's own: no scene check
     variant = ("_" + p["rolling_law"] if p["rolling_law"] != own else "") + \
         ("_kr%g" % p["kr_scale"] if p["kr_scale"] != 1.0 else "") + \
-        ("_pd%g" % p["polydispersity"] if p["polydispersity"] else "")
+        ("_pd%g" % p["polydispersity"] if p["polydispersity"] else "") + \
+        ("_%s" % p["tangential_spring"] if p.get("tangential_spring", "truncate") != "truncate" else "")
     return ("A%g_" % p["aspect"] if p["aspect"] != 1.0 else "") + \
         "mus%g_mur%g_phi%.2f_g%g_N%d_%s%s_s%d" % (p["mu_s"], p["mu_r"], p["phi"], p["gamma"], p["N"],
                                                   p["contact_law"], variant, p["seed"])
@@ -327,6 +329,11 @@ SPEC = {
     "kr_scale": (float, 1.0, "-", 0.0, 1.0e3, True, False,
                  "multiplies cohfrict's rolling stiffness kr = 2 R^2 kt (rolling_law elastic_plastic);"
                  " the rotational spring must stay resolved: omega_r dt <= %g" % MAX_ROTATION_STEP),
+    "tangential_spring": (str, "truncate", "", None, None, False, False,
+                          "on sliding: truncate (the tangential spring reset to what the capped force needs,"
+                          " Cundall and Strack's; the default, every engine) | keep (the force capped, the spring"
+                          " keeps the whole tangential displacement: the other reading of eqs. 3-4; the LAMMPS"
+                          " scene only, its pair style granshear/lsd in build/lmp_granshear)"),
     "checkpoint_strain": (float, 0.5, "-", 0.0, 1.0e4, False, False,
                           "strain between checkpoints of the shear phase (0: none)"),
     "keep_checkpoint": (int, 0, "-", 0, 1, False, False,
@@ -338,6 +345,7 @@ SPEC = {
                       " 1/2 N m (gamma L)^2 plus the initial one"),
 }
 DEFAULTS = {name: spec[1] for name, spec in SPEC.items()}
+TANGENTIAL_SPRINGS = ("truncate", "keep")
 # Parameters that do not change the trajectory: a checkpoint may be resumed with others
 RUN_CONTROL = ("keep_checkpoint",)
 
@@ -468,6 +476,10 @@ def validate(given, scene="lebc"):
     if p["polydispersity"] and scene != "lebc":
         raise ParameterError("polydispersity=%g: the Lees-Edwards cell only (the baffled box packs monodisperse"
                              " spheres)" % p["polydispersity"])
+    if p["tangential_spring"] not in TANGENTIAL_SPRINGS:
+        raise ParameterError("tangential_spring=%r: allowed %s" % (p["tangential_spring"], ", ".join(TANGENTIAL_SPRINGS)))
+    if p["tangential_spring"] != "truncate" and scene != "lebc":
+        raise ParameterError("tangential_spring=%r: the LAMMPS scene's Lees-Edwards cell only" % p["tangential_spring"])
     if rolling.startswith("own_spin") and scene != "lebc":
         raise ParameterError("rolling_law=%r: the own-spin reference torque is for the Lees-Edwards cell"
                              " only (its wall contacts would need the 60 %% rule)" % rolling)

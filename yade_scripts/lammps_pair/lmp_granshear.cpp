@@ -1,0 +1,294 @@
+// lmp_granshear: Debian's LAMMPS (liblammps) with one more pair style, the paper's linear
+// spring-dashpot contact written out, whose tangential spring can be kept or reset on sliding.
+//
+//     lmp_granshear -in in.shear          (every other LAMMPS option as lmp's)
+//     pair_style granshear/lsd truncate|keep
+//     pair_coeff * * kn cn kt ct_ratio mu_s
+//
+// The contact (Persson & Frenning 2013, eqs. 2-4), for spheres i, j at centre distance r,
+// n = (x_i - x_j) / r, overlap delta = R_i + R_j - r, relative velocity v = v_i - v_j:
+//
+//     Fn  = max(0, kn delta - cn (v . n))                  normal spring and dashpot, no pull
+//     vt  = v - (v . n) n - (R_i w_i + R_j w_j) x n         tangential velocity at the contact
+//     u_t += vt dt                                          the tangential spring's stretch,
+//                                                           turned into the tangent plane each step
+//     Ft  = -kt u_t - ct vt,  ct = ct_ratio cn,  capped at |Ft| <= mu_s Fn
+//
+// On sliding (|Ft| above the cap) `truncate` resets the stretch to what the capped force
+// needs, u_t = -(mu_s Fn Ft/|Ft| + ct vt) / kt: Cundall and Strack's spring, the one of
+// LAMMPS's pair granular (hooke, linear_history, damping velocity, limit_damping), which this
+// style reproduces (tests_lammps: the same forces, torques and virial to round-off).  `keep`
+// caps the force only and keeps u_t as the integral of vt: the other reading of eq. 3-4, where
+// u_t is the tangential displacement since the contact began.
+//
+// Torques: T_i = -(R_i - delta/2) n x Ft, T_j = -(R_j - delta/2) n x Ft.  Serial only; the
+// stretch of each contact is held by the two atoms' tags (a contact keeps it when the atoms
+// are sorted or re-neighboured, or cross the periodic boundary), as LAMMPS's neighbour history.
+
+// Debian 12's LAMMPS headers were written against fmt 7/8 and Debian ships fmt 9, which
+// dropped make_args_checked: declared here for their templates, never called (every message
+// below is a std::string, which takes LAMMPS's non-template overloads)
+#include <fmt/format.h>
+namespace fmt {
+template <typename... Args, typename S> auto make_args_checked(const S &, const Args &...args)
+{
+  return make_format_args(args...);
+}
+}    // namespace fmt
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "input.h"
+#include "lammps.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "pair.h"
+#include "update.h"
+#include "utils.h"
+
+#include <mpi.h>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <unordered_map>
+
+using namespace LAMMPS_NS;
+
+namespace {
+
+struct Stretch {
+  double u[3];
+  bigint stamp;   // the last compute that wrote it
+};
+
+inline unsigned long long key_of(tagint a, tagint b)
+{
+  return (static_cast<unsigned long long>(a) << 32) | static_cast<unsigned long long>(b);
+}
+
+class PairGranshearLSD : public Pair {
+ public:
+  explicit PairGranshearLSD(LAMMPS *lmp) : Pair(lmp)
+  {
+    single_enable = 0;
+    no_virial_fdotr_compute = 1;
+    finitecutflag = 0;
+  }
+
+  ~PairGranshearLSD() override
+  {
+    if (allocated) {
+      memory->destroy(setflag);
+      memory->destroy(cutsq);
+    }
+  }
+
+  void settings(int narg, char **arg) override
+  {
+    if (narg != 1 || (strcmp(arg[0], "truncate") != 0 && strcmp(arg[0], "keep") != 0))
+      error->all(FLERR, std::string("pair_style granshear/lsd: expected one argument, truncate or keep"));
+    keep = strcmp(arg[0], "keep") == 0;
+  }
+
+  void coeff(int narg, char **arg) override
+  {
+    if (narg != 7) error->all(FLERR, std::string("pair_coeff granshear/lsd: expected * * kn cn kt ct_ratio mu_s"));
+    if (!allocated) allocate();
+    int ilo, ihi, jlo, jhi;
+    utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+    utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+    kn = utils::numeric(FLERR, arg[2], false, lmp);
+    cn = utils::numeric(FLERR, arg[3], false, lmp);
+    kt = utils::numeric(FLERR, arg[4], false, lmp);
+    ct_ratio = utils::numeric(FLERR, arg[5], false, lmp);
+    mu_s = utils::numeric(FLERR, arg[6], false, lmp);
+    if (!(kn > 0) || !(kt > 0) || cn < 0 || ct_ratio < 0 || mu_s < 0)
+      error->all(FLERR, std::string("pair_coeff granshear/lsd: kn, kt > 0 and cn, ct_ratio, mu_s >= 0"));
+    for (int i = ilo; i <= ihi; i++)
+      for (int j = (jlo > i ? jlo : i); j <= jhi; j++) setflag[i][j] = 1;
+  }
+
+  void init_style() override
+  {
+    if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+      error->all(FLERR, std::string("pair granshear/lsd needs atom_style sphere"));
+    if (comm->nprocs != 1) error->all(FLERR, std::string("pair granshear/lsd runs on one process only"));
+    if (force->newton_pair) error->all(FLERR, std::string("pair granshear/lsd needs newton off"));
+    if (!comm->ghost_velocity) error->all(FLERR, std::string("pair granshear/lsd needs comm_modify vel yes"));
+    Pair::init_style();   // a half neighbour list
+  }
+
+  double init_one(int, int) override
+  {
+    double rmax = 0.0;
+    for (int i = 0; i < atom->nlocal; i++) rmax = atom->radius[i] > rmax ? atom->radius[i] : rmax;
+    return 2.0 * rmax;    // contacts only: the neighbour skin does the rest
+  }
+
+  void compute(int eflag, int vflag) override
+  {
+    ev_init(eflag, vflag);
+    const bool advance = !update->setupflag;     // the setup's forces do not move the springs
+    const double dt = update->dt;
+    const double ct = ct_ratio * cn;
+    double **x = atom->x, **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
+    double *radius = atom->radius;
+    tagint *tag = atom->tag;
+    const int nlocal = atom->nlocal;
+    ++calls;
+
+    for (int ii = 0; ii < list->inum; ii++) {
+      const int i = list->ilist[ii];
+      const int *jlist = list->firstneigh[i];
+      for (int jj = 0; jj < list->numneigh[i]; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+        const double rsq = dx * dx + dy * dy + dz * dz, radsum = radius[i] + radius[j];
+        if (rsq >= radsum * radsum) continue;    // no contact: its stretch is dropped below
+        const double r = sqrt(rsq), nx = dx / r, ny = dy / r, nz = dz / r, delta = radsum - r;
+
+        const double vr1 = v[i][0] - v[j][0], vr2 = v[i][1] - v[j][1], vr3 = v[i][2] - v[j][2];
+        const double vnn = vr1 * nx + vr2 * ny + vr3 * nz;
+        double fn = kn * delta - cn * vnn;
+        if (fn < 0.0) fn = 0.0;
+        const double fscrit = mu_s * fn;
+
+        const double wr1 = radius[i] * omega[i][0] + radius[j] * omega[j][0];
+        const double wr2 = radius[i] * omega[i][1] + radius[j] * omega[j][1];
+        const double wr3 = radius[i] * omega[i][2] + radius[j] * omega[j][2];
+        const double vt1 = vr1 - nx * vnn - (nz * wr2 - ny * wr3);
+        const double vt2 = vr2 - ny * vnn - (nx * wr3 - nz * wr1);
+        const double vt3 = vr3 - nz * vnn - (ny * wr1 - nx * wr2);
+
+        double *u = stretch_of(tag[i], tag[j]);
+        if (advance) {
+          const double un = u[0] * nx + u[1] * ny + u[2] * nz;
+          if (fabs(un) * kt > 1e-10 * fscrit) {  // into the tangent plane, its length kept
+            const double mag = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+            u[0] -= un * nx;
+            u[1] -= un * ny;
+            u[2] -= un * nz;
+            const double prj = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+            const double s = prj > 0 ? mag / prj : 0.0;
+            u[0] *= s;
+            u[1] *= s;
+            u[2] *= s;
+          }
+          u[0] += vt1 * dt;
+          u[1] += vt2 * dt;
+          u[2] += vt3 * dt;
+        }
+        double fs1 = -kt * u[0] - ct * vt1, fs2 = -kt * u[1] - ct * vt2, fs3 = -kt * u[2] - ct * vt3;
+        const double fs = sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
+        if (fs > fscrit) {
+          if (u[0] != 0.0 || u[1] != 0.0 || u[2] != 0.0) {
+            if (!keep) {
+              u[0] = -(fscrit * fs1 / fs + ct * vt1) / kt;
+              u[1] = -(fscrit * fs2 / fs + ct * vt2) / kt;
+              u[2] = -(fscrit * fs3 / fs + ct * vt3) / kt;
+            }
+            fs1 *= fscrit / fs;
+            fs2 *= fscrit / fs;
+            fs3 *= fscrit / fs;
+          } else fs1 = fs2 = fs3 = 0.0;
+        }
+        store(tag[i], tag[j], u, j < nlocal);
+
+        const double fx = nx * fn + fs1, fy = ny * fn + fs2, fz = nz * fn + fs3;
+        const double t1 = ny * fs3 - nz * fs2, t2 = nz * fs1 - nx * fs3, t3 = nx * fs2 - ny * fs1;
+        f[i][0] += fx;
+        f[i][1] += fy;
+        f[i][2] += fz;
+        const double ai = radius[i] - 0.5 * delta;
+        torque[i][0] -= ai * t1;
+        torque[i][1] -= ai * t2;
+        torque[i][2] -= ai * t3;
+        if (j < nlocal) {
+          f[j][0] -= fx;
+          f[j][1] -= fy;
+          f[j][2] -= fz;
+          const double aj = radius[j] - 0.5 * delta;
+          torque[j][0] -= aj * t1;
+          torque[j][1] -= aj * t2;
+          torque[j][2] -= aj * t3;
+        }
+        if (evflag) ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fx, fy, fz, dx, dy, dz);
+      }
+    }
+    for (auto it = stretch.begin(); it != stretch.end();) {   // contacts that ended
+      if (it->second.stamp != calls) it = stretch.erase(it);
+      else ++it;
+    }
+  }
+
+ private:
+  int keep = 0;
+  double kn = 0, cn = 0, kt = 0, ct_ratio = 0, mu_s = 0;
+  bigint calls = 0;
+  // the stretch of each contact as seen from the first atom, u(a, b) = -u(b, a): a contact of
+  // two owned atoms is written both ways (it may be listed either way after the next
+  // re-neighbouring); one across the periodic boundary only from its owned atom, as it is
+  // computed from both sides
+  std::unordered_map<unsigned long long, Stretch> stretch;
+  double scratch[3];
+
+  double *stretch_of(tagint a, tagint b)
+  {
+    auto it = stretch.find(key_of(a, b));
+    if (it != stretch.end()) {
+      scratch[0] = it->second.u[0];
+      scratch[1] = it->second.u[1];
+      scratch[2] = it->second.u[2];
+    } else {
+      scratch[0] = scratch[1] = scratch[2] = 0.0;
+    }
+    return scratch;
+  }
+
+  void store(tagint a, tagint b, const double *u, bool both_owned)
+  {
+    Stretch &s = stretch[key_of(a, b)];
+    s.u[0] = u[0];
+    s.u[1] = u[1];
+    s.u[2] = u[2];
+    s.stamp = calls;
+    if (both_owned) {
+      Stretch &t = stretch[key_of(b, a)];
+      t.u[0] = -u[0];
+      t.u[1] = -u[1];
+      t.u[2] = -u[2];
+      t.stamp = calls;
+    }
+  }
+
+  void allocate()
+  {
+    allocated = 1;
+    const int n = atom->ntypes;
+    memory->create(setflag, n + 1, n + 1, "pair:setflag");
+    memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+    for (int i = 1; i <= n; i++)
+      for (int j = i; j <= n; j++) setflag[i][j] = 0;
+  }
+};
+
+Pair *make_pair(LAMMPS *lmp)
+{
+  return new PairGranshearLSD(lmp);
+}
+
+}    // namespace
+
+int main(int argc, char **argv)
+{
+  MPI_Init(&argc, &argv);
+  auto *lmp = new LAMMPS(argc, argv, MPI_COMM_WORLD);
+  (*lmp->force->pair_map)["granshear/lsd"] = &make_pair;
+  lmp->input->file();
+  delete lmp;
+  MPI_Finalize();
+  return 0;
+}
