@@ -547,7 +547,7 @@ def _lammps_screen_section(lmp, base, setting_text):
     if lmp is None or not len(lmp) or "d_mu_i" not in lmp:
         return []
     return ["### The screen in LAMMPS, against its own mu_r 0", "",
-            "The same screen (%s) in LAMMPS with the paper's springs and both dashpots, each variant against "
+            "The same screen (%s), but at tc/50, in LAMMPS with the paper's springs and both dashpots, each variant against "
             "`%s` (the paper's model at mu_r 0, the same seeds and dt); the rule as above. The own-spin reading's "
             "row is its rolling effect in this model; the readings' section below sets its value beside Table 5."
             % (setting_text, base), "",
@@ -729,7 +729,7 @@ def _rolling_gap_text(rolling):
 
 
 def _unexplained_section(screen, counted, setting, z_counts, paper_mu_i, dashpot, loci, gap=None, rolling=None,
-                         phi_c=None, readings=None):
+                         phi_c=None, readings=None, lammps_mu_r0=()):
     """What remains unexplained: the effects that count, the provisional ones, and the gap at mu_r 0 and 0.1."""
     md = ["## What remains unexplained", ""]
     if len(counted):
@@ -764,9 +764,31 @@ def _unexplained_section(screen, counted, setting, z_counts, paper_mu_i, dashpot
         "- **mu_r 0:** no cause screened here acts at mu_r 0 (causes 1-4 are readings of eq. 5), and none "
         "measured at mu_r 0 closes %s: no stress reading lowers mu_i (cause 5), no order grows "
         "(cause 7), the rate's unit cannot (cause 8); the tangential dashpot (cause 6) %s." % (size, dash),
-        ] + _wall_reading_text(summary, phi_c) + [
+        ] + list(lammps_mu_r0) + _wall_reading_text(summary, phi_c) + [
         "- **mu_r 0.1:** at the screen's setting %s (the readings side by side, above); %s." % (
             _readings_verdicts(readings), _rolling_gap_text(rolling)), ""]
+
+
+def _lammps_mu_r0_text(lmp, names, base, paper_mu_r0, z_counts):
+    """The mu_r 0 readings screened in LAMMPS against the paper's model there and against Table 5
+    (paper_mu_r0: its mu_i at the screen's mu_s and rate, and that value's noise)."""
+    if lmp is None or not len(lmp) or "d_mu_i" not in lmp:
+        return []
+    out = []
+    for r in lmp[lmp.variant.isin(names)].itertuples():
+        b = lmp[lmp.variant == base].iloc[0]
+        verdict = ("counts" if r.counts else "does not count" if r.rule_met else "not yet resolved (SE above the"
+                   " target, this variant's or its base's)")
+        vs = ""
+        if paper_mu_r0 is not None:
+            z = (r.mu_i - paper_mu_r0[0]) / math.hypot(r.mu_i_se, paper_mu_r0[1])
+            vs = "; against Table 5's %.3f: %+.3f (z %+.1f, %s)" % (
+                paper_mu_r0[0], r.mu_i - paper_mu_r0[0], z, "off" if abs(z) >= z_counts else "within its noise")
+        out.append("- **mu_r 0, %s** (cause %s; the screen in LAMMPS, %d seeds): mu_i %.3f +- %.3f against the paper's "
+                   "model's %.3f +- %.3f (%s): %+.3f +- %.3f (z %+.1f), %s%s." % (
+                       r.reading, r.cause, r.seeds, r.mu_i, r.mu_i_se, b.mu_i, b.mu_i_se, base, r.d_mu_i,
+                       r.d_mu_i_se, r.z_mu_i, verdict, vs))
+    return out
 
 
 def _readings_verdicts(readings):
@@ -807,7 +829,7 @@ def _wall_reading_text(summary, phi_c):
 def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None, stress_source="", law_rows=None,
           campaign_col=None, paper_mu_i=None, order=None, rate_unit=None, readings=None, paper_se_text="",
           dashpot=None, dashpot_loci=None, gap=None, rolling=None, phi_c=None, pairs=None, lammps_screen=None,
-          lammps_base="mu_r0_lammps"):
+          lammps_base="mu_r0_lammps", lammps_mu_r0=(), paper_mu_r0=None):
     """docs/PAPER_COMPARISON.md from the committed rows, one section function each: the gap
     and its shape over mu_s, the rule and the attribution table, the readings of eq. 5, the stress readings (cause 5),
     the dashpot (cause 6), order (cause 7), other readings (cause 8), what remains unexplained.
@@ -850,6 +872,10 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
     lammps_screen : DataFrame or None
         studies/attribution.py's analyse of the LAMMPS variants, against `lammps_base`.
     lammps_base : str
+    lammps_mu_r0 : tuple of str
+        The LAMMPS variants that are readings at mu_r 0 (what remains: against the base and Table 5).
+    paper_mu_r0 : (float, float) or None
+        Table 5's mu_i at the screen's mu_s and rate at mu_r 0, and its noise.
 
     Returns
     -------
@@ -870,6 +896,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           + _order_section(order, bool(len(screen)) and "poly5" in set(screen.variant))
           + _other_readings_section(rate_unit)
           + _unexplained_section(screen, counted, setting, z_counts, paper_mu_i, dashpot, dashpot_loci, gap, rolling,
-                                 phi_c, readings))
+                                 phi_c, readings, _lammps_mu_r0_text(lammps_screen, lammps_mu_r0, lammps_base,
+                                                                     paper_mu_r0, z_counts)))
     write_atomic(out, "\n".join(md))
     return "wrote %s (%d variants screened, %d count)" % (out, max(len(screen) - 1, 0), len(counted))

@@ -64,6 +64,7 @@ LAMMPS_VARIANTS = {
                     dict(mu_r=0.0, dt_frac=settings.LAMMPS_OWN_SPIN_DT_FRAC, tangential_spring="keep")),
 }
 LAMMPS_BASE = "mu_r0_lammps"     # the LAMMPS variants' comparisons: the paper's model at mu_r 0, tc/50
+LAMMPS_MU_R0_READINGS = ("keep_lammps",)     # readings of the paper at mu_r 0 (set beside Table 5's mu_r 0)
 LAMMPS_PAIRS = (("own_spin_lammps", "own_spin"),)      # (LAMMPS reading, its YADE counterpart)
 # each reading's mu_r 0 in the same model and dt, its rolling effect's baseline ("mu_r0" otherwise)
 ROLLING_BASELINE = {"own_spin_lammps": "mu_r0_lammps"}
@@ -391,7 +392,8 @@ def write_doc(out=DOC):
         gap=attribution_report.gap_over_mu_s(series, paper, SETTING["gamma"], len(campaign.PHI),
                                              species.WALL_FRICTION_SHARE),
         rolling=rolling_series(series, paper), phi_c=phi_c_beside_table4(every), lammps_screen=an_lmp,
-        lammps_base=LAMMPS_BASE)
+        lammps_base=LAMMPS_BASE, lammps_mu_r0=LAMMPS_MU_R0_READINGS,
+        paper_mu_r0=(p0, float(ref.mu_i_se_paper.iloc[0])) if p0 is not None and len(ref) else None)
 
 
 def phi_c_beside_table4(rows):

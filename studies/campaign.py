@@ -21,7 +21,8 @@ and dashpots; at mu_r > 0 LAMMPS's rolling sds, the default reading of eq. 5, ab
 cheaper here than YADE's cohfrict, then eq. 5 on the own spin at the paper's dt) into a table
 of its own, and a stage 5 of its own: mu_r 0
 at 0.6 x Table 5's mu_s, the test of a reading of the mu_r 0 gap with no free constant (the
-paper's particle-wall share of the friction taken for its particle-particle contacts).
+paper's particle-wall share of the friction taken for its particle-particle contacts), and a
+stage 6: stage 1's column with the tangential spring kept on sliding (tangential_spring=keep).
 
 A complete run's row goes into the committed run table RUN_TABLE
 (granshear_analysis.runtable); a line that table holds is never run again.  `run` writes
@@ -82,15 +83,21 @@ RUN_TABLE = os.path.join(HERE, "reference", "table5_runs.jsonl")
 # a tenth of cohfrict's cost here.  Beside it, as in YADE's STAGES (the rule of issue 19), eq. 5
 # on the own spin with the paper's dashpots (lammps_own_spin.py) at the paper's dt, the one it
 # needs (settings.LAMMPS_OWN_SPIN_DT_FRAC): 3.3 x the steps and the Python torque every step, so
-# it runs after the default series.  Stage 3 (more seeds) is YADE's.  Stage 5 tests a reading of
-# the mu_r 0 gap with no free constant (issue 20): Table 5's mu_s as the particle-particle
-# friction at the paper's particle-wall share, 0.6 x its mu_s (0.3 is stage 1's own series).
+# it runs after the default series.  Stage 3 (more seeds) is YADE's.  Stages 5 and 6 test
+# readings of the mu_r 0 gap with no free constant (issue 20): 5, Table 5's mu_s as the
+# particle-particle friction at the paper's particle-wall share, 0.6 x its mu_s (0.3 is stage
+# 1's own series); 6, stage 1's column with the tangential spring kept on sliding (eqs. 3-4
+# read with u_t the whole tangential displacement; build/lmp_granshear, about 1.5 x the cost).
 WALL_MU_S = tuple(m for m in (round(species.WALL_FRICTION_SHARE * v, 6) for v in MU_S) if m not in MU_S)
 LAMMPS_OWN_SPIN = dict(dt_frac=settings.LAMMPS_OWN_SPIN_DT_FRAC)
+# stage 6's order: the screen's mu_s, then 0.1 (no gap with the spring reset: a reading that
+# moved it would make one there), the largest gap (0.3), then the other end (0.9) and 0.7
+KEEP_MU_S = (0.5, 0.1, 0.3, 0.9, 0.7)
 LAMMPS_STAGES = {1: [(0.0, "frictvisco", MU_S, {})],
                  2: [(0.1, "cohfrict", MU_S, {}), (0.1, "cohfrict+own_spin", MU_S, LAMMPS_OWN_SPIN)],
                  4: [(0.2, "cohfrict", MU_S, {}), (0.2, "cohfrict+own_spin", MU_S, LAMMPS_OWN_SPIN)],
-                 5: [(0.0, "frictvisco", WALL_MU_S, {})]}
+                 5: [(0.0, "frictvisco", WALL_MU_S, {})],
+                 6: [(0.0, "frictvisco", KEEP_MU_S, {"tangential_spring": "keep"})]}
 ALL_STAGES = sorted(set(YADE_STAGES) | set(LAMMPS_STAGES))
 ENGINES = {"yade": dict(table=RUN_TABLE, scene="lebc_shear.py", kind="lebc", results="reproduce", checkpoints=True),
            "lammps": dict(table=os.path.join(HERE, "reference", "table5_lammps_runs.jsonl"),

@@ -272,11 +272,15 @@ class BatchProgress:
     the elapsed time, and an ETA from the work done so far, printed every EVERY_S seconds.
     Each line weighs its estimated seconds left at the start (line_estimates); a running line
     counts for the share of that its result file has reached (partial_share), so a batch of
-    one long line has an ETA before it ends."""
+    one long line has an ETA before it ends.  Until a line is done or MEASURED_SHARE of the
+    work is, the ETA is the plan's (the estimates over the job slots): a run's first minutes
+    are its packing, which its shear share does not count, and the measured ETA then reads
+    many times too long (19 h for a 3 h batch at 5 min)."""
     EVERY_S = 300.0
+    MEASURED_SHARE = 0.1
 
-    def __init__(self, todo, results, estimates):
-        self.todo, self.results, self.t0 = todo, results, time.time()
+    def __init__(self, todo, results, estimates, jobs=1):
+        self.todo, self.results, self.t0, self.jobs = todo, results, time.time(), max(int(jobs), 1)
         self.start, self.work, _ = estimates
 
     def line(self):
@@ -289,10 +293,13 @@ class BatchProgress:
                 return 1.0
             return max(0.0, partial_share(self.results, d) - f0) / (1 - f0)
         w_done, w_all = sum(self.work[d] * share(d) for _, d, _ in self.todo), sum(self.work.values())
-        eta = el * (w_all - w_done) / w_done if w_done > 0 else float("nan")
-        return "batch: %d of %d lines done, %s elapsed, ETA %s%s" % (
-            len(done), len(self.todo), harness._hms(el), harness._hms(eta),
-            "" if w_done > 0 else " (after the first sample)")
+        if done or w_done >= self.MEASURED_SHARE * w_all:
+            return "batch: %d of %d lines done, %s elapsed, ETA %s" % (
+                len(done), len(self.todo), harness._hms(el), harness._hms(el * (w_all - w_done) / w_done))
+        return "batch: %d of %d lines done, %s elapsed, ETA %s (planned: the estimates over %d job slots, until %d %%" \
+            " of the work or a line is done)" % (len(done), len(self.todo), harness._hms(el),
+                                                  harness._hms((w_all - w_done) / self.jobs), self.jobs,
+                                                  round(100 * self.MEASURED_SHARE))
 
 
 def plan(rows, results_dir, table, verb):
@@ -442,7 +449,7 @@ def main(argv=None):
         env.pop("DISPLAY", None)
         print("granshear: " + " ".join(cmd), flush=True)
         proc = subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL)
-        progress = BatchProgress(todo, a.results, estimates)
+        progress = BatchProgress(todo, a.results, estimates, a.jobs)
         while True:
             left = None if limit_s is None else limit_s - (time.time() - t_start)
             try:

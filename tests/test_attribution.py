@@ -335,6 +335,11 @@ def test_a_reading_in_lammps_beside_its_yade_counterpart(tmp_path):
     assert k.d_mu_i["own_spin_lammps"] == pytest.approx(k.mu_i["own_spin_lammps"] - k.mu_i["mu_r0_lammps"])
     page = "\n".join(attribution_report._lammps_screen_section(lmp, attribution.LAMMPS_BASE, "x"))
     assert "against `mu_r0_lammps`" in page and "kept on sliding" in page and "| 8 |" in page
+    (text,) = attribution_report._lammps_mu_r0_text(lmp, attribution.LAMMPS_MU_R0_READINGS, attribution.LAMMPS_BASE,
+                                                    (0.340, 0.0022), 3.0)
+    kz = (k.mu_i["keep_lammps"] - 0.340) / math.hypot(k.mu_i_se["keep_lammps"], 0.0022)
+    assert "%+.3f +- %.3f (z %+.1f)" % (k.d_mu_i["keep_lammps"], k.d_mu_i_se["keep_lammps"], k.z_mu_i["keep_lammps"]) in text
+    assert "against Table 5's 0.340: %+.3f (z %+.1f" % (k.mu_i["keep_lammps"] - 0.340, kz) in text
     an = pd.concat([attribution.analyse(yade), lmp], ignore_index=True)
     readings = attribution_report.readings_rows(an, (0.362, 0.340), (0.0107, 0.0022), 3.0,
                                                 attribution_report.READINGS + ("own_spin_lammps",),

@@ -166,7 +166,8 @@ def test_make_study_cut_by_its_time_limit_still_writes_the_report(tmp_path):
 
 
 def test_batch_progress_line(tmp_path):
-    """k of n lines done, and an ETA from the estimated work of the lines done."""
+    """k of n lines done, and an ETA from the estimated work of the lines done; before a tenth
+    of it is done, the plan's (400 s of estimates on 1 slot, 0 s elapsed: 6m40s)."""
     import json
     import run_batch
     import parameters as P
@@ -175,7 +176,7 @@ def test_batch_progress_line(tmp_path):
     todo = [(k + 2, P.run_name(p), p) for k, p in enumerate(ps)]
     given = ("test", {P.run_name(ps[0]): 100.0, P.run_name(ps[1]): 300.0})
     prog = run_batch.BatchProgress(todo, str(tmp_path), run_batch.line_estimates(todo, str(tmp_path), None, "lebc", given))
-    assert "0 of 2 lines done" in prog.line() and "after the first sample" in prog.line()
+    assert "0 of 2 lines done" in prog.line() and "ETA 6m40s (planned" in prog.line()
     # the long line half way through its shear (a partial result file): 150 of 400 s done
     (tmp_path / (P.run_name(ps[1]) + ".json")).write_text(json.dumps({
         "format": "granshear-result/1", "status": "running", "params": ps[1], "series": {"strain": [0.25, 0.5]}}))

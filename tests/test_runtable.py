@@ -294,6 +294,11 @@ def test_lammps_column_design_and_rows():
     assert [(p["mu_s"], p["phi"], p["seed"]) for p in rolling[45:54]] == [(0.5, phi, 1) for phi in (
         0.62, 0.61, 0.60, 0.59, 0.58, 0.57, 0.56)] + [(0.5, 0.62, 2), (0.5, 0.61, 2)]
     assert len({P.run_name(p) for p in rolling}) == 90
+    # stage 6: stage 1's lines with the tangential spring kept, a series of its own model
+    keep = campaign.design([6], engine="lammps")
+    assert sorted(P.run_name(dict(p, tangential_spring="truncate")) for p in keep) == sorted(P.run_name(p) for p in lines)
+    assert [p["mu_s"] for p in keep[::9]] == [0.5, 0.1, 0.3, 0.9, 0.7]
+    assert {rt.series_law(p, "lammps_paper") for p in keep} == {"lammps_paper+keep"}
     assert campaign.design([3], engine="lammps") == []
     both = campaign.design([2, 1], engine="lammps")
     assert both == lines + rolling                       # mu_r 0 first, whatever the order asked
