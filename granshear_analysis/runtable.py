@@ -41,8 +41,10 @@ KINETIC = ("k_xx", "k_yy", "k_zz", "k_xy", "k_xz", "k_yz")
 BLOCK_COLUMNS = TENSOR + KINETIC + ("Z", "overlap_mean_d")          # and q6 where the run sampled it
 # the parameters a design line and a row must agree on (all but run control)
 PARAM_KEYS = ("mu_s", "mu_r", "phi", "gamma", "N", "dt_frac", "strain_end", "sample_strain", "seed",
-              "contact_law", "rolling_law", "pack_rate", "pack_v_rms", "stiffness_scale", "kr_scale", "polydispersity")
-PARAM_DEFAULTS = {"kr_scale": 1.0, "polydispersity": 0.0}       # parameters added since the first rows: the value they had
+              "contact_law", "rolling_law", "pack_rate", "pack_v_rms", "stiffness_scale", "kr_scale", "polydispersity",
+              "tangential_spring")
+# parameters added since the first rows: the value they had
+PARAM_DEFAULTS = {"kr_scale": 1.0, "polydispersity": 0.0, "tangential_spring": "truncate"}
 
 
 SERIES = ["mu_s", "mu_r", "gamma", "contact_law"]      # contact_law: the series' model (series_law)
@@ -421,8 +423,9 @@ def check_row(row, design):
     if row["key"] not in design:
         raise RunTableError("%s: not a line of the campaign's design" % row["key"])
     want = design[row["key"]]
-    diff = [(k, row["params"].get(k), want.get(k, PARAM_DEFAULTS.get(k))) for k in PARAM_KEYS
-            if row["params"].get(k) != want.get(k, PARAM_DEFAULTS.get(k))]
+    have = {k: row["params"].get(k, PARAM_DEFAULTS.get(k)) for k in PARAM_KEYS}
+    diff = [(k, have[k], want.get(k, PARAM_DEFAULTS.get(k))) for k in PARAM_KEYS
+            if have[k] != want.get(k, PARAM_DEFAULTS.get(k))]
     if diff:
         raise RunTableError("%s: made with other parameters than its design line (%s)" % (
             row["key"], ", ".join("%s %r, the design %r" % d for d in diff)))

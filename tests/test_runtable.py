@@ -318,6 +318,18 @@ def test_lammps_column_design_and_rows():
                     "deviation_from_paper": "x", "dashpots": "normal+tangential"}
     assert rt.run_row(r, P.run_name(p))["contact"]["rolling_law"] == "none"
     assert rt.flatten(rt.run_row(r, P.run_name(p)))["contact_law"] == "lammps_paper"
+    # a row keeps the tangential spring's reading, and makes a series of its own; a row from before
+    # the parameter is checked as the default it was
+    k = keep[0]
+    rk = fake_result(k)
+    rk["scene"], rk["contact"] = "lammps_shear", dict(r["contact"], tangential_spring="keep")
+    row = rt.run_row(rk, P.run_name(k))
+    assert row["params"]["tangential_spring"] == "keep" and rt.flatten(row)["contact_law"] == "lammps_paper+keep"
+    old = rt.run_row(r, P.run_name(p))
+    del old["params"]["tangential_spring"]
+    rt.check_row(old, {old["key"]: p})
+    with pytest.raises(rt.RunTableError, match="tangential_spring 'truncate', the design 'keep'"):
+        rt.check_row(dict(old, key=P.run_name(k)), {P.run_name(k): k})
 
 
 def test_the_one_result_reader_on_complete_incomplete_and_half_written_files(tmp_path):
