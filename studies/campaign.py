@@ -598,7 +598,7 @@ def main(argv=None):
                "--scene", os.path.join(ROOT, "yade_scripts", eng["scene"]), "--scene-kind", eng["kind"]]
         if left:
             cmd += ["--time-limit", str(left_s)]
-        rc = subprocess.call(cmd)
+        rc = run_batch.call_forwarding(cmd)
         collect(a.results, a.engine)
         return rc
     return 0

@@ -16,8 +16,10 @@
    nothing more) and every run it started gets SIGTERM, so it stops at its next sample
    after a checkpoint (status interrupted; the next batch resumes it there).  A run still
    going --grace seconds later gets a second SIGTERM (it stops at once; its last regular
-   checkpoint resumes it).  The driver waits for them all before it reports.
-   With --pinned the driver runs itself again from a clean git worktree of HEAD.
+   checkpoint resumes it).  The driver waits for them all before it reports.  SIGTERM,
+   SIGINT or SIGHUP to the driver stops the batch the same way.
+   With --pinned the driver runs itself again from a clean git worktree of HEAD (and passes
+   its stop signals on to it).
 6. yade-batch exits 0 even when jobs fail, so the outcome comes from the result files: a
    summary of done, failed (with the reason) and missing lines; the exit status is 1 if
    any line is not complete.
@@ -140,12 +142,44 @@ def _signal(pids, sig):
             pass
 
 
+STOP_SIGNALS = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
+
+
+class Stopped(Exception):
+    """The driver got a stop signal (its name the message): the batch stops as at a time limit."""
+
+
+def _stopped(signum, frame):
+    raise Stopped(signal.Signals(signum).name)
+
+
+def call_forwarding(cmd):
+    """subprocess.call of `cmd`, with this process's stop signals passed on to it (a driver
+    that runs another, so that `kill` of the outer one stops the batch too).
+
+    Returns
+    -------
+    int
+        The child's exit code.
+    """
+    child = subprocess.Popen(cmd)
+    old = {s: signal.signal(s, lambda signum, frame: child.send_signal(signum)) for s in STOP_SIGNALS}
+    try:
+        return child.wait()
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
 def stop_batch(proc, grace_s, poll_s=0.5):
     """Stop a yade-batch process and the runs it started, each at its next sample after a
     checkpoint: freeze yade-batch (so it starts no new job), SIGTERM every process below it,
     end it; a run still going after grace_s gets a second SIGTERM (it stops at once).  Returns
     when they have all ended (or, if some never do, after a second grace_s, naming them)."""
-    os.kill(proc.pid, signal.SIGSTOP)
+    try:
+        os.kill(proc.pid, signal.SIGSTOP)
+    except ProcessLookupError:
+        pass
     runs = descendants(proc.pid)
     _signal(runs, signal.SIGTERM)
     proc.kill()
@@ -380,7 +414,7 @@ def run_pinned(argv, results, scene):
         k = rest.index("--scene")
         del rest[k:k + 2]
     scene = os.path.join(tree, os.path.relpath(os.path.abspath(scene), ROOT))
-    return subprocess.call([sys.executable, os.path.join(tree, "studies", "run_batch.py")] + rest + ["--scene", scene])
+    return call_forwarding([sys.executable, os.path.join(tree, "studies", "run_batch.py")] + rest + ["--scene", scene])
 
 
 def main(argv=None):
@@ -448,19 +482,30 @@ def main(argv=None):
                    PYTHONWARNINGS="ignore::DeprecationWarning")
         env.pop("DISPLAY", None)
         print("granshear: " + " ".join(cmd), flush=True)
+        old = {s: signal.signal(s, _stopped) for s in STOP_SIGNALS}       # a stop signal: as a time limit
         proc = subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL)
         progress = BatchProgress(todo, a.results, estimates, a.jobs)
-        while True:
-            left = None if limit_s is None else limit_s - (time.time() - t_start)
-            try:
-                proc.wait(timeout=progress.EVERY_S if left is None else max(0.0, min(left, progress.EVERY_S)))
-                break
-            except subprocess.TimeoutExpired:
-                if left is not None and left <= progress.EVERY_S:
-                    print("granshear: time limit %s reached" % a.time_limit, flush=True)
-                    stop_batch(proc, a.grace)
+        try:
+            while True:
+                left = None if limit_s is None else limit_s - (time.time() - t_start)
+                try:
+                    proc.wait(timeout=progress.EVERY_S if left is None else max(0.0, min(left, progress.EVERY_S)))
                     break
-                print("granshear: " + progress.line(), flush=True)
+                except subprocess.TimeoutExpired:
+                    if left is not None and left <= progress.EVERY_S:
+                        print("granshear: time limit %s reached" % a.time_limit, flush=True)
+                        stop_batch(proc, a.grace)
+                        break
+                    print("granshear: " + progress.line(), flush=True)
+        except Stopped as exc:
+            for sig in STOP_SIGNALS:            # the runs get theirs from stop_batch (a second after grace)
+                signal.signal(sig, signal.SIG_IGN)
+            print("granshear: %s: the batch stops as at a time limit (no new run; each run at its next sample)"
+                  % exc, flush=True)
+            stop_batch(proc, a.grace)
+        finally:
+            for sig, h in old.items():
+                signal.signal(sig, h)
     if a.dry_run:
         return 0
     return 1 if summary(rows, a.results) else 0

@@ -95,6 +95,56 @@ def test_time_limit_stops_every_run_at_a_sample_with_a_checkpoint(tmp_path):
     assert "--grace -1.0: expected a positive number" in drive(t, res, "--grace", "-1").stdout
 
 
+def test_a_signal_to_the_driver_stops_the_batch_as_a_time_limit(tmp_path):
+    """SIGTERM to the driver alone (kill PID, not the process group): yade-batch starts no
+    third run and both runs stop at their next sample after a checkpoint, as at a time limit
+    (it left them running, and yade-batch starting more, before)."""
+    import json
+    import signal
+    import time
+    t = tmp_path / "t.table"
+    t.write_text(COLS + "".join("long%d 150 0.58 200 100 200 0.01 0.5 0.4\n" % k for k in range(3)))
+    res = tmp_path / "res"
+    p = subprocess.Popen(["/usr/bin/python3", DRIVER, str(t), str(res), "--jobs", "2", "--grace", "60"],
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, stdin=subprocess.DEVNULL)
+    t0 = time.time()
+    while time.time() - t0 < 120 and not all((res / ("long%d.json" % k)).exists() for k in range(2)):
+        time.sleep(0.5)                      # both runs have begun their shear (a partial result file)
+    p.send_signal(signal.SIGTERM)
+    out = p.communicate(timeout=240)[0]
+    assert p.returncode == 1, out
+    assert "SIGTERM: the batch stops as at a time limit" in out and "every run of the batch stopped" in out
+    assert "batch summary (%s): 2 interrupted, 1 missing" % res in out
+    for k in range(2):
+        assert json.loads((res / ("long%d.json" % k)).read_text())["status"] == "interrupted"
+    assert not (res / "long2.json").exists()
+
+
+def test_an_outer_driver_passes_its_stop_signal_on(tmp_path):
+    """call_forwarding (the pinned driver, the campaign): a SIGTERM to the caller reaches the
+    child, whose handler runs; the caller returns the child's exit code."""
+    import signal
+    import threading
+    import time
+    import run_batch
+    mark = tmp_path / "got"
+    child = ("import signal, sys, time\n"
+             "signal.signal(signal.SIGTERM, lambda *a: (open(%r, 'w').write('TERM'), sys.exit(7)))\n"
+             "open(%r + '.up', 'w').close()\n"
+             "time.sleep(60)\n" % (str(mark), str(mark)))
+
+    def kill_me_when_up():
+        t0 = time.time()
+        while not os.path.exists(str(mark) + ".up") and time.time() - t0 < 30:
+            time.sleep(0.05)
+        os.kill(os.getpid(), signal.SIGTERM)
+    before = signal.getsignal(signal.SIGTERM)
+    threading.Thread(target=kill_me_when_up, daemon=True).start()
+    assert run_batch.call_forwarding(["/usr/bin/python3", "-c", child]) == 7
+    assert mark.read_text() == "TERM"
+    assert signal.getsignal(signal.SIGTERM) is before          # the caller's own handler back
+
+
 def test_a_resumed_run_costs_what_is_left_of_its_shear():
     import pytest
     import parameters as P
