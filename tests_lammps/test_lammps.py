@@ -87,27 +87,34 @@ def test_same_physics_same_stress(xc):
     assert abs(y["contacts"]["mean"] - l["contacts"]["mean"]) < 0.05 * y["contacts"]["mean"]
 
 
+def two_spheres(gap, style, coeff, dt):
+    """The head of a two-sphere LAMMPS input: the paper's granules at (0, 0, 0) and (0, 0, gap)
+    in a fixed box, newton off (the reference scene's), the pair, the step."""
+    return """units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+newton off
+region box block -1e-3 1e-3 -1e-3 1e-3 -1e-3 1e-3
+create_box 1 box
+comm_modify vel yes
+create_atoms 1 single 0 0 0
+create_atoms 1 single 0 0 {gap:.17g}
+set atom * diameter 4.25e-4
+set atom * density 1450
+pair_style {style}
+pair_coeff * * {coeff}
+timestep {dt:.17g}
+""".format(gap=gap, style=style, coeff=coeff, dt=dt)
+
+
 def rolling_probe(tmp_path, coeff, steps, every, omega=100.0, gap=4.2e-4, dt=5e-8, extra=""):
     """Two fixed spheres (no integrator) of the paper's granules, the first spinning at omega
     about x, `extra` input lines before the output: every `every` steps the step, the torque on
     the first about x, its force along z, the torque on the second about x (LAMMPS reads its
     input here)."""
     import lammps_export as lx
-    text = """units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-region box block -1e-3 1e-3 -1e-3 1e-3 -1e-3 1e-3
-create_box 1 box
-comm_modify vel yes
-create_atoms 1 single 0 0 0
-create_atoms 1 single 0 0 {gap}
-set atom * diameter 4.25e-4
-set atom * density 1450
-pair_style granular
-pair_coeff * * {coeff}
-timestep {dt}
-{extra}compute tq all property/atom tqx fz
+    text = two_spheres(gap, "granular", coeff, dt) + """{extra}compute tq all property/atom tqx fz
 variable t1x equal c_tq[1][1]
 variable f1z equal c_tq[1][2]
 variable t2x equal c_tq[2][1]
@@ -117,7 +124,7 @@ thermo {every}
 velocity all set 0 0 0
 set atom 1 omega {omega} 0 0
 run {steps}
-""".format(gap=gap, coeff=coeff, every=every, steps=steps, omega=omega, dt=dt, extra=extra)
+""".format(every=every, steps=steps, omega=omega, extra=extra)
     (tmp_path / "in.roll").write_text(text)
     subprocess.run(["lmp", "-in", "in.roll", "-screen", "none", "-log", "log.roll"], cwd=tmp_path, check=True,
                    stdin=subprocess.DEVNULL, timeout=120)
@@ -169,22 +176,7 @@ def sliding_probe(tmp_path, tangential_spring, v, n1, n2, dt=5e-8, gap=4.2e-4, m
     import lammps_export as lx
     exe, style = lx.pair_style(tangential_spring)
     coeff = lx.pair_coeff("paper", kn, kn, cn, mu_s, 0.0, 0.2125e-3, tangential_spring=tangential_spring)
-    text = """units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-newton off
-region box block -1e-3 1e-3 -1e-3 1e-3 -1e-3 1e-3
-create_box 1 box
-comm_modify vel yes
-create_atoms 1 single 0 0 0
-create_atoms 1 single 0 0 {gap}
-set atom * diameter 4.25e-4
-set atom * density 1450
-group one id 1
-pair_style {style}
-pair_coeff * * {coeff}
-timestep {dt}
+    text = two_spheres(gap, style, coeff, dt) + """group one id 1
 compute fx all property/atom fx
 variable f1x equal c_fx[1]
 thermo_style custom step v_f1x
@@ -195,7 +187,7 @@ velocity one set {v} 0 0
 run {n1}
 velocity one set {mv} 0 0
 run {n2}
-""".format(gap=gap, style=style, coeff=coeff, dt=dt, v=v, mv=-v, n1=n1, n2=n2)
+""".format(v=v, mv=-v, n1=n1, n2=n2)
     (tmp_path / "in.slide").write_text(text)
     subprocess.run([exe, "-in", "in.slide", "-screen", "none", "-log", "log.slide"], cwd=tmp_path, check=True,
                    stdin=subprocess.DEVNULL, timeout=120)
