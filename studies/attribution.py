@@ -62,12 +62,16 @@ LAMMPS_VARIANTS = {
     "keep_lammps": ("8", "eqs. 3-4 with the tangential spring kept on sliding (the force capped only), the paper's"
                     " dashpots, mu_r 0 (LAMMPS granshear/lsd, tc/50)",
                     dict(mu_r=0.0, dt_frac=settings.LAMMPS_OWN_SPIN_DT_FRAC, tangential_spring="keep")),
+    "keep_own_spin_lammps": ("1, 2, 8", "eq. 5 on the particle's own spin, limited, with the tangential spring kept on"
+                             " sliding and the paper's dashpots (LAMMPS granshear/lsd, tc/50)",
+                             dict(settings.SCREEN_LAMMPS_OWN_SPIN, tangential_spring="keep")),
 }
 LAMMPS_BASE = "mu_r0_lammps"     # the LAMMPS variants' comparisons: the paper's model at mu_r 0, tc/50
 LAMMPS_MU_R0_READINGS = ("keep_lammps",)     # readings of the paper at mu_r 0 (set beside Table 5's mu_r 0)
 LAMMPS_PAIRS = (("own_spin_lammps", "own_spin"),)      # (LAMMPS reading, its YADE counterpart)
+LAMMPS_READINGS = ("own_spin_lammps", "keep_own_spin_lammps")   # the readings of eq. 5 at mu_r 0.1 among them
 # each reading's mu_r 0 in the same model and dt, its rolling effect's baseline ("mu_r0" otherwise)
-ROLLING_BASELINE = {"own_spin_lammps": "mu_r0_lammps"}
+ROLLING_BASELINE = {"own_spin_lammps": "mu_r0_lammps", "keep_own_spin_lammps": "keep_lammps"}
 SE_TARGET = 0.01
 Z_COUNTS = 3.0
 RUN_TABLE = os.path.join(HERE, "reference", "attribution_runs.jsonl")
@@ -359,7 +363,7 @@ def write_doc(out=DOC):
         se0 = float(ref.mu_i_se_paper.iloc[0])
         se1 = se0 * rel[BASE["mu_r"]] / rel[0.0] * p1 / p0
         readings = attribution_report.readings_rows(pd.concat([an, an_lmp], ignore_index=True), (p1, p0), (se1, se0),
-                                                    Z_COUNTS, attribution_report.READINGS + tuple(v for v, _ in LAMMPS_PAIRS),
+                                                    Z_COUNTS, attribution_report.READINGS + LAMMPS_READINGS,
                                                     ROLLING_BASELINE)
         r0 = an[an.variant == "mu_r0"]
         readings_text = (

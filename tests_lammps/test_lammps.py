@@ -330,6 +330,14 @@ def test_lammps_shear_scene_with_the_tangential_spring_kept(tmp_path):
     bad = subprocess.run(**scene_args(tmp_path / "bad", "N=200", "mu_r=0.1", "tangential_spring=keep"),
                          capture_output=True, text=True, timeout=300)
     assert bad.returncode == 2 and "tangential_spring=keep with mu_r=0.1" in bad.stdout + bad.stderr
+    both = subprocess.run(**scene_args(tmp_path / "both", "N=200", "mu_r=0.1", "rolling_law=own_spin", "dt_frac=0.02",
+                                       "tangential_spring=keep", "strain_end=0.05", "window_start=0.0",
+                                       "window_end=0.05", "sample_strain=0.005"),
+                          capture_output=True, text=True, timeout=600)
+    assert both.returncode == 0, both.stdout[-2000:] + both.stderr[-2000:]      # keep with eq. 5 on the own spin
+    (rb,) = [f for f in os.listdir(tmp_path / "both") if f.endswith(".json")]
+    assert rb.endswith("_cohfrict_own_spin_keep_s1.json")
+    assert "own_spin.py" in (tmp_path / "both" / (rb[:-5] + ".lammps") / "in.shear").read_text()
     assert not (tmp_path / "bad").exists() or not os.listdir(tmp_path / "bad")
     p = subprocess.run(**scene_args(tmp_path, "N=200", "mu_r=0", "phi=0.62", "tangential_spring=keep", "strain_end=0.2",
                                     "window_start=0.1", "window_end=0.2", "sample_strain=0.01"),

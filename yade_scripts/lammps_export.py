@@ -141,7 +141,8 @@ def pair_coeff(physics, kn, kt, cn, mu_s, mu_r=0.0, R=None, alpha_kr=2.0, tangen
     alpha_kr : float
     tangential_spring : str
         keep: granshear/lsd's coefficients (kn cn kt, the tangential dashpot's ratio 1, mu_s;
-        the paper's physics at mu_r 0 only: it has no rolling resistance).
+        the paper's physics with mu_r 0 here: it has no rolling resistance, and eq. 5 on the own
+        spin is a torque of its own, lammps_own_spin).
 
     Returns
     -------

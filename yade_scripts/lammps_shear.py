@@ -12,7 +12,7 @@ Phases:
                 cs = cn, the normal force clipped at 0, rolling sds with the eq. 5 cap
                 mu_r R abs(Fn) when mu_r > 0: lammps_export.pair_coeff('paper')), the same dt,
                 fix deform yz erate gamma remap v, up to gamma*t = strain_end.  With
-                tangential_spring keep (mu_r 0) the pair is build/lmp_granshear's
+                tangential_spring keep (mu_r 0 or own_spin) the pair is build/lmp_granshear's
                 granshear/lsd keep instead: the same contact with the tangential spring kept on
                 sliding (the force capped only; yade_scripts/lammps_pair).  With
                 rolling_law own_spin (or own_spin_literal) eq. 5 acts on each particle's own
@@ -73,9 +73,10 @@ class LammpsShear(LeesEdwardsShear):
             harness.refuse(P.ParameterError("lammps_shear with tangential_spring=%s needs %s: `make setup-lammps`"
                                             " installs Debian's lammps and builds build/lmp_granshear%s"
                                             % (p["tangential_spring"], self.lmp, ": " + failed if failed else "")))
-        if p["tangential_spring"] == "keep" and p["mu_r"] > 0:
+        if p["tangential_spring"] == "keep" and p["mu_r"] > 0 and not p["rolling_law"].startswith("own_spin"):
             harness.refuse(P.ParameterError("tangential_spring=keep with mu_r=%g: granshear/lsd has no rolling"
-                                            " resistance (mu_r 0 only)" % p["mu_r"]))
+                                            " resistance (mu_r 0, or eq. 5 on the own spin: rolling_law=own_spin)"
+                                            % p["mu_r"]))
         self.own_spin = p["rolling_law"] in ("own_spin", "own_spin_literal")
         if self.own_spin and importlib.util.find_spec("lammps") is None:
             harness.refuse(P.ParameterError("rolling_law=%s with lammps_shear needs LAMMPS's Python module"
