@@ -761,8 +761,8 @@ def _unexplained_section(screen, counted, setting, z_counts, paper_mu_i, dashpot
         "%s: %s" % (law, ", ".join("%+.3f (z %+.1f) at mu_s %g" % (r.diff, r.z, r.mu_s) for r in g.itertuples()))
         for law, g in series.groupby("contact_law", sort=False))) if len(series) else "the gap"
     return md + [
-        "- **mu_r 0:** no cause screened here acts at mu_r 0 (causes 1-4 are readings of eq. 5), and none "
-        "measured at mu_r 0 closes %s: no stress reading lowers mu_i (cause 5), no order grows "
+        "- **mu_r 0:** causes 1-4 are readings of eq. 5 and cannot act at mu_r 0, and no model measured at "
+        "mu_r 0 closes %s (each model's, its sign included): no stress reading lowers mu_i (cause 5), no order grows "
         "(cause 7), the rate's unit cannot (cause 8); the tangential dashpot (cause 6) %s." % (size, dash),
         ] + list(lammps_mu_r0) + _wall_reading_text(summary, phi_c) + [
         "- **mu_r 0.1:** at the screen's setting %s (the readings side by side, above); %s." % (

@@ -23,7 +23,11 @@ from .simulation import critical_phi
 
 LABEL_LAW = {"frictvisco": "frictvisco (normal dashpot, no tangential dashpot)",
              "cohfrict": "cohfrict (no dashpots; elastic-plastic rolling)",
-             "lammps_paper": "LAMMPS reference: hooke + linear_history, both dashpots (the paper's model at mu_r 0)"}
+             "lammps_paper": "LAMMPS reference: hooke + linear_history, both dashpots (the paper's model at mu_r 0)",
+             "lammps_paper+keep": "the LAMMPS reference with the tangential spring kept on sliding, the force capped"
+                                  " only (granshear/lsd keep: the other reading of eqs. 3-4)",
+             "lammps_paper+own_spin": "the LAMMPS reference with eq. 5 on each particle's own spin (limited), at tc/50",
+             "cohfrict+own_spin": "cohfrict with eq. 5 on each particle's own spin (limited) instead of its rolling spring"}
 
 
 def paper_column(col, paper, gamma=100.0, n_phi_full=7):
