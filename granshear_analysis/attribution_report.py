@@ -774,9 +774,8 @@ def _lammps_mu_r0_text(lmp, names, base, paper_mu_r0, z_counts):
     (paper_mu_r0: its mu_i at the screen's mu_s and rate, and that value's noise)."""
     if lmp is None or not len(lmp) or "d_mu_i" not in lmp:
         return []
-    out = []
+    out, b = [], lmp[lmp.variant == base].iloc[0]
     for r in lmp[lmp.variant.isin(names)].itertuples():
-        b = lmp[lmp.variant == base].iloc[0]
         verdict = ("counts" if r.counts else "does not count" if r.rule_met else "not yet resolved (SE above the"
                    " target, this variant's or its base's)")
         vs = ""

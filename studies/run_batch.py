@@ -145,8 +145,9 @@ def _signal(pids, sig):
 STOP_SIGNALS = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
 
 
-class Stopped(Exception):
-    """The driver got a stop signal (its name the message): the batch stops as at a time limit."""
+class Stopped(BaseException):
+    """The driver got a stop signal (its name the message): the batch stops as at a time limit.
+    A BaseException, as harness.Interrupted, so that no `except Exception` on the way swallows it."""
 
 
 def _stopped(signum, frame):

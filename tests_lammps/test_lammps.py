@@ -169,13 +169,19 @@ def test_own_spin_torque_on_two_spheres(tmp_path, omega, limited):
     assert -t1 == pytest.approx(want, rel=1e-9) and t2 == 0.0
 
 
-def sliding_probe(tmp_path, tangential_spring, v, n1, n2, dt=5e-8, gap=4.2e-4, mu_s=0.5, cn=0.0229, kn=5e4):
+def sliding_probe(tmp_path, tangential_spring, v, n1, n2, dt=5e-8, gap=4.2e-4, mu_s=0.5, cn=0.0229, kn=5e4,
+                  lsd=False):
     """Two fixed spheres (no integrator: the overlap stays, the velocities act) of the paper's
     granules in the paper's contact (pair_coeff 'paper', mu_r 0), the first moving along x at v
-    for n1 steps, then at -v for n2: the force on the first along x at every step."""
+    for n1 steps, then at -v for n2: the force on the first along x at every step.  The pair is
+    the scene's for the reading (lammps_export.pair_style), or with lsd build/lmp_granshear's
+    granshear/lsd in that reading."""
     import lammps_export as lx
     exe, style = lx.pair_style(tangential_spring)
     coeff = lx.pair_coeff("paper", kn, kn, cn, mu_s, 0.0, 0.2125e-3, tangential_spring=tangential_spring)
+    if lsd:
+        exe, style = lx.GRANSHEAR_LMP, "granshear/lsd " + tangential_spring
+        coeff = lx.pair_coeff("paper", kn, kn, cn, mu_s, 0.0, 0.2125e-3, tangential_spring="keep")   # its format
     text = two_spheres(gap, style, coeff, dt) + """group one id 1
 compute fx all property/atom fx
 variable f1x equal c_fx[1]
@@ -191,13 +197,8 @@ run {n2}
     (tmp_path / "in.slide").write_text(text)
     subprocess.run([exe, "-in", "in.slide", "-screen", "none", "-log", "log.slide"], cwd=tmp_path, check=True,
                    stdin=subprocess.DEVNULL, timeout=120)
-    import re
-    out = (tmp_path / "log.slide").read_text()
-    rows = re.findall(r"^\s*(\d+)\s+(\S+)\s*$", out, re.M)
-    f = {}
-    for step, fx in rows:        # the second run's setup repeats step n1 (at -v, not stepped): the first wins
-        f.setdefault(int(step), float(fx))
-    return [f[k] for k in sorted(f)]
+    # the second run's setup repeats step n1 (at -v, not stepped): read_thermo_table keeps the first
+    return [fx for _, fx in lx.read_thermo_table(str(tmp_path / "log.slide"))[1]]
 
 
 def test_tangential_spring_on_two_spheres_truncated_and_kept(tmp_path):
@@ -231,20 +232,9 @@ def test_tangential_spring_on_two_spheres_truncated_and_kept(tmp_path):
         assert g == pytest.approx(np.array(w), rel=1e-9, abs=1e-9 * cap), t
     assert got["keep"][n1 + 250] == pytest.approx(-cap) and got["truncate"][n1 + 250] > -cap / 2   # they part
     # the style's truncate against LAMMPS's own pair granular
-    import lammps_export as lx
     (tmp_path / "own").mkdir()
-    lsd = sliding_probe(tmp_path / "own", "truncate", v, n1, n2, dt, gap, mu_s, cn, kn)
-    text = (tmp_path / "own" / "in.slide").read_text().replace(
-        "pair_style granular", "pair_style granshear/lsd truncate").replace(
-        lx.pair_coeff("paper", kn, kt, cn, mu_s, 0.0, R), "%.17g %.17g %.17g 1.0 %.17g" % (kn, cn, kt, mu_s))
-    (tmp_path / "own" / "in.lsd").write_text(text)
-    subprocess.run([lx.GRANSHEAR_LMP, "-in", "in.lsd", "-screen", "none", "-log", "log.slide"], cwd=tmp_path / "own",
-                   check=True, stdin=subprocess.DEVNULL, timeout=120)
-    import re
-    mine = {}
-    for step, fx in re.findall(r"^\s*(\d+)\s+(\S+)\s*$", (tmp_path / "own" / "log.slide").read_text(), re.M):
-        mine.setdefault(int(step), float(fx))
-    assert np.array([mine[k] for k in sorted(mine)]) == pytest.approx(np.array(lsd), rel=1e-12, abs=1e-12 * cap)
+    mine = sliding_probe(tmp_path / "own", "truncate", v, n1, n2, dt, gap, mu_s, cn, kn, lsd=True)
+    assert np.array(mine) == pytest.approx(np.array(got["truncate"]), rel=1e-12, abs=1e-12 * cap)
 
 
 def test_lammps_own_spin_scene_and_its_asymmetric_stress(tmp_path):
