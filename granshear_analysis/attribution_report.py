@@ -282,6 +282,50 @@ def gap_over_mu_s(column, paper, gamma=100.0, n_phi=7, wall_share=None):
     return m[cols].reset_index(drop=True), pd.DataFrame(summary, columns=scols)
 
 
+def stress_reading_gap(columns, paper, gamma=100.0, n_phi=7):
+    """Table 5's mu_r 0 column under each reading of sigma (cause 5 over whole series): for
+    each reading's runtable.column (runtable.reading_rows: every run's tau = -s_yz and sigma
+    from its committed blocks over the main window), each series' gap to Table 5 and one
+    offset per law fitted over mu_s (gap_over_mu_s),
+
+        diff = mu_i(reading) - mu_i(Table 5),   z = diff / sqrt(mu_i_se^2 + mu_i_se_paper^2),
+
+    and the chi2 of that constant; a reading of the stress that closed the gap would leave an
+    offset of zero with chi2 about its dof.
+
+    Parameters
+    ----------
+    columns : dict
+        {reading name: runtable.column of runtable.reading_rows under it}.
+    paper : DataFrame
+        Table 5 (data/paper).
+    gamma : float
+    n_phi : int
+        The phi of a whole series.
+
+    Returns
+    -------
+    series : DataFrame
+        One row per reading and whole mu_r 0 series: reading, contact_law, mu_s, mu_i,
+        mu_i_se, mu_i_paper, diff, z.
+    summary : DataFrame
+        One row per reading and law: reading, contact_law, n_series, gap, gap_se, chi2, dof.
+    """
+    series, summary = [], []
+    for name, col in columns.items():
+        rows, summ = gap_over_mu_s(col, paper, gamma, n_phi)
+        if len(rows):
+            series.append(rows[["contact_law", "mu_s", "mu_i", "mu_i_se", "mu_i_paper", "diff", "z"]]
+                          .assign(reading=name))
+            summary.append(summ[["contact_law", "n_series", "gap", "gap_se", "chi2", "dof"]].assign(reading=name))
+    if not series:
+        return (pd.DataFrame(columns=["reading", "contact_law", "mu_s", "mu_i", "mu_i_se", "mu_i_paper", "diff", "z"]),
+                pd.DataFrame(columns=["reading", "contact_law", "n_series", "gap", "gap_se", "chi2", "dof"]))
+    s, m = pd.concat(series, ignore_index=True), pd.concat(summary, ignore_index=True)
+    m["chi2"] = m.chi2.where(m.dof > 0)         # one series: no constancy to test
+    return s[["reading"] + list(s.columns[:-1])], m[["reading"] + list(m.columns[:-1])]
+
+
 def phi_c_readings(crit, table4, wall_share, mu_r=0.0):
     """The critical filling fraction as a second measure of the friction's scale (phi_c falls
     as mu_s rises): each series' phi_c against Table 4 at its own mu_s and at mu_s / wall_share
@@ -634,14 +678,52 @@ def _readings_section(readings, z_counts, paper_se_text, pairs=None):
     return md
 
 
-def _stress_section(stress, stress_source):
-    """Cause 5: the stress readings from the campaign's committed tensors."""
+def _stress_section(stress, stress_source, reading_gap=None, reading_source=""):
+    """Cause 5: the stress readings from the campaign's committed tensors, run by run, then
+    over whole series per law against Table 5 (stress_reading_gap)."""
     md = ["## Cause 5: the stress reading", ""]
     if stress is None or not len(stress):
-        return md + ["_(no campaign rows yet)_", ""]
-    return md + ["From the campaign's committed stress tensors (%s; no new runs): tau = -s_yz throughout, the normal "
-                 "stress s_zz (the project's), or p = tr(s)/3, with and without the kinetic stress." % stress_source,
-                 "", _md(stress), ""]
+        md += ["_(no campaign rows yet)_", ""]
+    else:
+        md += ["From the campaign's committed stress tensors (%s; no new runs): tau = -s_yz throughout, the normal "
+               "stress s_zz (the project's), or p = tr(s)/3, with and without the kinetic stress." % stress_source,
+               "", _md(stress), ""]
+    series, summary = reading_gap if reading_gap is not None else (pd.DataFrame(), pd.DataFrame())
+    if not len(series):
+        return md
+    names = list(dict.fromkeys(series.reading))          # the readings in the order given
+    wide = series.pivot_table(index=["contact_law", "mu_s", "mu_i_paper"], columns="reading",
+                              values=["mu_i", "mu_i_se", "z"], aggfunc="first")
+    wide = wide[[(q, r) for r in names for q in ("mu_i", "mu_i_se", "z")]]
+    wide.columns = ["%s (%s)" % (q, r) for q, r in wide.columns]
+    md += ["Over whole series (%s): every run's tau and sigma over its main window from its committed block means "
+           "(their SEs from the blocks' autocorrelation, a floor "
+           "scaled by the seed scatter as in the campaign), Table 5's estimand per reading of sigma, with z "
+           "against Table 5 counting the paper's noise:" % reading_source, "", _md(wide.reset_index()), "",
+           "One offset per law and reading over mu_s (weighted mean of diff; chi2 of a constant on dof):", "",
+           _md(summary), ""]
+    fits = summary[summary.dof > 0]
+    closes = fits[(np.abs(fits.gap) < 3 * fits.gap_se) & (chi2_dist.sf(fits.chi2, fits.dof) > 0.01)]
+    md += ["%s. An offset that is one constant over mu_s (chi2 about its dof) but not zero is what a reading of "
+           "the stress would make; LAMMPS rows carry no kinetic stress, which the YADE runs above put at %s "
+           "in tau/sigma." % (
+               "No reading of sigma gives Table 5's mu_r 0 column with any law (an offset within 3 SE of zero, "
+               "chi2 p > 0.01)" if not len(closes) else "Within 3 SE of zero with chi2 p > 0.01: " + "; ".join(
+                   "%s with %s (%+.4f +- %.4f, chi2 %.1f on %d)" % (r.reading, r.contact_law, r.gap, r.gap_se,
+                                                                    r.chi2, r.dof) for r in closes.itertuples()),
+               _kinetic_text(stress)), ""]
+    return md
+
+
+def _kinetic_text(stress):
+    """The kinetic stress's shift of tau/s_zz in the per-run readings (stress_readings)."""
+    if stress is None or not len(stress):
+        return "(no YADE rows)"
+    k = stress.set_index("reading")
+    name = "tau/s_zz (contact + kinetic)"
+    if name not in k.index:
+        return "(no YADE rows)"
+    return "%+.4f (SD %.4f over %d runs)" % (k.diff_from_project[name], k.diff_sd[name], k.runs[name])
 
 
 def _dashpot_section(law_rows, campaign_col, dashpot, loci):
@@ -841,7 +923,7 @@ def _wall_reading_text(summary, phi_c):
 def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None, stress_source="", law_rows=None,
           campaign_col=None, paper_mu_i=None, order=None, rate_unit=None, readings=None, paper_se_text="",
           dashpot=None, dashpot_loci=None, gap=None, rolling=None, phi_c=None, pairs=None, lammps_screen=None,
-          lammps_base="mu_r0_lammps", lammps_mu_r0=(), paper_mu_r0=None):
+          lammps_base="mu_r0_lammps", lammps_mu_r0=(), paper_mu_r0=None, reading_gap=None, reading_source=""):
     """docs/PAPER_COMPARISON.md from the committed rows, one section function each: the gap
     and its shape over mu_s, the rule and the attribution table, the readings of eq. 5, the stress readings (cause 5),
     the dashpot (cause 6), order (cause 7), other readings (cause 8), what remains unexplained.
@@ -857,6 +939,10 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
     stress, law_rows, campaign_col : DataFrame or None
         The stress readings, the law comparison's summary, the campaign's series.
     stress_source : str
+    reading_gap : (DataFrame, DataFrame) or None
+        stress_reading_gap: Table 5's mu_r 0 column under each reading of sigma, per law.
+    reading_source : str
+        The run tables behind reading_gap.
     paper_mu_i : float or None
         Table 5's mu_i at the screen's setting.
     order : DataFrame or None
@@ -903,7 +989,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           + _screen_section(screen, setting, setting_text, se_target, z_counts)
           + _lammps_screen_section(lammps_screen, lammps_base, setting_text)
           + _readings_section(readings, z_counts, paper_se_text, pairs)
-          + _stress_section(stress, stress_source)
+          + _stress_section(stress, stress_source, reading_gap, reading_source)
           + _dashpot_section(law_rows, campaign_col, dashpot, dashpot_loci)
           + _order_section(order, bool(len(screen)) and "poly5" in set(screen.variant))
           + _other_readings_section(rate_unit)

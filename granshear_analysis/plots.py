@@ -316,9 +316,11 @@ def fig10_sim_loci(runs, loci, path, label, mu_s=0.3):
         return None
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
     for k, ((mu_r, gamma), s) in enumerate(g.groupby(["mu_r", "gamma"])):
-        ax.errorbar(s.sigma_Pa / 1e6, s.tau_Pa / 1e6, xerr=s.sigma_se_Pa / 1e6, yerr=s.tau_se_Pa / 1e6,
-                    fmt=MARK.get(gamma, "x"), color="C%d" % k, mfc="none" if gamma < 50 else None, capsize=2)
         lc = loci[np.isclose(loci.mu_s, mu_s) & np.isclose(loci.mu_r, mu_r) & np.isclose(loci.gamma, gamma)]
+        ax.errorbar(s.sigma_Pa / 1e6, s.tau_Pa / 1e6, xerr=s.sigma_se_Pa / 1e6, yerr=s.tau_se_Pa / 1e6,
+                    fmt=MARK.get(gamma, "x"), color="C%d" % k, mfc="none" if gamma < 50 else None, capsize=2,
+                    label=None if len(lc) else r"$\mu_r$=%g, %g 1/s: %d phi, no locus fitted" % (
+                        mu_r, gamma, s.phi.nunique()))
         if len(lc):
             x = np.linspace(0, s.sigma_Pa.max(), 20)
             ax.plot(x / 1e6, (lc.tau0_Pa.iloc[0] + lc.mu_i.iloc[0] * x) / 1e6, "-", color="C%d" % k,

@@ -30,7 +30,7 @@ import pandas as pd
 
 from . import results
 from .files import write_atomic
-from .stats import block_se, iat_se, mean_cov, ratio_se
+from .stats import block_se, iat_se, mean_corr, mean_cov, ratio_se
 
 FORMAT = "granshear-runrow/1"
 WINDOWS = ((3.0, 12.0), (3.0, 6.0), (6.0, 12.0))
@@ -247,29 +247,89 @@ def _blocks_in(strain_from, start, end):
     return (strain_from >= start - 1e-9) & (strain_from + BLOCK_STRAIN <= end + 1e-9)
 
 
-def block_window(row, start, end):
-    """One run's tau = -s_yz and sigma = s_zz over [start, end] of gamma*t from its committed
-    block means (every 0.25 of strain, BLOCK_STRAIN), weighted by their sample counts; the SEs
-    from the block means' integrated autocorrelation (iat_se) and the covariance of the two
-    means (mean_cov): the grain is coarse, so these are floors like a run's own SE.
+NORMAL_STRESS = ("s_zz", "p")     # the readings of sigma: the normal stress on the shear plane, tr(s)/3
+
+
+def _normal_blocks(b, normal):
+    """The blocks' normal stress under one reading: s_zz, or p = (s_xx + s_yy + s_zz)/3."""
+    if normal == "s_zz":
+        return np.asarray(b["s_zz"], dtype=float)
+    if normal == "p":
+        return sum(np.asarray(b[c], dtype=float) for c in ("s_xx", "s_yy", "s_zz")) / 3.0
+    raise ValueError("normal: %r is not one of %s" % (normal, ", ".join(NORMAL_STRESS)))
+
+
+def block_window(row, start, end, normal="s_zz"):
+    """One run's tau = -s_yz and sigma over [start, end] of gamma*t from its committed block
+    means (every 0.25 of strain, BLOCK_STRAIN), weighted by their sample counts; sigma is
+    s_zz (the project's reading) or p = tr(s)/3 (`normal`, NORMAL_STRESS).  The SEs from the
+    block means' integrated autocorrelation (iat_se), the covariance of the two means
+    their correlation (mean_corr) times those SEs, and tau/sigma's SE by the delta method over the blocks (ratio_se): the grain
+    is coarse, so these are floors like a run's own SE.
 
     Returns
     -------
     dict
-        tau_Pa, sigma_Pa, tau_se_Pa, sigma_se_Pa, cov_tau_sigma_Pa2, n_blocks (NaN values and
-        n_blocks 0 where the run has no block inside the window).
+        tau_Pa, sigma_Pa, tau_se_Pa, sigma_se_Pa, cov_tau_sigma_Pa2, mu_app, mu_app_se,
+        n_blocks (NaN values and n_blocks 0 where the run has no block inside the window).
     """
     b = row.get("blocks") or {}
     inside = _blocks_in(np.asarray(b.get("strain_from", []), dtype=float), start, end)
     if inside.sum() < 2:
         return dict(tau_Pa=math.nan, sigma_Pa=math.nan, tau_se_Pa=math.nan, sigma_se_Pa=math.nan,
-                    cov_tau_sigma_Pa2=math.nan, n_blocks=int(inside.sum()))
+                    cov_tau_sigma_Pa2=math.nan, mu_app=math.nan, mu_app_se=math.nan, n_blocks=int(inside.sum()))
     tau = -np.asarray(b["s_yz"], dtype=float)[inside]
-    sigma = np.asarray(b["s_zz"], dtype=float)[inside]
+    sigma = _normal_blocks(b, normal)[inside]
     w = np.asarray(b["n"], dtype=float)[inside]
-    return dict(tau_Pa=float(tau @ w / w.sum()), sigma_Pa=float(sigma @ w / w.sum()),
-                tau_se_Pa=iat_se(tau)[0], sigma_se_Pa=iat_se(sigma)[0],
-                cov_tau_sigma_Pa2=mean_cov(tau, sigma), n_blocks=int(inside.sum()))
+    t, s = float(tau @ w / w.sum()), float(sigma @ w / w.sum())
+    se_t, se_s = iat_se(tau)[0], iat_se(sigma)[0]
+    return dict(tau_Pa=t, sigma_Pa=s, tau_se_Pa=se_t, sigma_se_Pa=se_s,
+                cov_tau_sigma_Pa2=mean_corr(tau, sigma) * se_t * se_s, mu_app=t / s,
+                mu_app_se=ratio_se(tau, sigma)["se"], n_blocks=int(inside.sum()))
+
+
+def reading_rows(rows, normal, window=None):
+    """The run table read with sigma as one of NORMAL_STRESS, every run over the same window
+    from its committed blocks (block_window), so that runtable.column fits the locus
+    tau = tau_0 + mu_i sigma under that reading with the campaign's propagation (seed
+    scatter, covariance) and no rerun.  s_zz this way gives the campaign's mu_i up to the
+    blocks' grain; the sub-windows are left out.
+
+    Parameters
+    ----------
+    rows : list of dict
+        Run table rows (read_rows).
+    normal : str
+        "s_zz" or "p".
+    window : (float, float) or None
+        gamma*t from, to; None: each row's main window.
+
+    Returns
+    -------
+    DataFrame
+        flatten's parameter, cost and provenance columns with tau_Pa, sigma_Pa, their SEs
+        (the _se_iat columns equal to the _se ones), cov_tau_sigma_Pa2, mu_app and its SEs
+        under the reading, and normal_stress; rows without blocks in the window are dropped.
+    """
+    if normal not in NORMAL_STRESS:
+        raise ValueError("normal: %r is not one of %s" % (normal, ", ".join(NORMAL_STRESS)))
+    out = []
+    for row in rows:
+        bw = block_window(row, *(window or window_bounds(row.get("main_window", MAIN_WINDOW))), normal=normal)
+        if not bw["n_blocks"] or not math.isfinite(bw["sigma_Pa"]):
+            continue
+        rec = {k: v for k, v in flatten(row).items() if not k.startswith(_STAT_PREFIXES)}
+        for q in ("tau", "sigma"):
+            rec[q + "_Pa"] = bw[q + "_Pa"]
+            rec[q + "_se_Pa"] = rec[q + "_se_iat_Pa"] = bw[q + "_se_Pa"]
+        rec["cov_tau_sigma_Pa2"] = bw["cov_tau_sigma_Pa2"]
+        rec["mu_app"], rec["mu_app_se"] = bw["mu_app"], bw["mu_app_se"]
+        rec["mu_app_se_iat"], rec["normal_stress"] = bw["mu_app_se"], normal
+        out.append(rec)
+    return pd.DataFrame(out)
+
+
+_STAT_PREFIXES = ("tau_", "sigma_", "p_", "mu_app", "cov_tau")     # flatten's window statistics
 
 
 def block_drift(row, column, start, end):

@@ -242,3 +242,40 @@ def mean_cov(a, b, c=5.0):
     m = max(iat(a, c)[1], iat(b, c)[1])
     cab, cba = autocovariance(a, b), autocovariance(b, a)
     return float(cab[0] + np.sum(cab[1:m + 1]) + np.sum(cba[1:m + 1])) / a.size
+
+
+def mean_corr(a, b, c=5.0):
+    """The correlation of the means of two series sampled together,
+
+        rho = C_ab / sqrt(C_aa C_bb),   C_xy = c_xy(0) + sum_{t=1}^{M} (c_xy(t) + c_yx(t)),
+
+    all three sums over one window M (the larger of the two Sokal windows, as mean_cov), held
+    to [-1, 1]; where a windowed variance sums below zero, the lag-0 correlation (M = 0).
+    Times two SEs from iat_se it gives a covariance consistent with them: iat_se
+    floors tau_int at 1/2 and mean_cov does not, so their plain ratio can fall far below the
+    series' correlation.
+
+    Parameters
+    ----------
+    a, b : array_like
+        Of equal length.
+    c : float
+        Sokal's window constant.
+
+    Returns
+    -------
+    float
+        NaN for series shorter than 2 or without variance.
+    """
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if a.size < 2:
+        return float("nan")
+
+    def window_sum(x, y, m):
+        cxy, cyx = autocovariance(x, y), autocovariance(y, x)
+        return float(cxy[0] + np.sum(cxy[1:m + 1]) + np.sum(cyx[1:m + 1]))
+    for m in (max(iat(a, c)[1], iat(b, c)[1]), 0):      # 0: the windowed variances summed below zero
+        caa, cbb = window_sum(a, a, m), window_sum(b, b, m)
+        if caa > 0 and cbb > 0:
+            return float(np.clip(window_sum(a, b, m) / math.sqrt(caa * cbb), -1.0, 1.0))
+    return float("nan")

@@ -342,6 +342,12 @@ def write_doc(out=DOC):
     lmp = runtable.read(campaign.ENGINES["lammps"]["table"])
     rel = campaign.paper_rel_sd()
     every = pd.concat([camp, lmp], ignore_index=True)     # every engine's runs
+    tables = (campaign.RUN_TABLE, campaign.ENGINES["lammps"]["table"])
+    raw = [row for t in tables for row in runtable.read_rows(t)]
+    by_reading = {n: runtable.reading_rows(raw, n) for n in runtable.NORMAL_STRESS} if raw else {}
+    block_agreement = float(np.max(np.abs(by_reading["s_zz"].set_index("key").sigma_Pa
+                                          / every.set_index("key").sigma_Pa.reindex(by_reading["s_zz"].key) - 1))) \
+        if raw else math.nan
     col = runtable.column(camp, rel) if len(camp) else pd.DataFrame()
     series = runtable.column(every, rel) if len(every) else pd.DataFrame()
     if len(col):     # whole series only: a slope over fewer phi is not Table 5's estimand
@@ -401,7 +407,13 @@ def write_doc(out=DOC):
                                              species.WALL_FRICTION_SHARE),
         rolling=rolling_series(series, paper), phi_c=phi_c_beside_table4(every), lammps_screen=an_lmp,
         lammps_base=LAMMPS_BASE, lammps_mu_r0=LAMMPS_MU_R0_READINGS,
-        paper_mu_r0=(p0, float(ref.mu_i_se_paper.iloc[0])) if p0 is not None and len(ref) else None)
+        paper_mu_r0=(p0, float(ref.mu_i_se_paper.iloc[0])) if p0 is not None and len(ref) else None,
+        reading_gap=attribution_report.stress_reading_gap(
+            {"tau/" + n: runtable.column(r, rel) for n, r in by_reading.items()}, paper, SETTING["gamma"],
+            len(campaign.PHI)),
+        reading_source="%s; the blocks' s_zz is the window's to %.1g at most, relative" % (
+            " and ".join("%s, %d runs" % (os.path.relpath(t, ROOT), len(runtable.read_rows(t))) for t in tables),
+            block_agreement))
 
 
 def phi_c_beside_table4(rows):

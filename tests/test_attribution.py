@@ -222,6 +222,36 @@ def test_gap_over_mu_s_against_hand_values():
     assert empty_rows.empty and empty_summary.empty
 
 
+def test_stress_reading_gap_finds_the_reading_that_closes_the_column():
+    """Two readings of sigma over one law's whole series at mu_s 0.1, 0.5, 0.9: "s_zz" sits
+    0.02 below Table 5 (0.260, 0.340, 0.373) at each (one offset, chi2 0, but not zero), "p"
+    on it; the section names p with that law as the reading that closes the column, and only
+    that one; a law with one series has no chi2; no series: empty tables."""
+    paper = paper_tables.table5()
+    base = pd.DataFrame({"mu_s": [0.1, 0.5, 0.9], "mu_r": [0.0] * 3, "contact_law": ["lammps_paper+keep"] * 3,
+                         "n_phi": [7] * 3, "mu_i_se": [0.002] * 3, "mu_i_se_paper": [0.0] * 3})
+    one = pd.DataFrame({"mu_s": [0.5], "mu_r": [0.0], "contact_law": ["frictvisco"], "n_phi": [7],
+                        "mu_i": [0.366], "mu_i_se": [0.003], "mu_i_se_paper": [0.0]})
+    columns = {"tau/s_zz": pd.concat([base.assign(mu_i=[0.24, 0.32, 0.353]), one]),
+               "tau/p": pd.concat([base.assign(mu_i=[0.26, 0.341, 0.372]), one.assign(mu_i=0.39)])}
+    series, summary = attribution_report.stress_reading_gap(columns, paper)
+    assert list(series.columns[:3]) == ["reading", "contact_law", "mu_s"] and len(series) == 8
+    s = summary.set_index(["reading", "contact_law"])
+    assert s.loc[("tau/s_zz", "lammps_paper+keep"), "gap"] == pytest.approx(-0.02)
+    assert s.loc[("tau/s_zz", "lammps_paper+keep"), "chi2"] == pytest.approx(0.0, abs=1e-9)
+    assert s.loc[("tau/p", "lammps_paper+keep"), "gap"] == pytest.approx(0.0, abs=1e-9)
+    assert math.isnan(s.loc[("tau/p", "frictvisco"), "chi2"]) and s.loc[("tau/p", "frictvisco"), "dof"] == 0
+    z = series.set_index(["reading", "contact_law", "mu_s"]).z
+    assert z[("tau/s_zz", "lammps_paper+keep", 0.5)] == pytest.approx(-0.02 / 0.002)
+    text = "\n".join(attribution_report._stress_section(None, "", (series, summary), "rows"))
+    assert "Within 3 SE of zero with chi2 p > 0.01: tau/p with lammps_paper+keep" in text
+    assert text.count(" with lammps_paper") == 1 and text.index("mu_i (tau/s_zz)") < text.index("mu_i (tau/p)")
+    assert "No reading of sigma" in "\n".join(attribution_report._stress_section(
+        None, "", attribution_report.stress_reading_gap({"tau/s_zz": columns["tau/s_zz"]}, paper), "rows"))
+    empty_series, empty_summary = attribution_report.stress_reading_gap({}, paper)
+    assert empty_series.empty and empty_summary.empty
+
+
 def test_the_wall_share_reading_of_table5s_mu_s_against_hand_values():
     """Table 5's mu_s read as ours / 0.6: ours at 0.3 (0.3395) against Table 5 at 0.5 (0.340),
     at 0.5 (0.366) against Table 5 at 0.8333 (0.359 + 0.014 * 0.1333 / 0.2), at 0.06 (off

@@ -628,3 +628,49 @@ def test_effects_within_the_lammps_column_on_synthetic_series(tmp_path):
     assert eff.loc["mu_r 0 -> 0.1 (lammps_paper)"].paper == pytest.approx(0.362 - 0.340)
     assert eff.loc["dashpots at mu_r 0.1: lammps_paper - cohfrict"].ours == pytest.approx(-0.05, abs=0.004)
     assert "mu_r 0.1 -> 0.2 (lammps_paper)" not in eff.index
+
+
+def test_mean_corr_of_two_correlated_series():
+    """y = x + w, x and w independent AR(1) of one coefficient: the correlation of the means is
+    1/sqrt(2) (both have one spectrum); a series with itself gives 1, with its negative -1."""
+    from granshear_analysis import stats
+    rng = np.random.default_rng(3)
+
+    def ar1(n, a=0.8):
+        e, x = rng.normal(size=n), np.empty(n)
+        x[0] = e[0]
+        for t in range(1, n):
+            x[t] = a * x[t - 1] + e[t]
+        return x
+    x, w = ar1(40000), ar1(40000)
+    assert stats.mean_corr(x, x + w) == pytest.approx(1 / math.sqrt(2), abs=0.05)
+    assert stats.mean_corr(x, x) == pytest.approx(1.0) and stats.mean_corr(x, -x) == pytest.approx(-1.0)
+    assert math.isnan(stats.mean_corr([1.0], [2.0]))
+
+
+def test_reading_rows_fit_the_locus_under_each_normal_stress():
+    """Three phi on tau = 50 + 0.4 s_zz with s_xx = 0.8 s_zz and s_yy = 0.9 s_zz (p = 0.9 s_zz):
+    the blocks give the windows' own means (but one sample), the locus over s_zz has slope 0.4 and over p
+    0.4/0.9; tau nearly proportional to sigma keeps the blocks' covariance consistent with
+    their SEs (correlation near 1); an unknown reading is refused."""
+    rows = []
+    for k, phi in enumerate((0.58, 0.60, 0.62)):
+        q = campaign.line(0.5, 0.0, "frictvisco", phi, 1)
+        sigma = 1000.0 * (1 + k)
+        res = fake_result(q, tau=50.0 + 0.4 * sigma, sigma=sigma, seed=k)
+        s = res["series"]
+        s["s_yz"] = list(-50.0 - 0.4 * np.asarray(s["s_zz"]) + np.random.default_rng(k).normal(size=len(s["s_zz"])))
+        s["s_xx"], s["s_yy"] = list(0.8 * np.asarray(s["s_zz"])), list(0.9 * np.asarray(s["s_zz"]))
+        rows.append(rt.run_row(res, P.run_name(q)))
+    flat = pd.DataFrame([rt.flatten(r) for r in rows])
+    by = {n: rt.reading_rows(rows, n) for n in rt.NORMAL_STRESS}
+    # the blocks end where the window's last sample (gamma*t 12) begins: 900 of its 901 samples
+    assert by["s_zz"].sigma_Pa.to_numpy() == pytest.approx(flat.sigma_Pa.to_numpy(), rel=1e-4)
+    assert by["p"].sigma_Pa.to_numpy() == pytest.approx(flat.p_Pa.to_numpy(), rel=1e-4)
+    assert (by["p"].normal_stress == "p").all() and not any(c.startswith("tau_Pa_w") for c in by["p"].columns)
+    rho = by["s_zz"].cov_tau_sigma_Pa2 / (by["s_zz"].tau_se_Pa * by["s_zz"].sigma_se_Pa)
+    assert (rho > 0.95).all() and (rho <= 1.0 + 1e-12).all()
+    assert rt.column(by["s_zz"]).mu_i.iloc[0] == pytest.approx(0.4, abs=0.002)
+    assert rt.column(by["p"]).mu_i.iloc[0] == pytest.approx(0.4 / 0.9, abs=0.002)
+    with pytest.raises(ValueError, match="normal"):
+        rt.reading_rows(rows, "s_xx")
