@@ -84,6 +84,33 @@ def record_law(record):
     return series_law(record["params"], record["contact"]["law"] if record.get("scene") == "lammps_shear" else None)
 
 
+def cost_law(params, scene_law=None):
+    """The key a run's speed is known by: its series_law, joined by "rolling" where mu_r > 0
+    runs the default elastic-plastic rolling spring (a rolling law not in REFERENCE_ROLLING):
+    LAMMPS's rolling sds costs 3-6 x its mu_r 0 step here, so the two cannot share a rate.
+
+    Parameters
+    ----------
+    params : dict
+        The run's parameters (contact_law, rolling_law, mu_r).
+    scene_law : str or None
+        As series_law's.
+
+    Returns
+    -------
+    str
+    """
+    spring = float(params.get("mu_r") or 0.0) > 0 and params.get("rolling_law") not in REFERENCE_ROLLING
+    return series_law(params, scene_law) + ("+rolling" if spring else "")
+
+
+def _cost_laws(rows):
+    """cost_law of every row of a tidy table (its contact_law is already the series')."""
+    mu_r = rows["mu_r"].fillna(0.0) if "mu_r" in rows else pd.Series(0.0, index=rows.index)
+    rolling = rows["rolling_law"] if "rolling_law" in rows else pd.Series("none", index=rows.index)
+    return rows.contact_law + np.where((mu_r > 0) & ~rolling.isin(REFERENCE_ROLLING), "+rolling", "")
+
+
 class RunTableError(ValueError):
     """A row refused: its parameters differ from the design line its key names."""
 
@@ -561,7 +588,7 @@ def local_throughput(folder, slowdown=None):
     for _, r in results.complete(folder):
         rate = r.get("cost", {}).get("shear_particle_steps_per_s")
         if rate:
-            law = record_law(r)
+            law = cost_law(r["params"], r["contact"]["law"] if r.get("scene") == "lammps_shear" else None)
             f = slowdown_at(slowdown, r["params"]["phi"]) if slowdown else 1.0
             seen.setdefault(law, []).append(rate * f)
     return {law: float(np.median(v)) for law, v in seen.items()}
@@ -598,19 +625,21 @@ def committed_throughput(rows, cpu_model, slowdown=None):
     r = rows[rows.cpu_model == cpu_model].dropna(subset=["particle_steps_per_s"])
     if r.empty:
         r = rows[rows.cpu_model == cpu_model.split(" (family")[0]].dropna(subset=["particle_steps_per_s"])
+    key = _cost_laws(r)
     if "pair_version" in r:
-        latest = r.groupby("contact_law").pair_version.transform("max")
-        r = r[latest.isna() | (r.pair_version == latest)]
+        latest = r.groupby(key).pair_version.transform("max")
+        keep = latest.isna() | (r.pair_version == latest)
+        r, key = r[keep], key[keep]
     f = r.phi.map(lambda phi: slowdown_at(slowdown, phi)) if slowdown else 1.0
-    return {law: float(v) for law, v in (r.particle_steps_per_s * f).groupby(r.contact_law).median().items()}
+    return {law: float(v) for law, v in (r.particle_steps_per_s * f).groupby(key).median().items()}
 
 
 def phi_slowdown(rows, iterations=20):
     """How much longer a run at each phi takes than a typical run, from the committed rows.
 
-    The rate of a row is modelled as base(law, CPU model) / f(phi): one shape f over phi for
-    every law (the slowdown is the contacts': a jammed cell, phi >= 0.59, has about twice the
-    contacts of a flowing one and runs several times slower), one base rate per law and
+    The rate of a row is modelled as base(law, CPU model) / f(phi), law its cost_law: one
+    shape f over phi for every law (the slowdown is the contacts': a jammed cell, phi >= 0.59,
+    has about twice the contacts of a flowing one and runs several times slower), one base rate per law and
     machine (so that machines of different speed, and laws measured at different phi, do not
     mix).  Fitted by alternating medians,
 
@@ -633,11 +662,11 @@ def phi_slowdown(rows, iterations=20):
     """
     if rows is None or not len(rows):
         return {}
-    r = rows[["contact_law", "phi", "cpu_model", "particle_steps_per_s"]].dropna()
+    r = rows.dropna(subset=["contact_law", "phi", "cpu_model", "particle_steps_per_s"])
     if r.empty:
         return {}
     r = r.assign(phi=r.phi.round(4))
-    rate, keys = r.particle_steps_per_s, [r.contact_law, r.cpu_model]
+    rate, keys = r.particle_steps_per_s, [_cost_laws(r), r.cpu_model]
     f = pd.Series(1.0, index=r.index)
     for _ in range(iterations):
         base = (rate * f).groupby(keys).transform("median")

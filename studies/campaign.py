@@ -204,7 +204,7 @@ def estimate_s(p, throughput, done=0.0, engine="yade", slowdown=None):
         s.
     """
     steps = profiles.steps(p) if not done else P.shear_schedule(p, P.contact_values(p)["dt_s"])[0] * (1 - done)
-    law = runtable.series_law(p, "lammps_paper" if engine == "lammps" else None)
+    law = runtable.cost_law(p, "lammps_paper" if engine == "lammps" else None)
     factor = runtable.slowdown_at(slowdown or {}, p["phi"])
     return steps * p["N"] / model_rate(throughput, law) * factor
 
@@ -292,9 +292,10 @@ def screen_cost_ratio(reading):
 
 
 def model_rate(throughput, law):
-    """The particle-steps/s of a series' model (runtable.series_law): the throughput table's
-    where it has one, else for LAMMPS's model the LAMMPS rate, for a reference rolling
-    reading its contact law's rate over the screen's measured cost ratio (1 without one).
+    """The particle-steps/s of a run's cost law (runtable.cost_law): the throughput table's
+    where it has one, else (a rolling spring not yet measured) its series law's; for LAMMPS's
+    model the LAMMPS rate, for a reference rolling reading its contact law's rate over the
+    screen's measured cost ratio (1 without one).
 
     Returns
     -------
@@ -302,6 +303,8 @@ def model_rate(throughput, law):
     """
     if law in throughput:
         return throughput[law]
+    if law.endswith("+rolling"):          # no run of the rolling spring measured yet: the law's own rate
+        return model_rate(throughput, law[:-len("+rolling")])
     contact, _, rolling = law.partition("+")
     # LAMMPS's own-spin torque (granshear/lsd own_spin) is costed with YADE's screen ratio until
     # its runs are in the throughput table

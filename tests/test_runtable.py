@@ -538,6 +538,17 @@ def test_rolling_stages_run_the_own_spin_reading_as_a_series_of_its_own(tmp_path
     assert campaign.model_rate({"cohfrict": 5e5}, "cohfrict+own_spin") == pytest.approx(2e5)
     assert campaign.model_rate({"cohfrict": 5e5, "cohfrict+own_spin": 3e5}, "cohfrict+own_spin") == 3e5
     assert campaign.model_rate({"lammps": 3e6}, "lammps_paper") == 3e6
+    # the rolling spring's speed is its own (LAMMPS's rolling sds costs 3-6 x a mu_r 0 step):
+    # its rows give "+rolling", the own-spin reading and mu_r 0 not; until one is measured the
+    # law's own rate stands in
+    assert rt.cost_law(p_ep) == "cohfrict+rolling" and rt.cost_law(p_ep, "lammps_paper") == "lammps_paper+rolling"
+    assert rt.cost_law(p_os) == "cohfrict+own_spin" and rt.cost_law(campaign.line(0.5, 0.0, "cohfrict", 0.6, 1)) == "cohfrict"
+    mixed = rows.assign(cpu_model="here", particle_steps_per_s=np.where(rows.rolling_law == "own_spin", 3e5, 1e5))
+    assert rt.committed_throughput(mixed, "here") == pytest.approx({"cohfrict+rolling": 1e5, "cohfrict+own_spin": 3e5})
+    assert campaign.model_rate({"cohfrict": 5e5}, "cohfrict+rolling") == 5e5
+    assert campaign.model_rate({"cohfrict": 5e5, "cohfrict+rolling": 1e5}, "cohfrict+rolling") == 1e5
+    assert campaign.estimate_s(p_ep, {"cohfrict": 5e5, "cohfrict+rolling": 1e5}) == pytest.approx(
+        5 * campaign.estimate_s(p_ep, {"cohfrict": 5e5}))
 
 
 def test_the_campaigns_table_runs_each_line_as_named(tmp_path):
