@@ -10,6 +10,7 @@ results/bench_lammps) and its exported state is used.  Each pair runs STEPS step
 scene's shear from that state, in ROUNDS interleaved rounds (the median is reported):
 
 * granular                 LAMMPS's pair granular, the paper's model at mu_r 0 (the base)
+* granular + rolling sds   the same with its rolling spring at mu_r 0.1 (the default reading of eq. 5)
 * granular + Python spin   the same with eq. 5 on the own spin in LAMMPS's Python (lammps_own_spin)
 * lsd truncate             build/lmp_granshear's granshear/lsd, the spring reset (as granular)
 * lsd truncate + own spin  the same with eq. 5 on the own spin in the pair's C++ (the scene's)
@@ -44,14 +45,16 @@ LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with
 
 
 def pairs(mu_r=SCENE_PARAMS["mu_r"]):
-    """[(label, executable, pair_style, own-spin input lines)] of the benchmark, the base first."""
+    """[(label, executable, pair_style, own-spin input lines, the pair's rolling mu_r)] of the
+    benchmark, the base first."""
     granular = lx.pair_style("truncate")
-    out = [("granular", granular[0], granular[1], ""),
-           ("granular + Python spin", granular[0], granular[1], None)]      # None: the reference's lines
+    out = [("granular", granular[0], granular[1], "", 0.0),
+           ("granular + rolling sds", granular[0], granular[1], "", mu_r),
+           ("granular + Python spin", granular[0], granular[1], None, 0.0)]      # None: the reference's lines
     for spring in ("truncate", "keep"):
-        out.append(("lsd %s" % spring, lx.GRANSHEAR_LMP, "granshear/lsd " + spring, ""))
+        out.append(("lsd %s" % spring, lx.GRANSHEAR_LMP, "granshear/lsd " + spring, "", 0.0))
         exe, style = lx.pair_style(spring, (mu_r, True))
-        out.append(("lsd %s + own spin" % spring, exe, style, lx.OWN_SPIN_LINES))
+        out.append(("lsd %s + own spin" % spring, exe, style, lx.OWN_SPIN_LINES, 0.0))
     return out
 
 
@@ -80,9 +83,10 @@ def scene_state(folder, p):
         return state, json.load(f)
 
 
-def time_pair(work, label, exe, style, own, state, p, dv, cn, steps):
+def time_pair(work, label, exe, style, own, mu_r, state, p, dv, cn, steps):
     """Seconds a step of one pair from `state` (LAMMPS's own loop time, setup excluded), with
-    the scene's contact values, step and skin for the parameters `p` (their derived `dv`).
+    the scene's contact values, step and skin for the parameters `p` (their derived `dv`);
+    mu_r > 0 adds pair granular's rolling spring.
 
     Returns
     -------
@@ -91,7 +95,7 @@ def time_pair(work, label, exe, style, own, state, p, dv, cn, steps):
     tag = re.sub(r"[^a-z0-9]+", "_", label.lower())
     if own is None:
         own = lx.own_spin_reference_lines(work, p["mu_r"], dv["dt_s"], True)
-    coeff = lx.pair_coeff("paper", dv["kn_target_N_m"], dv["kt_target_N_m"], cn, p["mu_s"], 0.0, dv["R_m"], style=style)
+    coeff = lx.pair_coeff("paper", dv["kn_target_N_m"], dv["kt_target_N_m"], cn, p["mu_s"], mu_r, dv["R_m"], style=style)
     lx.write_input(os.path.join(work, "in." + tag), os.path.abspath(state), tag + ".log", dv["dt_s"], p["gamma"],
                    steps, steps, coeff, 0.1 * dv["R_m"], thermo=lx.THERMO_SHEAR + (lx.THERMO_OWN_SPIN if own else ""),
                    extra=own, style=style)
@@ -143,18 +147,18 @@ def main(argv=None):
     work = os.path.join(folder, "runs")
     os.makedirs(work, exist_ok=True)
     todo = pairs()
-    times = {label: [] for label, _, _, _ in todo}
+    times = {entry[0]: [] for entry in todo}
     t0 = time.time()
     for k in range(a.rounds):
-        for label, exe, style, own in todo:
-            times[label].append(time_pair(work, label, exe, style, own, state, p, dv, cn, a.steps))
+        for label, exe, style, own, mu_r in todo:
+            times[label].append(time_pair(work, label, exe, style, own, mu_r, state, p, dv, cn, a.steps))
             print("granshear: round %d/%d %-24s %.3f ms a step (%s elapsed)" % (
                 k + 1, a.rounds, label, 1e3 * times[label][-1], harness._hms(time.time() - t0)), flush=True)
     base = statistics.median(times["granular"])
     rows = [{"pair": label, "pair_style": style, "ms_per_step": 1e3 * statistics.median(times[label]),
              "particle_steps_per_s": n_atoms / statistics.median(times[label]),
              "x_base": statistics.median(times[label]) / base, "rounds_ms": [1e3 * t for t in times[label]]}
-            for label, _, style, _ in todo]
+            for label, _, style, _, _ in todo]
     print("BENCH LAMMPS pairs, N %d, %d steps x %d rounds (median), %s:" % (n_atoms, a.steps, a.rounds,
                                                                         harness.cpu_model()))
     for r in rows:

@@ -321,8 +321,9 @@ def test_lammps_own_spin_scene_and_its_asymmetric_stress(tmp_path):
     assert bench_lammps.main(["--state", str(work / "state.data"), "--cn", str(r["contact"]["cn_N_s_m"]),
                               "--steps", "20", "--rounds", "1", "--out", str(out)]) == 0
     bench = json.loads(out.read_text())
-    assert [q["pair"] for q in bench["pairs"]][:2] == ["granular", "granular + Python spin"] and bench["N"] == 200
-    assert len(bench["pairs"]) == 6 and all(q["ms_per_step"] > 0 for q in bench["pairs"])
+    assert [q["pair"] for q in bench["pairs"]][:3] == ["granular", "granular + rolling sds",
+                                                       "granular + Python spin"] and bench["N"] == 200
+    assert len(bench["pairs"]) == 7 and all(q["ms_per_step"] > 0 for q in bench["pairs"])
     assert bench_lammps.main(["--state", str(tmp_path / "none.data"), "--out", str(out)]) == 2
 
 
