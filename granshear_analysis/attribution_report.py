@@ -702,8 +702,7 @@ def _stress_section(stress, stress_source, reading_gap=None, reading_source=""):
            "against Table 5 counting the paper's noise:" % reading_source, "", _md(wide.reset_index()), "",
            "One offset per law and reading over mu_s (weighted mean of diff; chi2 of a constant on dof):", "",
            _md(summary), ""]
-    fits = summary[summary.dof > 0]
-    closes = fits[(np.abs(fits.gap) < 3 * fits.gap_se) & (chi2_dist.sf(fits.chi2, fits.dof) > 0.01)]
+    closes = _closing_readings(summary)
     md += ["%s. An offset that is one constant over mu_s (chi2 about its dof) but not zero is what a reading of "
            "the stress would make; LAMMPS rows carry no kinetic stress, which the YADE runs above put at %s "
            "in tau/sigma." % (
@@ -823,8 +822,30 @@ def _rolling_gap_text(rolling):
             r.contact_law, r.mu_s, r.mu_i, r.mu_i_se, r.mu_i_paper, r.diff, r.z) for r in rolling.itertuples())
 
 
+def _stress_reading_text(reading_gap):
+    """Cause 5 over whole series in a clause: each law's one offset to Table 5 under each
+    reading of sigma (stress_reading_gap's summary), with its chi2."""
+    summary = reading_gap[1] if reading_gap is not None else pd.DataFrame()
+    if not len(summary):
+        return "no stress reading lowers mu_i (cause 5: sigma = p = tr(s)/3 is below s_zz)"
+    closes = _closing_readings(summary)
+    return "%s (cause 5, each law's one offset over mu_s: %s)" % (
+        "no reading of sigma closes it" if not len(closes) else "only " + ", ".join(
+            "%s with %s" % (r.reading, r.contact_law) for r in closes.itertuples()) + " closes it", "; ".join(
+        "%s %s" % (law, ", ".join("%s %+.3f +- %.3f%s" % (r.reading, r.gap, r.gap_se, " (chi2 %.1f on %d)" % (
+            r.chi2, r.dof) if r.dof > 0 else "") for r in g.itertuples()))
+        for law, g in summary.groupby("contact_law", sort=True)))
+
+
+def _closing_readings(summary):
+    """The (reading, law) offsets of stress_reading_gap's summary that close Table 5's column:
+    within 3 SE of zero, and one constant over mu_s (chi2 p > 0.01 on dof >= 1)."""
+    fits = summary[summary.dof > 0]
+    return fits[(np.abs(fits.gap) < 3 * fits.gap_se) & (chi2_dist.sf(fits.chi2, fits.dof) > 0.01)]
+
+
 def _unexplained_section(screen, counted, setting, z_counts, paper_mu_i, dashpot, loci, gap=None, rolling=None,
-                         phi_c=None, readings=None, lammps_mu_r0=()):
+                         phi_c=None, readings=None, lammps_mu_r0=(), reading_gap=None):
     """What remains unexplained: the effects that count, the provisional ones, and the gap at mu_r 0 and 0.1."""
     md = ["## What remains unexplained", ""]
     if len(counted):
@@ -857,8 +878,8 @@ def _unexplained_section(screen, counted, setting, z_counts, paper_mu_i, dashpot
         for law, g in series.groupby("contact_law", sort=False))) if len(series) else "the gap"
     return md + [
         "- **mu_r 0:** causes 1-4 are readings of eq. 5 and cannot act at mu_r 0, and no model measured at "
-        "mu_r 0 closes %s (each model's, its sign included): no stress reading lowers mu_i (cause 5), no order grows "
-        "(cause 7), the rate's unit cannot (cause 8); the tangential dashpot (cause 6) %s." % (size, dash),
+        "mu_r 0 closes %s (each model's, its sign included): %s, no order grows (cause 7), the rate's unit "
+        "cannot (cause 8); the tangential dashpot (cause 6) %s." % (size, _stress_reading_text(reading_gap), dash),
         ] + list(lammps_mu_r0) + _wall_reading_text(summary, phi_c) + [
         "- **mu_r 0.1:** at the screen's setting %s (the readings side by side, above); %s." % (
             _readings_verdicts(readings), _rolling_gap_text(rolling)), ""]
@@ -995,6 +1016,6 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           + _other_readings_section(rate_unit)
           + _unexplained_section(screen, counted, setting, z_counts, paper_mu_i, dashpot, dashpot_loci, gap, rolling,
                                  phi_c, readings, _lammps_mu_r0_text(lammps_screen, lammps_mu_r0, lammps_base,
-                                                                     paper_mu_r0, z_counts)))
+                                                                     paper_mu_r0, z_counts), reading_gap))
     write_atomic(out, "\n".join(md))
     return "wrote %s (%d variants screened, %d count)" % (out, max(len(screen) - 1, 0), len(counted))

@@ -250,6 +250,13 @@ def test_stress_reading_gap_finds_the_reading_that_closes_the_column():
         None, "", attribution_report.stress_reading_gap({"tau/s_zz": columns["tau/s_zz"]}, paper), "rows"))
     empty_series, empty_summary = attribution_report.stress_reading_gap({}, paper)
     assert empty_series.empty and empty_summary.empty
+    clause = attribution_report._stress_reading_text((series, summary))
+    assert clause.startswith("only tau/p with lammps_paper+keep closes it")
+    assert "lammps_paper+keep tau/s_zz -0.020 +- 0.001 (chi2 0.0 on 2), tau/p +0.000 +- 0.001 (chi2 0.5 on 2)" in clause
+    assert "frictvisco tau/s_zz +0.026 +- 0.003, tau/p" in clause         # one series: no chi2
+    assert "cause 5" in attribution_report._stress_reading_text(None)
+    assert attribution_report._stress_reading_text(attribution_report.stress_reading_gap(
+        {"tau/s_zz": columns["tau/s_zz"]}, paper)).startswith("no reading of sigma closes it")
 
 
 def test_the_wall_share_reading_of_table5s_mu_s_against_hand_values():
