@@ -239,9 +239,13 @@ def mean_cov(a, b, c=5.0):
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     if a.size < 2:
         return float("nan")
-    m = max(iat(a, c)[1], iat(b, c)[1])
-    cab, cba = autocovariance(a, b), autocovariance(b, a)
-    return float(cab[0] + np.sum(cab[1:m + 1]) + np.sum(cba[1:m + 1])) / a.size
+    return _window_sum(a, b, max(iat(a, c)[1], iat(b, c)[1])) / a.size
+
+
+def _window_sum(x, y, m):
+    """c_xy(0) + sum_{t=1}^{m} (c_xy(t) + c_yx(t)): n times the covariance of the means."""
+    cxy, cyx = autocovariance(x, y), autocovariance(y, x)
+    return float(cxy[0] + np.sum(cxy[1:m + 1]) + np.sum(cyx[1:m + 1]))
 
 
 def mean_corr(a, b, c=5.0):
@@ -270,12 +274,8 @@ def mean_corr(a, b, c=5.0):
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     if a.size < 2:
         return float("nan")
-
-    def window_sum(x, y, m):
-        cxy, cyx = autocovariance(x, y), autocovariance(y, x)
-        return float(cxy[0] + np.sum(cxy[1:m + 1]) + np.sum(cyx[1:m + 1]))
     for m in (max(iat(a, c)[1], iat(b, c)[1]), 0):      # 0: the windowed variances summed below zero
-        caa, cbb = window_sum(a, a, m), window_sum(b, b, m)
+        caa, cbb = _window_sum(a, a, m), _window_sum(b, b, m)
         if caa > 0 and cbb > 0:
-            return float(np.clip(window_sum(a, b, m) / math.sqrt(caa * cbb), -1.0, 1.0))
+            return float(np.clip(_window_sum(a, b, m) / math.sqrt(caa * cbb), -1.0, 1.0))
     return float("nan")
