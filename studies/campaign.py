@@ -45,7 +45,7 @@ import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 
 import numpy as np  # noqa: E402
 
-import attribution  # noqa: E402
+import screen  # noqa: E402
 import harness  # noqa: E402
 import parameters as P  # noqa: E402
 import profiles  # noqa: E402
@@ -257,7 +257,7 @@ def throughput_here(results, slowdown=None, engine="yade"):
     tp, source = profiles.throughput(os.path.join(ROOT, "results", "bench.json"))
     cpu = harness.cpu_model()
     committed, named_in_full = {}, False
-    for table in [attribution.LAMMPS_RUN_TABLE] + [eng["table"] for eng in ENGINES.values()]:   # the last wins
+    for table in [screen.LAMMPS_RUN_TABLE] + [eng["table"] for eng in ENGINES.values()]:   # the last wins
         rows = runtable.read(table)
         committed.update(runtable.committed_throughput(rows, cpu, runtable.phi_slowdown(rows)))
         named_in_full = named_in_full or (rows is not None and bool((rows.cpu_model == cpu).any()))
@@ -287,7 +287,7 @@ def screen_cost_ratio(reading):
     -------
     float or None
     """
-    r = reading_cost_ratio(attribution.rows_with_variant(), reading)
+    r = reading_cost_ratio(screen.rows_with_variant(), reading)
     return r[0] if r else None
 
 

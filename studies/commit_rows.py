@@ -28,7 +28,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 
-import attribution  # noqa: E402  (its table's path only: each collect is a fresh process)
+import screen  # noqa: E402  (the screen's tables' paths only: each collect is a fresh process)
 import campaign  # noqa: E402
 from granshear_analysis import runtable  # noqa: E402
 
@@ -38,8 +38,8 @@ SOURCES = [("reproduce", [CAMPAIGN, "collect", "--engine", "yade"], campaign.RUN
            ("confirm", [CAMPAIGN, "collect", "--engine", "yade"], campaign.RUN_TABLE, "Campaign"),
            ("reproduce_lammps", [CAMPAIGN, "collect", "--engine", "lammps"], campaign.ENGINES["lammps"]["table"],
             "Campaign LAMMPS"),
-           ("attribution", [ATTRIBUTION, "collect"], attribution.RUN_TABLE, "Attribution"),
-           ("attribution_lammps", [ATTRIBUTION, "collect", "--engine", "lammps"], attribution.LAMMPS_RUN_TABLE,
+           ("attribution", [ATTRIBUTION, "collect"], screen.RUN_TABLE, "Attribution"),
+           ("attribution_lammps", [ATTRIBUTION, "collect", "--engine", "lammps"], screen.LAMMPS_RUN_TABLE,
             "Attribution LAMMPS")]
 
 
