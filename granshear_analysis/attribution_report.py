@@ -678,7 +678,7 @@ def _readings_section(readings, z_counts, paper_se_text, pairs=None):
     return md
 
 
-def _stress_section(stress, stress_source, reading_gap=None, reading_source=""):
+def _stress_section(stress, stress_source, reading_gap=None, reading_source="", figure=None):
     """Cause 5: the stress readings from the campaign's committed tensors, run by run, then
     over whole series per law against Table 5 (stress_reading_gap)."""
     md = ["## Cause 5: the stress reading", ""]
@@ -700,6 +700,7 @@ def _stress_section(stress, stress_source, reading_gap=None, reading_source=""):
            "(their SEs from the blocks' autocorrelation, a floor "
            "scaled by the seed scatter as in the campaign), Table 5's estimand per reading of sigma, with z "
            "against Table 5 counting the paper's noise:" % reading_source, "", _md(wide.reset_index()), "",
+           ] + (["![Table 5's mu_r 0 column and each law under each reading of sigma](%s)" % figure, ""] if figure else []) + [
            "One offset per law and reading over mu_s (weighted mean of diff; chi2 of a constant on dof):", "",
            _md(summary), ""]
     closes = _closing_readings(summary)
@@ -944,7 +945,8 @@ def _wall_reading_text(summary, phi_c):
 def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None, stress_source="", law_rows=None,
           campaign_col=None, paper_mu_i=None, order=None, rate_unit=None, readings=None, paper_se_text="",
           dashpot=None, dashpot_loci=None, gap=None, rolling=None, phi_c=None, pairs=None, lammps_screen=None,
-          lammps_base="mu_r0_lammps", lammps_mu_r0=(), paper_mu_r0=None, reading_gap=None, reading_source=""):
+          lammps_base="mu_r0_lammps", lammps_mu_r0=(), paper_mu_r0=None, reading_gap=None, reading_source="",
+          reading_figure=None):
     """docs/PAPER_COMPARISON.md from the committed rows, one section function each: the gap
     and its shape over mu_s, the rule and the attribution table, the readings of eq. 5, the stress readings (cause 5),
     the dashpot (cause 6), order (cause 7), other readings (cause 8), what remains unexplained.
@@ -964,6 +966,8 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
         stress_reading_gap: Table 5's mu_r 0 column under each reading of sigma, per law.
     reading_source : str
         The run tables behind reading_gap.
+    reading_figure : str or None
+        Its figure's path relative to the page (plots.stress_readings_column).
     paper_mu_i : float or None
         Table 5's mu_i at the screen's setting.
     order : DataFrame or None
@@ -1010,7 +1014,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           + _screen_section(screen, setting, setting_text, se_target, z_counts)
           + _lammps_screen_section(lammps_screen, lammps_base, setting_text)
           + _readings_section(readings, z_counts, paper_se_text, pairs)
-          + _stress_section(stress, stress_source, reading_gap, reading_source)
+          + _stress_section(stress, stress_source, reading_gap, reading_source, reading_figure)
           + _dashpot_section(law_rows, campaign_col, dashpot, dashpot_loci)
           + _order_section(order, bool(len(screen)) and "poly5" in set(screen.variant))
           + _other_readings_section(rate_unit)

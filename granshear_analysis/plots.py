@@ -565,3 +565,37 @@ def calibration_map(points, shape, post, region, gp, col, target, path, label):
     ax.set_ylabel(r"rolling friction $\mu_r$")
     ax.legend(fontsize=7, loc="upper left")
     return _save(fig, path, label + "  Grey: the surrogate's mu_i.")
+
+
+def stress_readings_column(series, published, path, label, gamma=100.0):
+    """Table 5's mu_r 0 column against mu_s beside each law's whole series under each reading
+    of sigma (attribution_report.stress_reading_gap's series): one colour a law, the readings
+    as marker and line style (filled and solid: the first reading given, the project's s_zz),
+    error bars +- 1 SE; Table 5 in black.
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
+    if series is None or series.empty:
+        return None
+    styles = [("o", "-", None), ("s", "--", "none"), ("^", ":", "none")]
+    readings = list(dict.fromkeys(series.reading))
+    fig, ax = plt.subplots(figsize=(7.0, 5.6))
+    p = published[np.isclose(published.gamma_1_s, gamma) & np.isclose(published.mu_r, 0.0)].sort_values("mu_s")
+    ax.plot(p.mu_s, p.mu_i, "k-", marker="D", lw=2.0, label=r"paper Table 5, $\mu_r$ = 0, %g 1/s" % gamma)
+    for c, (law, g) in enumerate(series.groupby("contact_law", sort=True)):
+        for k, name in enumerate(readings):
+            s = g[g.reading == name].sort_values("mu_s")
+            marker, ls, mfc = styles[k % len(styles)]
+            if len(s):
+                ax.errorbar(s.mu_s + 0.006 * (k - 0.5), s.mu_i, yerr=s.mu_i_se, color="C%d" % c, marker=marker,
+                            ls=ls, mfc=mfc, capsize=2, label="%s, %s" % (law, name))
+    ax.set_xlim(0.0, 1.0)
+    ax.set_xlabel(r"sliding friction $\mu_s$")
+    ax.set_ylabel(r"internal friction $\mu_i$ (-)")
+    ax.set_title(r"$\mu_r$ = 0: Table 5 and each law under each reading of $\sigma$")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)
+    return _save(fig, path, label + "  Error bars: +- 1 SE (propagated from the seed-scaled points).")

@@ -244,7 +244,7 @@ def write_doc(out=DOC):
         attribution_report.write's summary line.
     """
     import campaign
-    from granshear_analysis import attribution_report
+    from granshear_analysis import attribution_report, plots
     camp = runtable.read(campaign.RUN_TABLE)
     lmp = runtable.read(campaign.ENGINES["lammps"]["table"])
     rel = campaign.paper_rel_sd()
@@ -290,6 +290,12 @@ def write_doc(out=DOC):
             "is N 500 and three phi, not Table 5's estimand (N 2000, seven phi); at mu_r 0 the two give %s and %.3f."
             % (se0, rel[0.0], se1, rel[BASE["mu_r"]], "%.3f" % r0.mu_i.iloc[0] if len(r0) else "(no screen row)",
                float(ref.mu_i.iloc[0])))
+    reading_gap = attribution_report.stress_reading_gap(
+        {"tau/" + n: runtable.column(r, rel) for n, r in by_reading.items()}, paper, SETTING["gamma"], len(campaign.PHI))
+    figure = plots.stress_readings_column(
+        reading_gap[0], paper, os.path.join(os.path.dirname(out), "figures", "mu_r0_stress_readings.png"),
+        "Whole mu_r 0 series of the campaign's run tables (N 2000, tc/15, window 3-12, 100 1/s), each reading of sigma "
+        "from the committed blocks.", SETTING["gamma"])
     cols_camp = ["mu_s", "mu_r", "contact_law", "n_phi", "n_runs", "mu_i", "mu_i_se"]
     cols = ["label", "N", "phi", "Z", "q6", "q6_drift"]
     parts = [t.assign(label=label(t))[cols] for t, label in ((screen, lambda t: t.variant),
@@ -315,9 +321,7 @@ def write_doc(out=DOC):
         rolling=rolling_series(series, paper), phi_c=phi_c_beside_table4(every), lammps_screen=an_lmp,
         lammps_base=LAMMPS_BASE, lammps_mu_r0=LAMMPS_MU_R0_READINGS,
         paper_mu_r0=(p0, float(ref.mu_i_se_paper.iloc[0])) if p0 is not None and len(ref) else None,
-        reading_gap=attribution_report.stress_reading_gap(
-            {"tau/" + n: runtable.column(r, rel) for n, r in by_reading.items()}, paper, SETTING["gamma"],
-            len(campaign.PHI)),
+        reading_gap=reading_gap, reading_figure=os.path.relpath(figure, os.path.dirname(out)) if figure else None,
         reading_source="%s; the blocks' s_zz is the window's to %.1g at most, relative" % (
             " and ".join("%s, %d runs" % (os.path.relpath(t, ROOT), len(runtable.read_rows(t))) for t in tables),
             block_agreement))

@@ -222,7 +222,7 @@ def test_gap_over_mu_s_against_hand_values():
     assert empty_rows.empty and empty_summary.empty
 
 
-def test_stress_reading_gap_finds_the_reading_that_closes_the_column():
+def test_stress_reading_gap_finds_the_reading_that_closes_the_column(tmp_path):
     """Two readings of sigma over one law's whole series at mu_s 0.1, 0.5, 0.9: "s_zz" sits
     0.02 below Table 5 (0.260, 0.340, 0.373) at each (one offset, chi2 0, but not zero), "p"
     on it; the section names p with that law as the reading that closes the column, and only
@@ -250,6 +250,11 @@ def test_stress_reading_gap_finds_the_reading_that_closes_the_column():
         None, "", attribution_report.stress_reading_gap({"tau/s_zz": columns["tau/s_zz"]}, paper), "rows"))
     empty_series, empty_summary = attribution_report.stress_reading_gap({}, paper)
     assert empty_series.empty and empty_summary.empty
+    from granshear_analysis import plots
+    figure = plots.stress_readings_column(series, paper, str(tmp_path / "f.png"), "caption")
+    assert figure and os.path.getsize(figure) > 10000
+    assert plots.stress_readings_column(empty_series, paper, str(tmp_path / "g.png"), "caption") is None
+    assert "![" in "\n".join(attribution_report._stress_section(None, "", (series, summary), "rows", "f.png"))
     clause = attribution_report._stress_reading_text((series, summary))
     assert clause.startswith("only tau/p with lammps_paper+keep closes it")
     assert "lammps_paper+keep tau/s_zz -0.020 +- 0.001 (chi2 0.0 on 2), tau/p +0.000 +- 0.001 (chi2 0.5 on 2)" in clause
