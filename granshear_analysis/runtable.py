@@ -87,7 +87,8 @@ def record_law(record):
 def cost_law(params, scene_law=None):
     """The key a run's speed is known by: its series_law, joined by "rolling" where mu_r > 0
     runs the default elastic-plastic rolling spring (a rolling law not in REFERENCE_ROLLING):
-    LAMMPS's rolling sds costs 3-6 x its mu_r 0 step here, so the two cannot share a rate.
+    the campaign's LAMMPS runs with rolling sds made a third of the particle-steps/s of its
+    mu_r 0 runs, so the two cannot share a rate.
 
     Parameters
     ----------
@@ -277,22 +278,30 @@ def _blocks_in(strain_from, start, end):
 NORMAL_STRESS = ("s_zz", "p")     # the readings of sigma: the normal stress on the shear plane, tr(s)/3
 
 
+_STAT_PREFIXES = ("tau_", "sigma_", "p_", "mu_app", "cov_tau")     # flatten's window statistics
+
+
+def _check_normal(normal):
+    """Refuse a reading of sigma that is not one of NORMAL_STRESS."""
+    if normal not in NORMAL_STRESS:
+        raise ValueError("normal: %r is not one of %s" % (normal, ", ".join(NORMAL_STRESS)))
+
+
 def _normal_blocks(b, normal):
     """The blocks' normal stress under one reading: s_zz, or p = (s_xx + s_yy + s_zz)/3."""
+    _check_normal(normal)
     if normal == "s_zz":
         return np.asarray(b["s_zz"], dtype=float)
-    if normal == "p":
-        return sum(np.asarray(b[c], dtype=float) for c in ("s_xx", "s_yy", "s_zz")) / 3.0
-    raise ValueError("normal: %r is not one of %s" % (normal, ", ".join(NORMAL_STRESS)))
+    return sum(np.asarray(b[c], dtype=float) for c in ("s_xx", "s_yy", "s_zz")) / 3.0
 
 
 def block_window(row, start, end, normal="s_zz"):
     """One run's tau = -s_yz and sigma over [start, end] of gamma*t from its committed block
     means (every 0.25 of strain, BLOCK_STRAIN), weighted by their sample counts; sigma is
     s_zz (the project's reading) or p = tr(s)/3 (`normal`, NORMAL_STRESS).  The SEs from the
-    block means' integrated autocorrelation (iat_se), the covariance of the two means
-    their correlation (mean_corr) times those SEs, and tau/sigma's SE by the delta method over the blocks (ratio_se): the grain
-    is coarse, so these are floors like a run's own SE.
+    block means' integrated autocorrelation (iat_se); the covariance of the two means their
+    correlation (mean_corr) times those SEs; tau/sigma's SE by the delta method over the
+    blocks (ratio_se).  The grain is coarse, so these are floors like a run's own SE.
 
     Returns
     -------
@@ -338,12 +347,11 @@ def reading_rows(rows, normal, window=None):
         (the _se_iat columns equal to the _se ones), cov_tau_sigma_Pa2, mu_app and its SEs
         under the reading, and normal_stress; rows without blocks in the window are dropped.
     """
-    if normal not in NORMAL_STRESS:
-        raise ValueError("normal: %r is not one of %s" % (normal, ", ".join(NORMAL_STRESS)))
+    _check_normal(normal)
     out = []
     for row in rows:
         bw = block_window(row, *(window or window_bounds(row.get("main_window", MAIN_WINDOW))), normal=normal)
-        if not bw["n_blocks"] or not math.isfinite(bw["sigma_Pa"]):
+        if not math.isfinite(bw["sigma_Pa"]):          # no blocks in the window
             continue
         rec = {k: v for k, v in flatten(row).items() if not k.startswith(_STAT_PREFIXES)}
         for q in ("tau", "sigma"):
@@ -354,9 +362,6 @@ def reading_rows(rows, normal, window=None):
         rec["mu_app_se_iat"], rec["normal_stress"] = bw["mu_app_se"], normal
         out.append(rec)
     return pd.DataFrame(out)
-
-
-_STAT_PREFIXES = ("tau_", "sigma_", "p_", "mu_app", "cov_tau")     # flatten's window statistics
 
 
 def block_drift(row, column, start, end):

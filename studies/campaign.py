@@ -83,8 +83,8 @@ RUN_TABLE = os.path.join(HERE, "reference", "table5_runs.jsonl")
 # a tenth of cohfrict's cost here.  Beside it, as in YADE's STAGES (the rule of issue 19), eq. 5
 # on the own spin with the paper's dashpots (granshear/lsd own_spin) at the paper's dt, the one it
 # needs (settings.LAMMPS_OWN_SPIN_DT_FRAC): 3.3 x the steps; each mu_s's own-spin series runs
-# after its default one, so that the two readings meet at mu_s 0.5 first.  Stage 3 (more seeds) is YADE's.  Stages 5 and 6 test
-# readings of the mu_r 0 gap with no free constant (issue 20): 5, Table 5's mu_s as the
+# after its default one, so that the two readings meet at mu_s 0.5 first.  Stage 3 (more
+# seeds) is YADE's.  Stages 5 and 6 test readings of the mu_r 0 gap with no free constant (issue 20): 5, Table 5's mu_s as the
 # particle-particle friction at the paper's particle-wall share, 0.6 x its mu_s (0.3 is stage
 # 1's own series); 6, stage 1's column with the tangential spring kept on sliding (eqs. 3-4
 # read with u_t the whole tangential displacement; build/lmp_granshear, about 1.5 x the cost).
