@@ -75,19 +75,20 @@ RUN_TABLE = os.path.join(HERE, "reference", "table5_runs.jsonl")
 # sheared in LAMMPS with hooke + linear_history and both dashpots: the paper's model at
 # mu_r = 0), into a table of its own.  LAMMPS's shear keeps no checkpoint: a line cut by the
 # time limit starts again, so none is started that does not fit.
-# LAMMPS's series per stage as (mu_r, model: the YADE law its cell is packed with, joined by
-# the rolling law of a reference reading, mu_s, the setting's changes from SETTING), run in
-# that order, each series whole before the next.  At mu_r > 0 LAMMPS adds its rolling sds,
-# matched to cohfrict's spring and eq. 5's cap (lammps_export.pair_coeff): the default reading
-# of eq. 5 with both dashpots, so its mu_r 0 -> 0.1 effect is measured within one law at about
-# a tenth of cohfrict's cost here.  Beside it, as in YADE's STAGES (the rule of issue 19), eq. 5
-# on the own spin with the paper's dashpots (granshear/lsd own_spin) at the paper's dt, the one it
-# needs (settings.LAMMPS_OWN_SPIN_DT_FRAC): 3.3 x the steps; each mu_s's own-spin series runs
-# after its default one, so that the two readings meet at mu_s 0.5 first.  Stage 3 (more
-# seeds) is YADE's.  Stages 5 and 6 test readings of the mu_r 0 gap with no free constant (issue 20): 5, Table 5's mu_s as the
-# particle-particle friction at the paper's particle-wall share, 0.6 x its mu_s (0.3 is stage
-# 1's own series); 6, stage 1's column with the tangential spring kept on sliding (eqs. 3-4
-# read with u_t the whole tangential displacement; build/lmp_granshear, about 1.5 x the cost).
+# LAMMPS's series per stage as (mu_r, model: the YADE law its cell is packed with, joined by the
+# rolling law of a reference reading, mu_s, the setting's changes from SETTING), run in that
+# order, each series whole before the next.  At mu_r > 0 LAMMPS adds its rolling sds, matched to
+# cohfrict's spring and eq. 5's cap (lammps_export.pair_coeff): the default reading of eq. 5
+# with both dashpots, so its mu_r 0 -> 0.1 effect is measured within one law at about a tenth of
+# cohfrict's cost here.  Beside it, as in YADE's STAGES (the rule of issue 19), eq. 5 on the own
+# spin with the paper's dashpots (granshear/lsd own_spin) at the paper's dt, the one it needs
+# (settings.LAMMPS_OWN_SPIN_DT_FRAC): 3.3 x the steps; each mu_s's own-spin series runs after
+# its default one, so that the two readings meet at mu_s 0.5 first.  Stage 3 (more seeds) is
+# YADE's.  Stages 5 and 6 test readings of the mu_r 0 gap with no free constant (issue 20): 5,
+# Table 5's mu_s as the particle-particle friction at the paper's particle-wall share, 0.6 x its
+# mu_s (0.3 is stage 1's own series); 6, stage 1's column with the tangential spring kept on
+# sliding (eqs. 3-4 read with u_t the whole tangential displacement; build/lmp_granshear, about
+# 1.5 x the cost).
 WALL_MU_S = tuple(m for m in (round(species.WALL_FRICTION_SHARE * v, 6) for v in MU_S) if m not in MU_S)
 LAMMPS_OWN_SPIN = dict(dt_frac=settings.LAMMPS_OWN_SPIN_DT_FRAC)
 # stage 6's order: the screen's mu_s, then the ends, where the spring reset has no gap to
