@@ -546,9 +546,10 @@ def append(path, new_rows, design=None):
     return added
 
 
-def collect(folder, path, design, windows=WINDOWS):
+def collect(folder, path, design, windows=WINDOWS, defect=None):
     """Append to the run table the rows of the complete runs of `folder` that it lacks and the
-    design holds (written atomically; a held row is never replaced).
+    design holds (written atomically; a held row is never replaced), but for those `defect`
+    names a defect of (a law since found wrong: its runs stay in results/, out of the table).
 
     Parameters
     ----------
@@ -559,6 +560,8 @@ def collect(folder, path, design, windows=WINDOWS):
     design : dict
         {key: validated params}; a run whose parameters differ from its line is refused.
     windows : tuple of (float, float)
+    defect : callable or None
+        defect(result) -> str or None: why a result may not make a row.
 
     Returns
     -------
@@ -570,7 +573,8 @@ def collect(folder, path, design, windows=WINDOWS):
     RunTableError
     """
     held = {r["key"] for r in read_rows(path)}
-    new = [run_row(r, key, windows) for key, r in results.complete(folder) if key not in held and key in design]
+    new = [run_row(r, key, windows) for key, r in results.complete(folder)
+           if key not in held and key in design and not (defect and defect(r))]
     return append(path, new, design)
 
 

@@ -24,6 +24,7 @@ import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+import lammps_export as lx  # noqa: E402
 import parameters as P  # noqa: E402
 import profiles  # noqa: E402
 import settings  # noqa: E402
@@ -230,7 +231,7 @@ def collect(results, engine="yade"):
     list of str
     """
     table, index = (LAMMPS_RUN_TABLE, lammps_design_index()) if engine == "lammps" else (RUN_TABLE, design_index())
-    added = runtable.collect(results, table, {k: p for k, (_, p) in index.items()}, WINDOWS)
+    added = runtable.collect(results, table, {k: p for k, (_, p) in index.items()}, WINDOWS, defect=lx.result_defect)
     print("granshear: %s + %d rows (%s)" % (os.path.relpath(table, ROOT), len(added), ", ".join(added)))
     return added
 

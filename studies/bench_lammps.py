@@ -13,9 +13,10 @@ scene's shear from that state, in ROUNDS interleaved rounds (the median is repor
 * granular + rolling sds   the same with its rolling spring at mu_r 0.1 (the default reading of eq. 5)
 * granular + Python spin   the same with eq. 5 on the own spin in LAMMPS's Python (lammps_own_spin)
 * lsd truncate             build/lmp_granshear's granshear/lsd, the spring reset (as granular)
+* lsd truncate + rolling   the same with its rolling spring (the scene's mu_r > 0: pair granular's
+                           rolling sds with the displacement kept the same from either atom)
 * lsd truncate + own spin  the same with eq. 5 on the own spin in the pair's C++ (the scene's)
-* lsd keep                 the spring kept on sliding
-* lsd keep + own spin
+* lsd keep                 the spring kept on sliding; + rolling, + own spin as above
 
 It prints ms a step, particle-steps/s and the ratio to the base, and writes them to --out.
 A figure, not an assertion: machines here are shared and noisy.  Run by `make bench-lammps`.
@@ -53,6 +54,7 @@ def pairs(mu_r=SCENE_PARAMS["mu_r"]):
            ("granular + Python spin", granular[0], granular[1], None, 0.0)]      # None: the reference's lines
     for spring in ("truncate", "keep"):
         out.append(("lsd %s" % spring, lx.GRANSHEAR_LMP, "granshear/lsd " + spring, "", 0.0))
+        out.append(("lsd %s + rolling" % spring, lx.GRANSHEAR_LMP, "granshear/lsd " + spring, "", mu_r))
         exe, style = lx.pair_style(spring, (mu_r, True))
         out.append(("lsd %s + own spin" % spring, exe, style, lx.OWN_SPIN_LINES, 0.0))
     return out

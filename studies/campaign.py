@@ -47,6 +47,7 @@ import numpy as np  # noqa: E402
 
 import screen  # noqa: E402
 import harness  # noqa: E402
+import lammps_export as lx  # noqa: E402
 import parameters as P  # noqa: E402
 import profiles  # noqa: E402
 import run_batch  # noqa: E402
@@ -389,7 +390,7 @@ def collect(results, engine="yade"):
     table_path = ENGINES[engine]["table"]
     design_lines = {P.run_name(p): p for p in design(sorted(LAMMPS_STAGES) if engine == "lammps" else (1, 2, 4),
                                                        engine=engine)}
-    added = runtable.collect(results, table_path, design_lines)
+    added = runtable.collect(results, table_path, design_lines, defect=lx.result_defect)
     for key in added:
         print("granshear: run table + %s" % key)
     print("granshear: %s holds %d runs (%d added)" % (os.path.relpath(table_path, ROOT),

@@ -333,6 +333,30 @@ def test_lammps_column_design_and_rows():
         rt.check_row(dict(old, key=P.run_name(k)), {P.run_name(k): k})
 
 
+def test_collect_leaves_out_the_reversed_rolling_spring(tmp_path):
+    """A LAMMPS run at mu_r 0.1 sheared by pair granular's rolling sds (its displacement reversed
+    on re-sorting, lammps_export.result_defect) makes no row; the same line by granshear/lsd's
+    rolling spring does; mu_r 0 by pair granular is not touched."""
+    import lammps_export as lx
+    folder = tmp_path / "res"
+    folder.mkdir()
+    roll, plain = (campaign.design([2], engine="lammps")[0], campaign.design([1], engine="lammps")[0])
+    contact = {"engine": "lammps", "law": "lammps_paper", "packing_law": "cohfrict", "deviation_from_paper": "x",
+               "dashpots": "normal+tangential", "rolling_law": "rolling_sds", "pair_style": "granular"}
+    for p, c in ((roll, contact), (plain, dict(contact, rolling_law="none", packing_law="frictvisco"))):
+        r = fake_result(p)
+        r["scene"], r["contact"] = "lammps_shear", c
+        (folder / (P.run_name(p) + ".json")).write_text(json.dumps(r))
+    table = str(tmp_path / "t.jsonl")
+    design = {P.run_name(p): p for p in (roll, plain)}
+    assert "reversed" in lx.result_defect(dict(fake_result(roll), scene="lammps_shear", contact=contact))
+    assert rt.collect(str(folder), table, design, defect=lx.result_defect) == [P.run_name(plain)]
+    fixed = json.loads((folder / (P.run_name(roll) + ".json")).read_text())
+    fixed["contact"]["pair_style"] = "granshear/lsd truncate"
+    (folder / (P.run_name(roll) + ".json")).write_text(json.dumps(fixed))
+    assert rt.collect(str(folder), table, design, defect=lx.result_defect) == [P.run_name(roll)]
+
+
 def test_the_one_result_reader_on_complete_incomplete_and_half_written_files(tmp_path):
     """granshear_analysis.results: a complete, an interrupted, a half-written (cut short,
     not JSON) and a foreign file, a checkpoint and a live run's temporary file beside them."""

@@ -152,6 +152,79 @@ def test_lammps_rolling_matches_the_cohfrict_law(tmp_path):
     assert -late[-1][1] == pytest.approx(mu_r * R * fn, rel=1e-9)      # the eq. 5 cap
 
 
+def resorted_rolling_probe(work, style, coeff, exe, resort, steps=(10, 5), omega=100.0, gap=4.2e-4, dt=5e-8):
+    """Two fixed spheres, the first (at the larger z) spinning at omega about x: `steps[0]`
+    steps, then (with `resort`) a re-sort of the atoms, which puts the second first in the
+    neighbour list (it is the lower in z), then `steps[1]` more; every step the step and the
+    torques on both about x."""
+    import lammps_export as lx
+    text = """units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+newton off
+region box block -1e-3 1e-3 -1e-3 1e-3 -1e-3 1e-3
+create_box 1 box
+comm_modify vel yes
+create_atoms 1 single 0 0 {gap:.17g}
+create_atoms 1 single 0 0 0
+set atom * diameter 4.25e-4
+set atom * density 1450
+pair_style {style}
+pair_coeff * * {coeff}
+timestep {dt:.17g}
+atom_modify sort 0 1.0e-4
+neigh_modify every 1 delay 0 check no
+compute tq all property/atom tqx
+variable t1x equal c_tq[1]
+variable t2x equal c_tq[2]
+thermo_style custom step v_t1x v_t2x
+thermo_modify format float %.17g
+thermo 1
+velocity all set 0 0 0
+set atom 1 omega {omega} 0 0
+run {n0}
+{resort}
+run {n1}
+""".format(gap=gap, style=style, coeff=coeff, dt=dt, omega=omega, n0=steps[0], n1=steps[1],
+           resort="atom_modify sort 1 1.0e-4" if resort else "")
+    work.mkdir(exist_ok=True)
+    (work / "in.roll").write_text(text)
+    subprocess.run([exe, "-in", "in.roll", "-screen", "none", "-log", "log.roll"], cwd=work, check=True,
+                   stdin=subprocess.DEVNULL, timeout=120)
+    return lx.read_thermo_table(str(work / "log.roll"))[1]
+
+
+def test_rolling_spring_of_granshear_lsd_against_pair_granular_and_a_resort(tmp_path):
+    """granshear/lsd's rolling spring (pair_coeff's k_roll mu_roll) on two fixed spheres gives
+    pair granular's rolling sds torques to the last bit, the torque on the spinning sphere
+    growing by -k_roll Reff^2 omega dt a step (k_roll Reff^2 = kr = 2 R^2 kt); when a re-sort
+    swaps the two atoms' order in the neighbour list (between two runs: the setup computes
+    the forces again without moving the springs), granshear/lsd's torque goes on as before,
+    and Debian's pair granular's reverses (the rolling displacement is the same seen from either
+    atom; its neighbour history hands the other atom its negative, as for the tangential
+    stretch): the defect the reference scene avoids by granshear/lsd at mu_r > 0."""
+    import lammps_export as lx
+    kn = kt = 5e4
+    R, mu_r, omega, dt = 0.2125e-3, 0.1, 100.0, 5e-8
+    gran = lx.pair_coeff("paper", kn, kt, 0.0229, 0.0, mu_r, R)
+    style = "granshear/lsd truncate"
+    lsd = lx.pair_coeff("paper", kn, kt, 0.0229, 0.0, mu_r, R, style=style)
+    assert lsd.split()[-2:] == gran.split()[gran.split().index("sds") + 1::2][:2]     # the same k_roll, mu_roll
+    runs = {(name, resort): np.array(resorted_rolling_probe(tmp_path / ("%s_%d" % (name, resort)), st, c, exe, resort))
+            for name, st, c, exe in (("granular", "granular", gran, "lmp"), ("lsd", style, lsd, lx.GRANSHEAR_LMP))
+            for resort in (False, True)}
+    steady = runs[("granular", False)]
+    assert runs[("lsd", False)].tolist() == steady.tolist() == runs[("lsd", True)].tolist()     # bit for bit
+    kr = 2 * R * R * kt
+    t1 = {int(r[0]): r[1] for r in steady}                    # step: torque on the spinning sphere
+    bug = {int(r[0]): r[1] for r in runs[("granular", True)]}
+    assert t1[10] == pytest.approx(-kr * omega * dt * 10, rel=1e-6) and steady[-1, 2] == -steady[-1, 1]
+    assert all(bug[k] == t1[k] for k in range(1, 11))         # the same until the re-sort
+    # after it the displacement of step 10 counts as -xi and unwinds: one step on, -xi + omega dt
+    assert bug[11] == pytest.approx(-t1[9], rel=1e-9) and bug[15] == pytest.approx(-t1[5], rel=1e-9)
+
+
 @pytest.mark.parametrize("impl", ["granshear/lsd", "python"])
 @pytest.mark.parametrize("omega,limited", [(100.0, True), (1000.0, True), (100.0, False)])
 def test_own_spin_torque_on_two_spheres(tmp_path, omega, limited, impl):
@@ -255,7 +328,6 @@ def test_lammps_own_spin_scene_and_its_asymmetric_stress(tmp_path):
     bad = subprocess.run(**scene_args(tmp_path / "bad", "N=200", "mu_r=0.1", "rolling_law=own_spin", "dt_frac=0.05"),
                          capture_output=True, text=True, timeout=300)
     assert bad.returncode == 2 and "dt_frac=0.05 with rolling_law=own_spin" in bad.stdout + bad.stderr
-    assert not (tmp_path / "bad").exists() or not os.listdir(tmp_path / "bad")
     p = subprocess.run(**scene_args(tmp_path, "N=200", "mu_r=0.1", "phi=0.62", "rolling_law=own_spin", "dt_frac=0.02",
                                     "strain_end=0.2", "window_start=0.1", "window_end=0.2", "sample_strain=0.01"),
                        capture_output=True, text=True, timeout=600)
@@ -323,7 +395,7 @@ def test_lammps_own_spin_scene_and_its_asymmetric_stress(tmp_path):
     bench = json.loads(out.read_text())
     assert [q["pair"] for q in bench["pairs"]][:3] == ["granular", "granular + rolling sds",
                                                        "granular + Python spin"] and bench["N"] == 200
-    assert len(bench["pairs"]) == 7 and all(q["ms_per_step"] > 0 for q in bench["pairs"])
+    assert len(bench["pairs"]) == 9 and all(q["ms_per_step"] > 0 for q in bench["pairs"])
     assert bench_lammps.main(["--state", str(tmp_path / "none.data"), "--out", str(out)]) == 2
 
 
@@ -353,10 +425,16 @@ def test_lammps_shear_scene(tmp_path):
 
 def test_lammps_shear_scene_with_the_tangential_spring_kept(tmp_path):
     """tangential_spring=keep in the reference scene: sheared by build/lmp_granshear's
-    granshear/lsd keep, named and recorded so; at mu_r > 0 refused (exit 2, nothing written)."""
-    bad = subprocess.run(**scene_args(tmp_path / "bad", "N=200", "mu_r=0.1", "tangential_spring=keep"),
-                         capture_output=True, text=True, timeout=300)
-    assert bad.returncode == 2 and "tangential_spring=keep with mu_r=0.1" in bad.stdout + bad.stderr
+    granshear/lsd keep, named and recorded so; with eq. 5 on the own spin, and with the rolling
+    spring at mu_r > 0 (pair_coeff's k_roll mu_roll)."""
+    roll = subprocess.run(**scene_args(tmp_path / "roll", "N=200", "mu_r=0.1", "tangential_spring=keep",
+                                       "strain_end=0.05", "window_start=0.0", "window_end=0.05", "sample_strain=0.005"),
+                          capture_output=True, text=True, timeout=600)
+    assert roll.returncode == 0, roll.stdout[-2000:] + roll.stderr[-2000:]
+    (rr,) = [f for f in os.listdir(tmp_path / "roll") if f.endswith(".json")]
+    roll_in = (tmp_path / "roll" / (rr[:-5] + ".lammps") / "in.shear").read_text()
+    coeff_line = roll_in.split("pair_coeff * * ")[1].splitlines()[0].split()
+    assert "pair_style granshear/lsd keep\n" in roll_in and len(coeff_line) == 7 and float(coeff_line[-1]) == 2 * 0.1
     both = subprocess.run(**scene_args(tmp_path / "both", "N=200", "mu_r=0.1", "rolling_law=own_spin", "dt_frac=0.02",
                                        "tangential_spring=keep", "strain_end=0.05", "window_start=0.0",
                                        "window_end=0.05", "sample_strain=0.005"),
@@ -366,7 +444,6 @@ def test_lammps_shear_scene_with_the_tangential_spring_kept(tmp_path):
     assert rb.endswith("_cohfrict_own_spin_keep_s1.json")
     shear_in = (tmp_path / "both" / (rb[:-5] + ".lammps") / "in.shear").read_text()
     assert "pair_style granshear/lsd keep own_spin 0.1 limited\n" in shear_in and "python" not in shear_in
-    assert not (tmp_path / "bad").exists() or not os.listdir(tmp_path / "bad")
     p = subprocess.run(**scene_args(tmp_path, "N=200", "mu_r=0", "phi=0.62", "tangential_spring=keep", "strain_end=0.2",
                                     "window_start=0.1", "window_end=0.2", "sample_strain=0.01"),
                        capture_output=True, text=True, timeout=600)

@@ -88,13 +88,15 @@ def write_data(path, h, pos, vel, spin, rad, mass):
 
 # LAMMPS with the pair style granshear/lsd (yade_scripts/lammps_pair/lmp_granshear.cpp, built by
 # `make setup-lammps`, or by ensure_granshear_lmp in a clean worktree): the paper's contact with
-# the tangential spring kept on sliding
+# the tangential spring kept or reset, eq. 5 on the own spin, the rolling spring
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 GRANSHEAR_LMP = os.path.join(REPO, "build", "lmp_granshear")
-# granshear/lsd's version, raised when its speed changes (a run's rows carry it, and the
-# committed throughput takes the latest version's): 2, the stretches in per-tag lists and eq. 5
-# on the own spin in its C++ (1: a hash map of stretches, the own-spin torque in LAMMPS's Python)
-GRANSHEAR_LSD_VERSION = 2
+# granshear/lsd's version, raised when its speed or its physics changes (a run's rows carry it,
+# and the committed throughput takes the latest version's): 3, pair granular's rolling spring
+# with its displacement the same from either atom (the scene's mu_r > 0 default); 2, the
+# stretches in per-tag lists and eq. 5 on the own spin in its C++ (1: a hash map of stretches,
+# the own-spin torque in LAMMPS's Python)
+GRANSHEAR_LSD_VERSION = 3
 
 
 def ensure_granshear_lmp():
@@ -112,10 +114,13 @@ def ensure_granshear_lmp():
     return None if r.returncode == 0 and os.path.exists(GRANSHEAR_LMP) else (r.stdout + r.stderr)[-1500:]
 
 
-def pair_style(tangential_spring="truncate", own_spin=None):
-    """(LAMMPS executable, pair_style) of a tangential spring reading and an own-spin torque:
-    LAMMPS's pair granular for truncate without one, else build/lmp_granshear's granshear/lsd
-    (the spring kept or reset, and eq. 5 on each particle's own spin in the pair's C++).
+def pair_style(tangential_spring="truncate", own_spin=None, rolling_spring=False):
+    """(LAMMPS executable, pair_style) of a tangential spring reading, an own-spin torque and
+    a rolling spring: LAMMPS's pair granular for truncate without either, else
+    build/lmp_granshear's granshear/lsd (the spring kept or reset, eq. 5 on each particle's own
+    spin in the pair's C++, or pair granular's rolling sds with its displacement kept the same
+    from either atom: Debian's pair granular reverses it whenever a contact's atoms swap order
+    in the neighbour list, lmp_granshear.cpp).
 
     Parameters
     ----------
@@ -124,6 +129,9 @@ def pair_style(tangential_spring="truncate", own_spin=None):
     own_spin : (float, bool) or None
         (mu_r, limited): eq. 5 on the own spin, its torque limited to what stops the spin in one
         step (rolling_law own_spin) or as written (own_spin_literal); None: no such torque.
+    rolling_spring : bool
+        The elastic-plastic rolling spring (mu_r > 0, the default reading of eq. 5), whose
+        coefficients pair_coeff gives; not with own_spin.
 
     Returns
     -------
@@ -131,12 +139,35 @@ def pair_style(tangential_spring="truncate", own_spin=None):
     """
     if tangential_spring not in ("truncate", "keep"):
         raise ValueError("tangential_spring %r: allowed truncate, keep" % tangential_spring)
-    if tangential_spring == "truncate" and own_spin is None:
+    if rolling_spring and own_spin is not None:
+        raise ValueError("a rolling spring and eq. 5 on the own spin are two readings of one torque: one at a time")
+    if tangential_spring == "truncate" and own_spin is None and not rolling_spring:
         return "lmp", "granular"
     style = "granshear/lsd " + tangential_spring
     if own_spin is not None:
         style += " own_spin %r %s" % (float(own_spin[0]), "limited" if own_spin[1] else "literal")   # repr: exact
     return GRANSHEAR_LMP, style
+
+
+def result_defect(result):
+    """Why a reference-scene result may not stand as the paper's model, or None: a run at
+    mu_r > 0 sheared by Debian's pair granular with its rolling sds, whose rolling displacement
+    reverses whenever a contact's atoms swap order in the neighbour list (lmp_granshear.cpp;
+    the scene has used granshear/lsd's rolling spring since GRANSHEAR_LSD_VERSION 3).
+
+    Parameters
+    ----------
+    result : dict
+        A result file's content.
+
+    Returns
+    -------
+    str or None
+    """
+    c = result.get("contact") or {}
+    if result.get("scene") == "lammps_shear" and c.get("rolling_law") == "rolling_sds" and c.get("pair_style") == "granular":
+        return "pair granular's rolling sds, its displacement reversed on re-sorting"
+    return None
 
 
 def is_granshear(style):
@@ -168,24 +199,23 @@ def pair_coeff(physics, kn, kt, cn, mu_s, mu_r=0.0, R=None, alpha_kr=2.0, style=
     R : float or None
     alpha_kr : float
     style : str
-        granular, or granshear/lsd's (kn cn kt, the tangential dashpot's ratio 1, mu_s: the
-        paper's physics with mu_r 0 here, for the pair has no rolling spring; eq. 5 on the own
-        spin is in its pair_style).
+        granular, or granshear/lsd's (kn cn kt, the tangential dashpot's ratio 1, mu_s, and at
+        mu_r > 0 the same rolling spring's k_roll mu_roll; eq. 5 on the own spin is in its
+        pair_style, and then mu_r here is 0).
 
     Returns
     -------
     str
     """
+    k_roll, mu_roll = alpha_kr * R * R * kt / (R / 2.0) ** 2 if mu_r > 0 else 0.0, 2.0 * mu_r
     if is_granshear(style):
-        if physics != "paper" or mu_r > 0:
-            raise ValueError("pair_style %s: the paper's physics at mu_r 0 only (granshear/lsd has no"
-                             " rolling spring)" % style)
-        return "%.17g %.17g %.17g 1.0 %.17g" % (kn, cn, kt, mu_s)
+        if physics != "paper":
+            raise ValueError("pair_style %s: the paper's physics only" % style)
+        return "%.17g %.17g %.17g 1.0 %.17g%s" % (kn, cn, kt, mu_s, " %.17g %.17g" % (k_roll, mu_roll) if mu_r > 0 else "")
     if physics == "frictvisco":
         return "hooke %.17g %.17g tangential linear_history %.17g 0.0 %.17g damping velocity" % (kn, cn, kt, mu_s)
     if physics == "paper":
-        r_eff = R / 2.0
-        roll = (" rolling sds %.17g 0.0 %.17g" % (alpha_kr * R * R * kt / r_eff ** 2, 2.0 * mu_r)) if mu_r > 0 else ""
+        roll = (" rolling sds %.17g 0.0 %.17g" % (k_roll, mu_roll)) if mu_r > 0 else ""
         return ("hooke %.17g %.17g tangential linear_history %.17g 1.0 %.17g%s damping velocity limit_damping"
                 % (kn, cn, kt, mu_s, roll))
     raise ValueError("physics %r: allowed frictvisco, paper" % physics)

@@ -9,12 +9,14 @@ Phases:
 2. export       the packed cell to a LAMMPS data file (lammps_export.wrapped_state);
 3. shear        in LAMMPS (Debian's lmp): pair_style granular with the paper-like model
                 (hooke + normal dashpot cn, linear_history kt with the tangential dashpot
-                cs = cn, the normal force clipped at 0, rolling sds with the eq. 5 cap
-                mu_r R abs(Fn) when mu_r > 0: lammps_export.pair_coeff('paper')), the same dt,
-                fix deform yz erate gamma remap v, up to gamma*t = strain_end.  With
-                tangential_spring keep (mu_r 0 or own_spin) the pair is build/lmp_granshear's
-                granshear/lsd keep instead: the same contact with the tangential spring kept on
-                sliding (the force capped only; yade_scripts/lammps_pair).  With
+                cs = cn, the normal force clipped at 0: lammps_export.pair_coeff('paper')), the
+                same dt, fix deform yz erate gamma remap v, up to gamma*t = strain_end.  At
+                mu_r > 0 the pair is build/lmp_granshear's granshear/lsd (yade_scripts/lammps_pair):
+                the same contact with pair granular's rolling sds and the eq. 5 cap mu_r R abs(Fn),
+                whose displacement it keeps the same from either atom (Debian's pair granular
+                reverses it when a contact's atoms swap order in the neighbour list).  With
+                tangential_spring keep it is granshear/lsd keep: the same contact with the
+                tangential spring kept on sliding (the force capped only).  With
                 rolling_law own_spin (or own_spin_literal) eq. 5 acts on each particle's own
                 spin instead of rolling sds: granshear/lsd's own_spin (in C++; lammps_own_spin.py,
                 LAMMPS's Python, is the reference it reproduces), packed in YADE with rolling_ref's
@@ -68,12 +70,8 @@ class LammpsShear(LeesEdwardsShear):
         super().__init__()                    # the parameters: refused first (exit 2) if invalid
         p, dv = self.p, self.dv
         self.own_spin = p["rolling_law"] in ("own_spin", "own_spin_literal")
-        if p["tangential_spring"] == "keep" and p["mu_r"] > 0 and not self.own_spin:
-            harness.refuse(P.ParameterError("tangential_spring=keep with mu_r=%g: granshear/lsd has no rolling"
-                                            " resistance (mu_r 0, or eq. 5 on the own spin: rolling_law=own_spin)"
-                                            % p["mu_r"]))
         self.lmp, style = lx.pair_style(p["tangential_spring"], (p["mu_r"], p["rolling_law"] == "own_spin")
-                                        if self.own_spin else None)
+                                        if self.own_spin else None, rolling_spring=p["mu_r"] > 0 and not self.own_spin)
         failed = lx.ensure_granshear_lmp() if lx.is_granshear(style) else None
         if failed or not shutil.which(self.lmp):
             harness.refuse(P.ParameterError("lammps_shear with pair_style %s needs %s: `make setup-lammps`"
@@ -100,7 +98,8 @@ class LammpsShear(LeesEdwardsShear):
                            else " as written"))
         else:
             rolling = ("rolling sds is an elastic-plastic rolling spring k_roll = %g kt on the relative rolling"
-                       " displacement, capped at the eq. 5 magnitude mu_r R abs(Fn), not eq. 5's constant torque"
+                       " displacement (granshear/lsd's: pair granular's, its displacement kept the same from either"
+                       " atom), capped at the eq. 5 magnitude mu_r R abs(Fn), not eq. 5's constant torque"
                        " along the spin" % (4 * species.ALPHA_KR))
         self.run.result["contact"] = {
             "engine": "lammps", "law": "lammps_paper", "packing_law": p["contact_law"], "pair_style": style,

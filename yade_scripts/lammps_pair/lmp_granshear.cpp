@@ -3,7 +3,7 @@
 //
 //     lmp_granshear -in in.shear          (every other LAMMPS option as lmp's)
 //     pair_style granshear/lsd truncate|keep [own_spin mu_r limited|literal]
-//     pair_coeff * * kn cn kt ct_ratio mu_s
+//     pair_coeff * * kn cn kt ct_ratio mu_s [k_roll mu_roll]
 //
 // The contact (Persson & Frenning 2013, eqs. 2-4), for spheres i, j at centre distance r,
 // n = (x_i - x_j) / r, overlap delta = R_i + R_j - r, relative velocity v = v_i - v_j:
@@ -26,6 +26,20 @@
 // are sorted or re-neighboured, or cross the periodic boundary), as LAMMPS's neighbour history:
 // each atom's tag has the short list of its contacts' partners and stretches, rebuilt at
 // every compute from the contacts found (one that ended is gone).
+//
+// `k_roll mu_roll` in pair_coeff: pair granular's rolling sds (no rolling dashpot), with
+// Reff = R_i R_j / (R_i + R_j) and w = w_i - w_j:
+//
+//     vr  = Reff w x n,   xi += vr dt (turned into the tangent plane as u_t),
+//     Fr  = -k_roll xi capped at mu_roll Fn (xi reset to the capped force, as truncate),
+//     T_i += Reff n x Fr,   T_j -= Reff n x Fr.
+//
+// The same operations as Debian 12's pair granular (LAMMPS 29 Sep 2021), with one difference:
+// xi is the same seen from either atom (w and n both change sign), and is kept so, where pair
+// granular's neighbour history hands the other atom -xi, as it does u_t: every time a
+// contact's two atoms swap their order in the neighbour list (an atom sort, every 1000 steps
+// by default, or one of them crossing the periodic boundary) its rolling torque reverses
+// (tests_lammps: the two spheres re-sorted).
 //
 // `own_spin mu_r`: eq. 5 on each particle's own spin, Tr = -mu_r R |Fn| w_hat per contact,
 // summed over a particle's contacts with no reaction on the partner (lammps_own_spin.py, the
@@ -77,7 +91,8 @@ namespace {
 
 struct Stretch {
   tagint partner;
-  double u[3];
+  double u[3];       // the tangential stretch, u(a, b) = -u(b, a)
+  double xi[3];      // the rolling displacement, xi(a, b) = xi(b, a)
 };
 
 class PairGranshearLSD : public Pair {
@@ -119,7 +134,8 @@ class PairGranshearLSD : public Pair {
 
   void coeff(int narg, char **arg) override
   {
-    if (narg != 7) error->all(FLERR, std::string("pair_coeff granshear/lsd: expected * * kn cn kt ct_ratio mu_s"));
+    if (narg != 7 && narg != 9)
+      error->all(FLERR, std::string("pair_coeff granshear/lsd: expected * * kn cn kt ct_ratio mu_s [k_roll mu_roll]"));
     if (!allocated) allocate();
     int ilo, ihi, jlo, jhi;
     utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
@@ -131,6 +147,13 @@ class PairGranshearLSD : public Pair {
     mu_s = utils::numeric(FLERR, arg[6], false, lmp);
     if (!(kn > 0) || !(kt > 0) || cn < 0 || ct_ratio < 0 || mu_s < 0)
       error->all(FLERR, std::string("pair_coeff granshear/lsd: kn, kt > 0 and cn, ct_ratio, mu_s >= 0"));
+    rolling = narg == 9;
+    if (rolling) {
+      k_roll = utils::numeric(FLERR, arg[7], false, lmp);
+      mu_roll = utils::numeric(FLERR, arg[8], false, lmp);
+      if (!(k_roll > 0) || !(mu_roll >= 0))
+        error->all(FLERR, std::string("pair_coeff granshear/lsd: k_roll > 0 and mu_roll >= 0"));
+    }
     for (int i = ilo; i <= ihi; i++)
       for (int j = (jlo > i ? jlo : i); j <= jhi; j++) setflag[i][j] = 1;
   }
@@ -188,7 +211,7 @@ class PairGranshearLSD : public Pair {
         const double vt2 = vr2 - ny * vnn - (nx * wr3 - nz * wr1);
         const double vt3 = vr3 - nz * vnn - (ny * wr1 - nx * wr2);
 
-        double *u = stretch_of(tag[i], tag[j]);
+        double *u = stretch_of(tag[i], tag[j]), *xi = u + 3;
         if (advance) {
           const double un = u[0] * nx + u[1] * ny + u[2] * nz;
           if (fabs(un) * kt > 1e-10 * fscrit) {  // into the tangent plane, its length kept
@@ -220,7 +243,49 @@ class PairGranshearLSD : public Pair {
             fs3 *= fscrit / fs;
           } else fs1 = fs2 = fs3 = 0.0;
         }
+        double fr1 = 0.0, fr2 = 0.0, fr3 = 0.0, reff = 0.0;
+        if (rolling) {       // pair granular's rolling sds, in its order of operations
+          reff = radius[i] * radius[j] / radsum;
+          const double rr1 = omega[i][0] - omega[j][0], rr2 = omega[i][1] - omega[j][1];
+          const double rr3 = omega[i][2] - omega[j][2];
+          const double vrl1 = reff * (rr2 * nz - rr3 * ny), vrl2 = reff * (rr3 * nx - rr1 * nz);
+          const double vrl3 = reff * (rr1 * ny - rr2 * nx);
+          const double frcrit = mu_roll * fn;
+          if (advance) {
+            const double rolldotn = xi[0] * nx + xi[1] * ny + xi[2] * nz;
+            if (fabs(rolldotn) * k_roll > 1e-10 * frcrit) {   // into the tangent plane, its length kept
+              const double rollmag = sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
+              xi[0] -= rolldotn * nx;
+              xi[1] -= rolldotn * ny;
+              xi[2] -= rolldotn * nz;
+              const double prjmag = sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
+              const double s = prjmag > 0 ? rollmag / prjmag : 0.0;
+              xi[0] *= s;
+              xi[1] *= s;
+              xi[2] *= s;
+            }
+            xi[0] += vrl1 * dt;
+            xi[1] += vrl2 * dt;
+            xi[2] += vrl3 * dt;
+          }
+          fr1 = -k_roll * xi[0];
+          fr2 = -k_roll * xi[1];
+          fr3 = -k_roll * xi[2];
+          const double fr = sqrt(fr1 * fr1 + fr2 * fr2 + fr3 * fr3);
+          if (fr > frcrit) {
+            if (xi[0] != 0.0 || xi[1] != 0.0 || xi[2] != 0.0) {
+              xi[0] = -1.0 / k_roll * (frcrit * fr1 / fr);
+              xi[1] = -1.0 / k_roll * (frcrit * fr2 / fr);
+              xi[2] = -1.0 / k_roll * (frcrit * fr3 / fr);
+              fr1 *= frcrit / fr;
+              fr2 *= frcrit / fr;
+              fr3 *= frcrit / fr;
+            } else fr1 = fr2 = fr3 = 0.0;
+          }
+        }
         store(tag[i], tag[j], u, j < nlocal);
+        const double tr1 = reff * (ny * fr3 - nz * fr2), tr2 = reff * (nz * fr1 - nx * fr3);
+        const double tr3 = reff * (nx * fr2 - ny * fr1);
 
         const double fx = nx * fn + fs1, fy = ny * fn + fs2, fz = nz * fn + fs3;
         const double t1 = ny * fs3 - nz * fs2, t2 = nz * fs1 - nx * fs3, t3 = nx * fs2 - ny * fs1;
@@ -231,6 +296,11 @@ class PairGranshearLSD : public Pair {
         torque[i][0] -= ai * t1;
         torque[i][1] -= ai * t2;
         torque[i][2] -= ai * t3;
+        if (rolling) {
+          torque[i][0] += tr1;
+          torque[i][1] += tr2;
+          torque[i][2] += tr3;
+        }
         if (j < nlocal) {
           f[j][0] -= fx;
           f[j][1] -= fy;
@@ -239,6 +309,11 @@ class PairGranshearLSD : public Pair {
           torque[j][0] -= aj * t1;
           torque[j][1] -= aj * t2;
           torque[j][2] -= aj * t3;
+          if (rolling) {
+            torque[j][0] -= tr1;
+            torque[j][1] -= tr2;
+            torque[j][2] -= tr3;
+          }
         }
         if (evflag) ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fx, fy, fz, dx, dy, dz);
         if (own_spin) {    // the trace of each atom's half of r n (x) F, over its radius
@@ -255,8 +330,8 @@ class PairGranshearLSD : public Pair {
   }
 
  private:
-  int keep = 0, own_spin = 0, limited = 0;
-  double kn = 0, cn = 0, kt = 0, ct_ratio = 0, mu_s = 0, mu_r = 0;
+  int keep = 0, own_spin = 0, limited = 0, rolling = 0;
+  double kn = 0, cn = 0, kt = 0, ct_ratio = 0, mu_s = 0, mu_r = 0, k_roll = 0, mu_roll = 0;
   std::vector<double> sum_fn;     // S_b of each owned atom, this compute's
 
   // T_b = -|T_b| w_b / |w_b| (particles at rest or without a contact get none), in the
@@ -277,12 +352,13 @@ class PairGranshearLSD : public Pair {
       for (int k = 0; k < 3; k++) torque[i][k] -= factor * omega[i][k];
     }
   }
-  // the stretch of each contact as seen from the first atom, u(a, b) = -u(b, a), in the list of
-  // a's tag: a contact of two owned atoms is written both ways (it may be listed either way
-  // after the next re-neighbouring); one across the periodic boundary only from its owned
-  // atom, as it is computed from both sides.  `last` is the previous compute's, `now` this one's.
+  // the stretch of each contact as seen from the first atom, u(a, b) = -u(b, a) and
+  // xi(a, b) = xi(b, a), in the list of a's tag: a contact of two owned atoms is written both
+  // ways (it may be listed either way after the next re-neighbouring); one across the periodic
+  // boundary only from its owned atom, as it is computed from both sides.  `last` is the
+  // previous compute's, `now` this one's.
   std::vector<std::vector<Stretch>> last, now;
-  double scratch[3];
+  double scratch[6];
 
   void start_lists(int nlocal, const tagint *tag)
   {
@@ -295,23 +371,25 @@ class PairGranshearLSD : public Pair {
     for (auto &l : now) l.clear();       // their capacity stays: no allocation after the first steps
   }
 
+  // the contact's u then xi (6 values, zero for a new contact)
   double *stretch_of(tagint a, tagint b)
   {
-    scratch[0] = scratch[1] = scratch[2] = 0.0;
+    for (double &v : scratch) v = 0.0;
     for (const Stretch &s : last[a])
       if (s.partner == b) {
-        scratch[0] = s.u[0];
-        scratch[1] = s.u[1];
-        scratch[2] = s.u[2];
+        for (int k = 0; k < 3; k++) {
+          scratch[k] = s.u[k];
+          scratch[3 + k] = s.xi[k];
+        }
         break;
       }
     return scratch;
   }
 
-  void store(tagint a, tagint b, const double *u, bool both_owned)
+  void store(tagint a, tagint b, const double *ux, bool both_owned)
   {
-    now[a].push_back(Stretch{b, {u[0], u[1], u[2]}});
-    if (both_owned) now[b].push_back(Stretch{a, {-u[0], -u[1], -u[2]}});
+    now[a].push_back(Stretch{b, {ux[0], ux[1], ux[2]}, {ux[3], ux[4], ux[5]}});
+    if (both_owned) now[b].push_back(Stretch{a, {-ux[0], -ux[1], -ux[2]}, {ux[3], ux[4], ux[5]}});
   }
 
   void allocate()
