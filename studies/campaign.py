@@ -293,9 +293,18 @@ def screen_cost_ratio(reading):
     return r[0] if r else None
 
 
+# how many times a run with the rolling spring (mu_r > 0) costs its law's at mu_r 0 where none has
+# run on this machine yet, by contact law: in LAMMPS the column's four mu_r 0.1 runs of 2026-12-20
+# (pair granular's rolling sds, superseded) made 8.7e5 particle-steps/s against 2.9e6 at mu_r 0
+# (a typical run's), and granshear/lsd's rolling spring costs about 1.1 x pair granular's a step
+# (make bench-lammps); YADE's laws run their moment law at mu_r 0 too (1, the default)
+ROLLING_SPRING_COST = {"lammps_paper": 3.3}
+
+
 def model_rate(throughput, law):
     """The particle-steps/s of a run's cost law (runtable.cost_law): the throughput table's
-    where it has one, else (a rolling spring not yet measured) its series law's; for LAMMPS's
+    where it has one, else (a rolling spring not yet measured) its series law's over its
+    contact law's ROLLING_SPRING_COST; for LAMMPS's
     model the LAMMPS rate, for a reference rolling reading its contact law's rate over the
     screen's measured cost ratio (1 without one).
 
@@ -305,8 +314,9 @@ def model_rate(throughput, law):
     """
     if law in throughput:
         return throughput[law]
-    if law.endswith("+rolling"):          # no run of the rolling spring measured yet: the law's own rate
-        return model_rate(throughput, law[:-len("+rolling")])
+    if law.endswith("+rolling"):          # no run of the rolling spring measured yet
+        base = law[:-len("+rolling")]
+        return model_rate(throughput, base) / ROLLING_SPRING_COST.get(base.partition("+")[0], 1.0)
     contact, _, rolling = law.partition("+")
     # LAMMPS's own-spin torque (granshear/lsd own_spin) is costed with YADE's screen ratio until
     # its runs are in the throughput table

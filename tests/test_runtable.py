@@ -564,12 +564,14 @@ def test_rolling_stages_run_the_own_spin_reading_as_a_series_of_its_own(tmp_path
     assert campaign.model_rate({"lammps": 3e6}, "lammps_paper") == 3e6
     # the rolling spring's speed is its own (LAMMPS's rolling sds costs 3-6 x a mu_r 0 step):
     # its rows give "+rolling", the own-spin reading and mu_r 0 not; until one is measured the
-    # law's own rate stands in
+    # law's own rate (over ROLLING_SPRING_COST in LAMMPS) stands in
     assert rt.cost_law(p_ep) == "cohfrict+rolling" and rt.cost_law(p_ep, "lammps_paper") == "lammps_paper+rolling"
     assert rt.cost_law(p_os) == "cohfrict+own_spin" and rt.cost_law(campaign.line(0.5, 0.0, "cohfrict", 0.6, 1)) == "cohfrict"
     mixed = rows.assign(cpu_model="here", particle_steps_per_s=np.where(rows.rolling_law == "own_spin", 3e5, 1e5))
     assert rt.committed_throughput(mixed, "here") == pytest.approx({"cohfrict+rolling": 1e5, "cohfrict+own_spin": 3e5})
-    assert campaign.model_rate({"cohfrict": 5e5}, "cohfrict+rolling") == 5e5
+    assert campaign.model_rate({"cohfrict": 5e5}, "cohfrict+rolling") == 5e5       # YADE: the moment law runs anyway
+    assert campaign.model_rate({"lammps": 3e6}, "lammps_paper+rolling") == pytest.approx(
+        3e6 / campaign.ROLLING_SPRING_COST["lammps_paper"])
     assert campaign.model_rate({"cohfrict": 5e5, "cohfrict+rolling": 1e5}, "cohfrict+rolling") == 1e5
     assert campaign.estimate_s(p_ep, {"cohfrict": 5e5, "cohfrict+rolling": 1e5}) == pytest.approx(
         5 * campaign.estimate_s(p_ep, {"cohfrict": 5e5}))
