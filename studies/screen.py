@@ -55,6 +55,12 @@ LAMMPS_VARIANTS = {
     "keep_own_spin_lammps": ("1, 2, 8", "eq. 5 on the particle's own spin, limited, with the tangential spring kept on"
                              " sliding and the paper's dashpots (LAMMPS granshear/lsd, tc/50)",
                              dict(settings.SCREEN_LAMMPS_OWN_SPIN, tangential_spring="keep")),
+    "rolling_lammps": ("1, 6", "the default reading: an elastic-plastic rolling spring on the relative rotation"
+                       " (kr = 2 R^2 kt, capped at mu_r R |Fn|), the paper's dashpots (LAMMPS granshear/lsd, tc/50)",
+                       dict(dt_frac=settings.LAMMPS_OWN_SPIN_DT_FRAC)),
+    "keep_rolling_lammps": ("1, 8", "the rolling spring on the relative rotation with the tangential spring kept on"
+                            " sliding and the paper's dashpots (LAMMPS granshear/lsd, tc/50)",
+                            dict(dt_frac=settings.LAMMPS_OWN_SPIN_DT_FRAC, tangential_spring="keep")),
 }
 RUN_TABLE = os.path.join(HERE, "reference", "attribution_runs.jsonl")
 LAMMPS_RUN_TABLE = os.path.join(HERE, "reference", "attribution_lammps_runs.jsonl")
