@@ -410,7 +410,10 @@ def test_lammps_shear_scene(tmp_path):
     with open(tmp_path / res) as f:
         r = json.load(f)
     assert r["status"] == "complete" and r["scene"] == "lammps_shear"
-    assert "rolling sds" in r["contact"]["pair_coeff"] and r["derived"]["lammps_version"].startswith("LAMMPS")
+    # mu_r > 0: granshear/lsd's rolling spring (k_roll = 8 kt, mu_roll = 2 mu_r), not pair granular's
+    assert r["contact"]["pair_style"] == "granshear/lsd truncate" and r["derived"]["lammps_version"].startswith("LAMMPS")
+    assert [float(x) for x in r["contact"]["pair_coeff"].split()[-2:]] == pytest.approx([8 * 5e4, 2 * r["params"]["mu_r"]])
+    assert r["contact"]["pair_version"] == 3 and "the same from either atom" in r["contact"]["deviation_from_paper"]
     assert r["contact"]["rolling_law"] == "rolling_sds"
     s, y = r["series"], r["derived"]["yade_at_export"]
     assert len(s["strain"]) == 21 and s["strain"][-1] == pytest.approx(0.2, abs=1e-5)     # whole steps
@@ -514,10 +517,10 @@ def _state(pid):
         return None
 
 
-def _children(pid, program):
-    """Pids of the live processes running `program` whose parent is pid."""
+def _children(pid, programs):
+    """Pids of the live processes running one of `programs` whose parent is pid."""
     states = {int(d): _state(int(d)) for d in os.listdir("/proc") if d.isdigit()}
-    return [k for k, st in states.items() if st and st[0] == pid and st[2] == program]
+    return [k for k, st in states.items() if st and st[0] == pid and st[2] in programs]
 
 
 def test_lammps_ends_with_a_killed_scene(tmp_path):
@@ -535,7 +538,7 @@ def test_lammps_ends_with_a_killed_scene(tmp_path):
                 deadline = time.time() + 60.0
                 while not lmp and time.time() < deadline:
                     time.sleep(0.1)
-                    lmp = _children(proc.pid, "lmp")
+                    lmp = _children(proc.pid, ("lmp", "lmp_granshear"))
                 break
         assert lmp, "no LAMMPS child of the scene"
         proc.send_signal(signal.SIGKILL)
