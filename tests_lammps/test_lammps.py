@@ -87,9 +87,11 @@ def test_same_physics_same_stress(xc):
     assert abs(y["contacts"]["mean"] - l["contacts"]["mean"]) < 0.05 * y["contacts"]["mean"]
 
 
-def two_spheres(gap, style, coeff, dt):
+def two_spheres(gap, style, coeff, dt, upper_first=False):
     """The head of a two-sphere LAMMPS input: the paper's granules at (0, 0, 0) and (0, 0, gap)
-    in a fixed box, newton off (the reference scene's), the pair, the step."""
+    (upper_first: atom 1 the upper) in a fixed box, newton off (the reference scene's), the
+    pair, the step."""
+    z1, z2 = (gap, 0.0) if upper_first else (0.0, gap)
     return """units si
 atom_style sphere
 atom_modify map array
@@ -98,14 +100,14 @@ newton off
 region box block -1e-3 1e-3 -1e-3 1e-3 -1e-3 1e-3
 create_box 1 box
 comm_modify vel yes
-create_atoms 1 single 0 0 0
-create_atoms 1 single 0 0 {gap:.17g}
+create_atoms 1 single 0 0 {z1:.17g}
+create_atoms 1 single 0 0 {z2:.17g}
 set atom * diameter 4.25e-4
 set atom * density 1450
 pair_style {style}
 pair_coeff * * {coeff}
 timestep {dt:.17g}
-""".format(gap=gap, style=style, coeff=coeff, dt=dt)
+""".format(z1=z1, z2=z2, style=style, coeff=coeff, dt=dt)
 
 
 def rolling_probe(tmp_path, coeff, steps, every, omega=100.0, gap=4.2e-4, dt=5e-8, extra="", style="granular",
@@ -158,22 +160,7 @@ def resorted_rolling_probe(work, style, coeff, exe, resort, steps=(10, 5), omega
     neighbour list (it is the lower in z), then `steps[1]` more; every step the step and the
     torques on both about x."""
     import lammps_export as lx
-    text = """units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-newton off
-region box block -1e-3 1e-3 -1e-3 1e-3 -1e-3 1e-3
-create_box 1 box
-comm_modify vel yes
-create_atoms 1 single 0 0 {gap:.17g}
-create_atoms 1 single 0 0 0
-set atom * diameter 4.25e-4
-set atom * density 1450
-pair_style {style}
-pair_coeff * * {coeff}
-timestep {dt:.17g}
-atom_modify sort 0 1.0e-4
+    text = two_spheres(gap, style, coeff, dt, upper_first=True) + """atom_modify sort 0 1.0e-4
 neigh_modify every 1 delay 0 check no
 compute tq all property/atom tqx
 variable t1x equal c_tq[1]
@@ -186,8 +173,7 @@ set atom 1 omega {omega} 0 0
 run {n0}
 {resort}
 run {n1}
-""".format(gap=gap, style=style, coeff=coeff, dt=dt, omega=omega, n0=steps[0], n1=steps[1],
-           resort="atom_modify sort 1 1.0e-4" if resort else "")
+""".format(omega=omega, n0=steps[0], n1=steps[1], resort="atom_modify sort 1 1.0e-4" if resort else "")
     work.mkdir(exist_ok=True)
     (work / "in.roll").write_text(text)
     subprocess.run([exe, "-in", "in.roll", "-screen", "none", "-log", "log.roll"], cwd=work, check=True,

@@ -95,6 +95,24 @@ struct Stretch {
   double xi[3];      // the rolling displacement, xi(a, b) = xi(b, a)
 };
 
+// a contact's history vector h (the tangential stretch, the rolling displacement) turned into the
+// tangent plane of n with its length kept, where its normal part matters against the cap
+// (|h . n| k > 1e-10 cap, pair granular's test), in pair granular's order of operations
+void into_tangent_plane(double *h, double nx, double ny, double nz, double k, double cap)
+{
+  const double hn = h[0] * nx + h[1] * ny + h[2] * nz;
+  if (!(fabs(hn) * k > 1e-10 * cap)) return;
+  const double mag = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+  h[0] -= hn * nx;
+  h[1] -= hn * ny;
+  h[2] -= hn * nz;
+  const double prj = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+  const double s = prj > 0 ? mag / prj : 0.0;
+  h[0] *= s;
+  h[1] *= s;
+  h[2] *= s;
+}
+
 class PairGranshearLSD : public Pair {
  public:
   explicit PairGranshearLSD(LAMMPS *lmp) : Pair(lmp)
@@ -213,18 +231,7 @@ class PairGranshearLSD : public Pair {
 
         double *u = stretch_of(tag[i], tag[j]), *xi = u + 3;
         if (advance) {
-          const double un = u[0] * nx + u[1] * ny + u[2] * nz;
-          if (fabs(un) * kt > 1e-10 * fscrit) {  // into the tangent plane, its length kept
-            const double mag = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-            u[0] -= un * nx;
-            u[1] -= un * ny;
-            u[2] -= un * nz;
-            const double prj = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-            const double s = prj > 0 ? mag / prj : 0.0;
-            u[0] *= s;
-            u[1] *= s;
-            u[2] *= s;
-          }
+          into_tangent_plane(u, nx, ny, nz, kt, fscrit);
           u[0] += vt1 * dt;
           u[1] += vt2 * dt;
           u[2] += vt3 * dt;
@@ -252,18 +259,7 @@ class PairGranshearLSD : public Pair {
           const double vrl3 = reff * (rr1 * ny - rr2 * nx);
           const double frcrit = mu_roll * fn;
           if (advance) {
-            const double rolldotn = xi[0] * nx + xi[1] * ny + xi[2] * nz;
-            if (fabs(rolldotn) * k_roll > 1e-10 * frcrit) {   // into the tangent plane, its length kept
-              const double rollmag = sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
-              xi[0] -= rolldotn * nx;
-              xi[1] -= rolldotn * ny;
-              xi[2] -= rolldotn * nz;
-              const double prjmag = sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
-              const double s = prjmag > 0 ? rollmag / prjmag : 0.0;
-              xi[0] *= s;
-              xi[1] *= s;
-              xi[2] *= s;
-            }
+            into_tangent_plane(xi, nx, ny, nz, k_roll, frcrit);
             xi[0] += vrl1 * dt;
             xi[1] += vrl2 * dt;
             xi[2] += vrl3 * dt;
