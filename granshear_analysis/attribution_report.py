@@ -661,9 +661,10 @@ def _readings_section(readings, z_counts, paper_se_text, pairs=None):
           "", _md(readings), ""]
     if pairs is not None and len(pairs):
         md += ["- %s - %s: %+.4f +- %.4f in mu_i (z %+.1f): %s. The same reading of eq. 5 in two models: %s "
-               "against %s; the limited own-spin torque's limit I |w| / dt moves with the step by construction "
-               "(docs/CONTACT_LAWS.md), so this is the models' and the steps' difference together." % (
-                   r.variant, r.counterpart, r.diff, r.diff_se, r.z, r.verdict, r.model, r.counterpart_model)
+               "against %s%s, so this is the models' and the steps' difference together." % (
+                   r.variant, r.counterpart, r.diff, r.diff_se, r.z, r.verdict, r.model, r.counterpart_model,
+                   "; the limited own-spin torque's limit I |w| / dt moves with the step by construction "
+                   "(docs/CONTACT_LAWS.md)" if "own_spin" in r.variant else "")
                for r in pairs.itertuples()] + [""]
     agree = readings[(readings.value == "agrees") & (readings.effect == "agrees")]
     differ = readings[(readings.value == "differs") | (readings.effect == "differs")]
