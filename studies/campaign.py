@@ -78,9 +78,9 @@ RUN_TABLE = os.path.join(HERE, "reference", "table5_runs.jsonl")
 # time limit starts again, so none is started that does not fit.
 # LAMMPS's series per stage as (mu_r, model: the YADE law its cell is packed with, joined by the
 # rolling law of a reference reading, mu_s, the setting's changes from SETTING), run in that
-# order, each series whole before the next.  At mu_r > 0 LAMMPS adds its rolling sds, matched to
-# cohfrict's spring and eq. 5's cap (lammps_export.pair_coeff): the default reading of eq. 5
-# with both dashpots, so its mu_r 0 -> 0.1 effect is measured within one law at about a tenth of
+# order, each series whole before the next.  At mu_r > 0 the pair adds pair granular's rolling
+# sds (in granshear/lsd, its displacement kept the same from either atom), matched to cohfrict's
+# spring and eq. 5's cap (lammps_export.pair_coeff): the default reading of eq. 5 with both dashpots, so its mu_r 0 -> 0.1 effect is measured within one law at about a tenth of
 # cohfrict's cost here.  Beside it, as in YADE's STAGES (the rule of issue 19), eq. 5 on the own
 # spin with the paper's dashpots (granshear/lsd own_spin) at the paper's dt, the one it needs
 # (settings.LAMMPS_OWN_SPIN_DT_FRAC): 3.3 x the steps; each mu_s's own-spin series runs after
@@ -304,9 +304,9 @@ ROLLING_SPRING_COST = {"lammps_paper": 3.3}
 def model_rate(throughput, law):
     """The particle-steps/s of a run's cost law (runtable.cost_law): the throughput table's
     where it has one, else (a rolling spring not yet measured) its series law's over its
-    contact law's ROLLING_SPRING_COST; for LAMMPS's
-    model the LAMMPS rate, for a reference rolling reading its contact law's rate over the
-    screen's measured cost ratio (1 without one).
+    contact law's ROLLING_SPRING_COST; for LAMMPS's model the LAMMPS rate, for a reference
+    rolling reading its contact law's rate over the screen's measured cost ratio (1 without
+    one).
 
     Returns
     -------
