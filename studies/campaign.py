@@ -217,8 +217,10 @@ def fit(lines, seconds, jobs, time_left_s, factor=START_FACTOR, partial=True):
     (seconds[i]).  A line that does not fit still starts there if that slot has at least
     PARTIAL_MIN_S left, and the slot takes nothing after it: it runs to the time limit and
     checkpoints, and the next `make reproduce` resumes it (else a slot would idle once its
-    last fitting line ends, and a line longer than a session would never start); not with
-    partial False (an engine without checkpoints).
+    last fitting line ends, and a line longer than a session would never start).  With partial
+    False (an engine without checkpoints: a line cut at the limit is lost) a line that does not
+    fit is passed over and the later ones that do fit fill the slots; it heads the next
+    session's plan.
 
     Returns
     -------
@@ -232,7 +234,9 @@ def fit(lines, seconds, jobs, time_left_s, factor=START_FACTOR, partial=True):
         free = time_left_s - slots[k]
         if free >= factor * s:
             slots[k] += s
-        elif partial and free >= PARTIAL_MIN_S:
+        elif not partial:
+            continue                         # no checkpoint: only what ends in time starts
+        elif free >= PARTIAL_MIN_S:
             slots[k] = float("inf")          # runs to the limit, then checkpoints
         else:
             break

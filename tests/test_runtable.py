@@ -123,9 +123,12 @@ def test_fit_sizes_to_the_time_left():
     # ... but not with less than PARTIAL_MIN_S left on it
     assert campaign.fit(lines, [1000.0, 1000.0], 1, 1500.0) == [0]
     assert campaign.fit(lines, [1000.0], 1, 600.0) == []
-    # an engine without checkpoints (LAMMPS) starts only what fits
+    # an engine without checkpoints (LAMMPS) starts only what fits, passing over a line that
+    # would be cut at the limit for later ones that end in time
     assert campaign.fit(lines, secs, 2, 3000.0, partial=False) == [0, 1, 2, 3]
     assert campaign.fit(lines, secs, 2, 1200.0, partial=False) == []
+    assert campaign.fit(lines, [500.0, 5000.0, 100.0, 2000.0], 1, 3000.0, partial=False) == [0, 2]
+    assert campaign.fit(lines, [1000.0, 3000.0, 1000.0, 1000.0], 2, 3000.0, partial=False) == [0, 2, 3]
     assert campaign.fit(lines, secs, 2, None) == lines
 
 
