@@ -78,7 +78,10 @@ def scene_state(folder, p):
         args = ["yade", "-n", "-j1", "-x", os.path.join(ROOT, "yade_scripts", "lammps_shear.py")] + [
             "%s=%r" % kv if isinstance(kv[1], str) else "%s=%g" % kv for kv in SCENE_PARAMS.items()]
         print("granshear: packing the benchmark's cell (%s)" % " ".join(args[4:]), flush=True)
-        r = subprocess.run(args, env=env, stdin=subprocess.DEVNULL, capture_output=True, text=True)
+        try:
+            r = subprocess.run(args, env=env, stdin=subprocess.DEVNULL, capture_output=True, text=True)
+        except OSError as exc:
+            raise RuntimeError("yade could not be started: %s" % exc) from exc
         if r.returncode != 0 or not os.path.exists(state):
             raise RuntimeError("the scene failed (exit %d): %s" % (r.returncode, (r.stdout + r.stderr)[-1500:]))
     with open(result) as f:
@@ -115,7 +118,7 @@ def main(argv=None):
     Returns
     -------
     int
-        The exit code (2: bad input).
+        The exit code (1: the scene failed to make the cell, 2: bad input).
     """
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--state", default=None, help="a LAMMPS data file of a packed cell (the scene's state.data)")
@@ -140,7 +143,11 @@ def main(argv=None):
     p = P.validate(dict(SCENE_PARAMS))
     dv = P.derived(p)                                      # the scene's dt, contact values, radius
     if a.state is None:
-        state, result = scene_state(folder, p)
+        try:
+            state, result = scene_state(folder, p)
+        except RuntimeError as exc:
+            print("granshear: the benchmark's cell could not be made in %s: %s; nothing was timed" % (folder, exc))
+            return 1
         cn = result["contact"]["cn_N_s_m"]
     else:
         state, cn = a.state, a.cn or P.damping_coefficient(dv["kn_target_N_m"], dv["mass_kg"] / 2.0)

@@ -298,11 +298,11 @@ def screen_cost_ratio(reading):
 
 
 # how many times a run with the rolling spring (mu_r > 0) costs its law's at mu_r 0 where none has
-# run on this machine yet, by contact law: in LAMMPS the column's four mu_r 0.1 runs of 2026-12-20
-# (pair granular's rolling sds, superseded) made 8.7e5 particle-steps/s against 2.9e6 at mu_r 0
-# (a typical run's), and granshear/lsd's rolling spring costs about 1.1 x pair granular's a step
-# (make bench-lammps); YADE's laws run their moment law at mu_r 0 too (1, the default)
-ROLLING_SPRING_COST = {"lammps_paper": 3.3}
+# run on this machine yet, by contact law: in LAMMPS granshear/lsd's rolling spring, 1.37 x in the
+# committed screen (attribution_lammps_runs.jsonl at phi 0.58, N 500: 2.64e6 particle-steps/s against
+# 3.62e6 without it; the rows at phi 0.60-0.62 ran beside other work) and 1.47 x in make bench-lammps;
+# YADE's laws run their moment law at mu_r 0 too (1, the default)
+ROLLING_SPRING_COST = {"lammps_paper": 1.4}
 
 
 def model_rate(throughput, law):

@@ -385,6 +385,36 @@ def test_lammps_own_spin_scene_and_its_asymmetric_stress(tmp_path):
     assert bench_lammps.main(["--state", str(tmp_path / "none.data"), "--out", str(out)]) == 2
 
 
+def test_bench_lammps_packs_its_own_cell_once(tmp_path, monkeypatch, capsys):
+    """Without --state the benchmark makes its cell with the reference scene (here a small
+    one), times every pair on it, and reuses it on the next call; a scene that fails is a
+    message and exit 1, not a traceback."""
+    sys.path.insert(0, os.path.join(ROOT, "studies"))
+    import bench_lammps
+    monkeypatch.setattr(bench_lammps, "SCENE_PARAMS", dict(bench_lammps.SCENE_PARAMS, N=200))
+    out = tmp_path / "b.json"
+    args = ["--steps", "20", "--rounds", "1", "--out", str(out)]
+    assert bench_lammps.main(args) == 0
+    first = capsys.readouterr().out
+    bench = json.loads(out.read_text())
+    assert "packing the benchmark's cell" in first and bench["N"] == 200 and len(bench["pairs"]) == 9
+    assert bench["state"].startswith(str(tmp_path))
+    assert bench_lammps.main(args) == 0
+    assert "packing" not in capsys.readouterr().out                  # made once
+    monkeypatch.setattr(bench_lammps, "SCENE_PARAMS", dict(bench_lammps.SCENE_PARAMS, seed=2))
+    fake = tmp_path / "bin"
+    fake.mkdir()
+    (fake / "yade").write_text("#!/bin/sh\necho no cell today\nexit 3\n")
+    (fake / "yade").chmod(0o755)
+    monkeypatch.setenv("PATH", "%s:%s" % (fake, os.environ["PATH"]))        # a yade that fails
+    assert bench_lammps.main(args) == 1
+    said = capsys.readouterr().out
+    assert "could not be made in %s" % tmp_path in said and "(exit 3): no cell today" in said
+    monkeypatch.setenv("PATH", str(fake))                                   # no make to build the pair
+    assert bench_lammps.main(args) == 2
+    assert "make could not be started" in capsys.readouterr().out
+
+
 def test_lammps_shear_scene(tmp_path):
     """The reference scene end to end on a small cell: complete, every sample there, and its
     first sample (the exported state, before LAMMPS moves) has YADE's contacts and overlaps."""

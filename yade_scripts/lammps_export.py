@@ -109,8 +109,11 @@ def ensure_granshear_lmp():
     str or None
     """
     import subprocess
-    r = subprocess.run(["make", "-s", "-C", REPO, "build/lmp_granshear"], capture_output=True, text=True,
-                       stdin=subprocess.DEVNULL)
+    try:
+        r = subprocess.run(["make", "-s", "-C", REPO, "build/lmp_granshear"], capture_output=True, text=True,
+                           stdin=subprocess.DEVNULL)
+    except OSError as exc:                       # no make
+        return "make could not be started: %s" % exc
     return None if r.returncode == 0 and os.path.exists(GRANSHEAR_LMP) else (r.stdout + r.stderr)[-1500:]
 
 
