@@ -431,12 +431,18 @@ def cost_lines(stages, results, jobs):
         lines = design([st], rows if len(rows) else None, engine)
         todo = missing(lines, held)
         slow = runtable.phi_slowdown(held_rows) or yade_slow
-        here = sum(estimate_s(p, tp, 0.0, engine, slow) for p in todo) / 3600.0
+        secs = [estimate_s(p, tp, 0.0, engine, slow) for p in todo]
+        here = sum(secs) / 3600.0
         dflt = sum(estimate_s(p, profiles.DEFAULT_THROUGHPUT, 0.0, engine, slow) for p in todo) / 3600.0
         out.append("stage %d%s: %d lines, %d in the run table, %d to run: %.1f core-hours here (%.1f h on %d cores),"
-                   " %.1f at the default throughput" % (st, " (LAMMPS, --engine lammps)" if engine == "lammps" else "",
-                                                         len(lines), len(lines) - len(todo), len(todo),
-                                                         here, here / jobs, jobs, dflt))
+                   " %.1f at the default throughput%s" % (
+                       st, " (LAMMPS, --engine lammps)" if engine == "lammps" else "", len(lines),
+                       len(lines) - len(todo), len(todo), here, here / jobs, jobs, dflt,
+                       # a LAMMPS line has no checkpoint: it starts only in a stretch of START_FACTOR x its length
+                       "; its longest line %.1f h here%s" % (max(secs) / 3600.0, ", a stretch of %.1f h to start it"
+                                                            % (START_FACTOR * max(secs) / 3600.0)
+                                                            if not ENGINES[engine]["checkpoints"] else "")
+                       if secs else ""))
     out.append("throughput: " + source)
     if yade_slow:
         out.append("slowdown by phi (committed rows, every law, runtable.phi_slowdown): " + ", ".join(

@@ -132,6 +132,26 @@ def test_fit_sizes_to_the_time_left():
     assert campaign.fit(lines, secs, 2, None) == lines
 
 
+def test_cost_lines_name_each_stages_longest_line(tmp_path):
+    """`make cost`: per stage the lines to run and their core-hours; where lines are left, the
+    longest, and for LAMMPS (no checkpoint) the stretch that starts it, START_FACTOR x it."""
+    import re
+    out = campaign.cost_lines([1, 5], str(tmp_path), 2)
+    stages = [t for t in out if t.startswith("stage ")]
+    assert len(stages) == 3 and any("LAMMPS" in t for t in stages)
+    for t in stages:
+        n_left, hours = int(re.search(r"(\d+) to run", t).group(1)), float(re.search(r"([0-9.]+) core-hours", t).group(1))
+        longest = re.search(r"longest line ([0-9.]+) h here", t)
+        assert (longest is not None) == (n_left > 0), t
+        if longest:
+            assert 0 < float(longest.group(1)) <= hours + 0.05
+            stretch = re.search(r"a stretch of ([0-9.]+) h", t)
+            assert (stretch is not None) == ("LAMMPS" in t), t
+            if stretch:
+                assert float(stretch.group(1)) == pytest.approx(campaign.START_FACTOR * float(longest.group(1)),
+                                                                abs=0.1)
+
+
 def synthetic_rows(mu_i, tau0=50.0, k=1.0, seeds_at=(0.61, 0.62), rng=None, mu_r=0.0, law="frictvisco"):
     """Run-table rows of one series on a known locus tau = tau0 + mu_i sigma, each run's
     points drawn with SE-scale noise times k (k > 1: the seed scatter exceeds the SEs)."""
