@@ -598,7 +598,7 @@ def local_throughput(folder, slowdown=None):
         rate = r.get("cost", {}).get("shear_particle_steps_per_s")
         if rate:
             law = cost_law(r["params"], r["contact"]["law"] if r.get("scene") == "lammps_shear" else None)
-            f = slowdown_at(slowdown, r["params"]["phi"]) if slowdown else 1.0
+            f = slowdown_at(slowdown, r["params"]["phi"], r["params"].get("mu_r")) if slowdown else 1.0
             seen.setdefault(law, []).append(rate * f)
     return {law: float(np.median(v)) for law, v in seen.items()}
 
@@ -609,7 +609,7 @@ def committed_throughput(rows, cpu_model, slowdown=None):
 
         rate(law) = median over the law's rows on cpu_model of rate x f(phi),
 
-    f the phi_slowdown factor at each row's phi (slowdown_at), as in local_throughput.  Where
+    f the phi_slowdown factor at each row's phi and mu_r (slowdown_at), as in local_throughput.  Where
     a law's rows name the version of their engine's code (pair_version: build/lmp_granshear's
     pair, made faster at version 2), only the rows of its latest version count.
 
@@ -639,69 +639,97 @@ def committed_throughput(rows, cpu_model, slowdown=None):
         latest = r.groupby(key).pair_version.transform("max")
         keep = latest.isna() | (r.pair_version == latest)
         r, key = r[keep], key[keep]
-    f = r.phi.map(lambda phi: slowdown_at(slowdown, phi)) if slowdown else 1.0
+    mu_r = r["mu_r"] if "mu_r" in r else pd.Series(0.0, index=r.index)
+    f = pd.Series([slowdown_at(slowdown, phi, m) for phi, m in zip(r.phi, mu_r)], index=r.index,
+                  dtype=float) if slowdown else 1.0
     return {law: float(v) for law, v in (r.particle_steps_per_s * f).groupby(key).median().items()}
+
+
+SLOWDOWN_CLASSES = ("mu_r 0", "mu_r > 0")
+
+
+def slowdown_class(mu_r):
+    """The class of runs that share a shape of slowdown over phi (phi_slowdown): with rolling
+    resistance the cell jams at a lower phi, so that its runs have about as many contacts at
+    phi 0.57 as at 0.60 (LAMMPS, mu_s 0.5: coordination 4.5 and 5.0 at mu_r 0.1, 1.1 and 5.2
+    at mu_r 0) and cost about the same.
+
+    Returns
+    -------
+    str
+        One of SLOWDOWN_CLASSES.
+    """
+    mu_r = float(mu_r or 0.0)
+    return SLOWDOWN_CLASSES[1] if mu_r > 0 else SLOWDOWN_CLASSES[0]
 
 
 def phi_slowdown(rows, iterations=20):
     """How much longer a run at each phi takes than a typical run, from the committed rows.
 
-    The rate of a row is modelled as base(law, CPU model) / f(phi), law its cost_law: one
-    shape f over phi for every law (the slowdown is the contacts': a jammed cell, phi >= 0.59,
-    has about twice the contacts of a flowing one and runs several times slower), one base rate per law and
-    machine (so that machines of different speed, and laws measured at different phi, do not
-    mix).  Fitted by alternating medians,
+    The rate of a row is modelled as base(law, CPU model) / f(class, phi), law its cost_law,
+    class its slowdown_class: one shape f over phi for every law of a class (the slowdown is
+    the contacts': a jammed cell has about twice the contacts of a flowing one and runs
+    several times slower, and mu_r > 0 jams the cell below the phi where mu_r 0 does), one
+    base rate per law and machine (so that machines of different speed, and laws measured at
+    different phi, do not mix).  Fitted by alternating medians,
 
-        base = median over the (law, CPU) rows of rate f(phi),
-        f(phi) = median over the rows at phi of base / rate,
+        base = median over the (law, CPU, class) rows of rate f(class, phi),
+        f(class, phi) = median over the class's rows at phi of base / rate,
 
-    f normalised to a median of 1 over the phi measured.  An estimate is then work f(phi) / base,
-    base from local_throughput(folder, slowdown) or a benchmark.
+    each class's f normalised to a median of 1 over its phi measured.  An estimate is then
+    work f(class, phi) / base, base from local_throughput(folder, slowdown) or a benchmark.
 
     Parameters
     ----------
     rows : DataFrame
-        read()'s table (columns contact_law, phi, cpu_model, particle_steps_per_s).
+        read()'s table (columns contact_law, phi, cpu_model, particle_steps_per_s; mu_r, 0
+        where missing).
     iterations : int
 
     Returns
     -------
-    dict of float -> float
-        {phi: f(phi)}; slowdown_at() looks a run up.
+    dict
+        {class: {phi: f}} for the classes with rows; slowdown_at() looks a run up.
     """
     if rows is None or not len(rows):
         return {}
     r = rows.dropna(subset=["contact_law", "phi", "cpu_model", "particle_steps_per_s"])
     if r.empty:
         return {}
-    r = r.assign(phi=r.phi.round(4))
-    rate, keys = r.particle_steps_per_s, [_cost_laws(r), r.cpu_model]
+    mu_r = r["mu_r"] if "mu_r" in r else pd.Series(0.0, index=r.index)
+    r = r.assign(phi=r.phi.round(4), klass=[slowdown_class(m) for m in mu_r.fillna(0.0)])
+    rate, keys, at = r.particle_steps_per_s, [_cost_laws(r), r.cpu_model, r.klass], [r.klass, r.phi]
     f = pd.Series(1.0, index=r.index)
     for _ in range(iterations):
         base = (rate * f).groupby(keys).transform("median")
-        f_phi = (base / rate).groupby(r.phi).median()
-        f = r.phi.map(f_phi)
-    f_phi = f_phi / float(f_phi.median())
-    return {float(phi): float(v) for phi, v in f_phi.items()}
+        f = (base / rate).groupby(at).transform("median")
+    f_at = f.groupby(at).first()
+    out = {}
+    for (klass, phi), v in f_at.items():
+        out.setdefault(klass, {})[float(phi)] = float(v)
+    return {k: {phi: v / float(np.median(list(shape.values()))) for phi, v in shape.items()}
+            for k, shape in out.items()}
 
 
-def slowdown_at(slowdown, phi, reach=0.015):
-    """The factor of phi_slowdown at `phi` (the same for every law): that phi's, else the
-    nearest phi's within `reach`, else 1.
+def slowdown_at(slowdown, phi, mu_r=0.0, reach=0.015):
+    """The factor of phi_slowdown at `phi` for a run of `mu_r` (its slowdown_class's shape,
+    the same for every law of the class): that phi's, else the nearest phi's within `reach`,
+    else 1 (1 too where the class has no rows).
 
     Parameters
     ----------
     slowdown : dict
         phi_slowdown's factors.
-    phi, reach : float
+    phi, mu_r, reach : float
 
     Returns
     -------
     float
     """
+    shape = (slowdown or {}).get(slowdown_class(mu_r), {})
     phi = round(float(phi), 4)
-    near = min(slowdown, key=lambda f: abs(f - phi), default=None)
-    return slowdown[near] if near is not None and abs(near - phi) <= reach + 1e-9 else 1.0
+    near = min(shape, key=lambda f: abs(f - phi), default=None)
+    return shape[near] if near is not None and abs(near - phi) <= reach + 1e-9 else 1.0
 
 
 def locus_gradient(x, y):

@@ -198,7 +198,7 @@ def missing(lines, held):
 def estimate_s(p, throughput, done=0.0, engine="yade", slowdown=None):
     """Estimated wall seconds of one run at this machine's throughput (particle-steps/s of
     its law, or LAMMPS's), what is left of it if a checkpoint holds `done` of its shear,
-    times the committed rows' slowdown at its phi (runtable.phi_slowdown; 1 where none).
+    times the committed rows' slowdown at its phi and mu_r (runtable.phi_slowdown; 1 where none).
 
     Returns
     -------
@@ -207,7 +207,7 @@ def estimate_s(p, throughput, done=0.0, engine="yade", slowdown=None):
     """
     steps = profiles.steps(p) if not done else P.shear_schedule(p, P.contact_values(p)["dt_s"])[0] * (1 - done)
     law = runtable.cost_law(p, "lammps_paper" if engine == "lammps" else None)
-    factor = runtable.slowdown_at(slowdown or {}, p["phi"])
+    factor = runtable.slowdown_at(slowdown, p["phi"], p["mu_r"])
     return steps * p["N"] / model_rate(throughput, law) * factor
 
 
@@ -380,15 +380,15 @@ def write_estimates(path, lines, seconds, source):
 def line_seconds_here(lines, results, engine="yade", slowdown_rows=None, done=None):
     """(seconds, source): each line's estimated wall seconds at this machine's throughput
     (throughput_here, estimate_s), what is left of it where a checkpoint holds `done` of its
-    shear, times the committed rows' slowdown by phi (the engine's run table's, else
-    `slowdown_rows`').
+    shear, times the committed rows' slowdown by phi (each class's from the engine's run table,
+    else from `slowdown_rows`).
 
     Returns
     -------
     (list of float, str)
     """
-    slow = runtable.phi_slowdown(runtable.read(ENGINES[engine]["table"])) or (
-        runtable.phi_slowdown(slowdown_rows) if slowdown_rows is not None else None)
+    slow = dict(runtable.phi_slowdown(slowdown_rows) if slowdown_rows is not None else {},
+                **runtable.phi_slowdown(runtable.read(ENGINES[engine]["table"])))    # the engine's classes win
     tp, source = throughput_here(results, slow, engine)
     return [estimate_s(p, tp, f, engine, slow) for p, f in zip(lines, done or [0.0] * len(lines))], source
 
@@ -430,7 +430,7 @@ def cost_lines(stages, results, jobs):
         held = set(held_rows.key) if len(held_rows) else set()
         lines = design([st], rows if len(rows) else None, engine)
         todo = missing(lines, held)
-        slow = runtable.phi_slowdown(held_rows) or yade_slow
+        slow = dict(yade_slow, **runtable.phi_slowdown(held_rows))       # the engine's classes win
         secs = [estimate_s(p, tp, 0.0, engine, slow) for p in todo]
         here = sum(secs) / 3600.0
         dflt = sum(estimate_s(p, profiles.DEFAULT_THROUGHPUT, 0.0, engine, slow) for p in todo) / 3600.0
@@ -445,8 +445,9 @@ def cost_lines(stages, results, jobs):
                        if secs else ""))
     out.append("throughput: " + source)
     if yade_slow:
-        out.append("slowdown by phi (committed rows, every law, runtable.phi_slowdown): " + ", ".join(
-            "%.2f x%.2f" % kv for kv in sorted(yade_slow.items())))
+        out.append("slowdown by phi (committed rows, every law of a class, runtable.phi_slowdown): " + "; ".join(
+            "%s: %s" % (k, ", ".join("%.2f x%.2f" % kv for kv in sorted(shape.items())))
+            for k, shape in sorted(yade_slow.items())))
     return out
 
 

@@ -413,9 +413,40 @@ def test_phi_slowdown_from_rows_of_two_machines():
     assert rt.slowdown_at(slow, 0.58) == pytest.approx(1.0)
     assert rt.slowdown_at(slow, 0.60) == pytest.approx(2.0)
     assert rt.slowdown_at(slow, 0.56) == pytest.approx(0.5)
-    assert set(slow) == set(base)                                          # one shape, every law's
+    assert set(slow) == {"mu_r 0"} and set(slow["mu_r 0"]) == set(base)   # one shape, every law's
     assert rt.slowdown_at(slow, 0.61) == pytest.approx(2.0)                # the nearest phi, 0.60
     assert rt.slowdown_at(slow, 0.64) == 1.0 and rt.phi_slowdown(rows.iloc[0:0]) == {}
+    assert rt.slowdown_at(slow, 0.56, mu_r=0.1) == 1.0                     # no row of that class
+
+
+def test_phi_slowdown_has_a_shape_of_its_own_with_rolling_resistance():
+    """mu_r > 0 jams the cell at a lower phi: its runs cost about the same at every phi, and
+    a mu_r 0 law's steep shape is not theirs (nor do they flatten it)."""
+    import pandas as pd
+    steep = {0.56: 4.0, 0.58: 2.0, 0.60: 1.0}
+    flat = {0.56: 1.2, 0.58: 1.1, 0.60: 1.0}
+    rows = pd.DataFrame([dict(contact_law="lammps_paper", mu_r=0.0, phi=phi, cpu_model="c", particle_steps_per_s=v)
+                         for phi, v in steep.items()] +
+                        [dict(contact_law="lammps_paper", mu_r=0.1, rolling_law="elastic_plastic", phi=phi,
+                              cpu_model="c", particle_steps_per_s=v / 2) for phi, v in flat.items()] +
+                        [dict(contact_law="lammps_paper+own_spin", mu_r=0.1, rolling_law="own_spin", phi=0.58,
+                              cpu_model="c", particle_steps_per_s=0.3)])
+    slow = rt.phi_slowdown(rows)
+    assert set(slow) == set(rt.SLOWDOWN_CLASSES)
+    assert [rt.slowdown_at(slow, phi) for phi in steep] == pytest.approx([0.5, 1.0, 2.0])
+    assert [rt.slowdown_at(slow, phi, 0.1) for phi in flat] == pytest.approx([1.1 / 1.2, 1.0, 1.1])
+    # a typical run of each law, its own class's shape applied: the own-spin law, measured at
+    # phi 0.58 only, takes the rolling class's factor there (1), not mu_r 0's
+    got = rt.committed_throughput(rows, "c", slow)
+    assert got == pytest.approx({"lammps_paper": 2.0, "lammps_paper+rolling": 0.55, "lammps_paper+own_spin": 0.3})
+    # a law with rows in both classes (here the rolling rows read as a reference rolling law,
+    # so that their cost_law is lammps_paper too) has a base rate in each
+    both = rows.iloc[:6].assign(rolling_law="own_spin")
+    assert set(rt._cost_laws(both)) == {"lammps_paper"}
+    assert rt.phi_slowdown(both)["mu_r > 0"] == pytest.approx(slow["mu_r > 0"])
+    p = campaign.line(0.5, 0.1, "cohfrict", 0.56, 1)
+    assert campaign.estimate_s(p, got, 0.0, "lammps", slow) == pytest.approx(
+        campaign.profiles.steps(p) * p["N"] / 0.55 * 1.1 / 1.2)
 
 
 def test_a_law_measured_only_where_the_cell_flows_is_not_taken_for_fast_everywhere(tmp_path):
