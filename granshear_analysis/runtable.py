@@ -87,8 +87,9 @@ def record_law(record):
 def cost_law(params, scene_law=None):
     """The key a run's speed is known by: its series_law, joined by "rolling" where mu_r > 0
     runs the default elastic-plastic rolling spring (a rolling law not in REFERENCE_ROLLING):
-    the campaign's LAMMPS runs with rolling sds made a third of the particle-steps/s of its
-    mu_r 0 runs, so the two cannot share a rate.
+    in LAMMPS the rolling spring costs 1.2-1.5 x a step of the same cell without it (make
+    bench-lammps), so the two cannot share a rate (the phi at which a mu_r > 0 cell jams is
+    phi_slowdown's, by class).
 
     Parameters
     ----------
