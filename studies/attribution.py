@@ -38,9 +38,12 @@ LAMMPS_BASE = "mu_r0_lammps"     # the LAMMPS variants' comparisons: the paper's
 LAMMPS_MU_R0_READINGS = ("keep_lammps",)     # readings of the paper at mu_r 0 (set beside Table 5's mu_r 0)
 LAMMPS_PAIRS = (("own_spin_lammps", "own_spin"), ("rolling_lammps", "base"))   # (LAMMPS reading, its YADE counterpart)
 # the readings of eq. 5 at mu_r 0.1 among them: {reset, kept} tangential spring x {own spin, rolling spring}
-LAMMPS_READINGS = ("own_spin_lammps", "keep_own_spin_lammps", "rolling_lammps", "keep_rolling_lammps")
+# (and cause 2's literal own-spin torque)
+LAMMPS_READINGS = ("own_spin_lammps", "keep_own_spin_lammps", "rolling_lammps", "keep_rolling_lammps",
+                   "own_spin_literal_lammps")
 # each reading's mu_r 0 in the same model and dt, its rolling effect's baseline ("mu_r0" otherwise)
 ROLLING_BASELINE = {"own_spin_lammps": "mu_r0_lammps", "keep_own_spin_lammps": "keep_lammps",
+                    "own_spin_literal_lammps": "mu_r0_lammps",
                     "rolling_lammps": "mu_r0_lammps", "keep_rolling_lammps": "keep_lammps"}
 SE_TARGET = 0.01
 Z_COUNTS = 3.0

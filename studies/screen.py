@@ -49,6 +49,9 @@ LAMMPS_VARIANTS = {
                         " (LAMMPS, tc/50)", settings.SCREEN_LAMMPS_OWN_SPIN),
     "mu_r0_lammps": ("scale", "no rolling friction, the paper's dashpots (LAMMPS, tc/50)",
                      dict(mu_r=0.0, dt_frac=settings.LAMMPS_OWN_SPIN_DT_FRAC)),
+    "own_spin_literal_lammps": ("2, 6", "eq. 5 on the particle's own spin as written (reverses spins within a step),"
+                                " with the paper's dashpots (LAMMPS, tc/50)",
+                                dict(settings.SCREEN_LAMMPS_OWN_SPIN, rolling_law="own_spin_literal")),
     "keep_lammps": ("8", "eqs. 3-4 with the tangential spring kept on sliding (the force capped only), the paper's"
                     " dashpots, mu_r 0 (LAMMPS granshear/lsd, tc/50)",
                     dict(mu_r=0.0, dt_frac=settings.LAMMPS_OWN_SPIN_DT_FRAC, tangential_spring="keep")),

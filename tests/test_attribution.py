@@ -367,10 +367,11 @@ def test_a_reading_in_lammps_beside_its_yade_counterpart(tmp_path):
     folder, path = str(tmp_path / "lmp"), str(tmp_path / "lmp.jsonl")
     os.makedirs(folder)
     design, slope = {}, {"own_spin_lammps": 0.40, "mu_r0_lammps": 0.33, "keep_lammps": 0.30, "keep_own_spin_lammps": 0.32,
-                         "rolling_lammps": 0.43, "keep_rolling_lammps": 0.39}
+                         "rolling_lammps": 0.43, "keep_rolling_lammps": 0.39, "own_spin_literal_lammps": 0.35}
     for k, (v, p) in enumerate(attribution.design((1, 2, 3), tuple(attribution.LAMMPS_VARIANTS))):
         assert p["dt_frac"] == pytest.approx(0.02)
-        assert (p["rolling_law"], p["mu_r"]) == (("own_spin", 0.1) if "own_spin" in v else ("elastic_plastic", 0.1)
+        assert (p["rolling_law"], p["mu_r"]) == (("own_spin_literal", 0.1) if "literal" in v else ("own_spin", 0.1)
+                                                 if "own_spin" in v else ("elastic_plastic", 0.1)
                                                  if "rolling" in v else ("none", 0.0))
         assert p["tangential_spring"] == ("keep" if v.startswith("keep") else "truncate")
         sigma = 1000.0 * math.exp(30 * (p["phi"] - 0.58))
@@ -384,8 +385,8 @@ def test_a_reading_in_lammps_beside_its_yade_counterpart(tmp_path):
     rt.collect(folder, path, design, attribution.WINDOWS)
     lmp = attribution.analyse(attribution.rows_with_variant(path, attribution.lammps_design_index()),
                               attribution.LAMMPS_VARIANTS, attribution.LAMMPS_BASE)
-    assert list(lmp.variant) == ["own_spin_lammps", "mu_r0_lammps", "keep_lammps", "keep_own_spin_lammps",
-                                 "rolling_lammps", "keep_rolling_lammps"]
+    assert list(lmp.variant) == ["own_spin_lammps", "mu_r0_lammps", "own_spin_literal_lammps", "keep_lammps",
+                                 "keep_own_spin_lammps", "rolling_lammps", "keep_rolling_lammps"]
     k = lmp.set_index("variant")                 # against the paper's model at mu_r 0: 0.30 - 0.33
     assert k.d_mu_i["keep_lammps"] == pytest.approx(-0.03, abs=0.004)
     assert k.d_mu_i["own_spin_lammps"] == pytest.approx(k.mu_i["own_spin_lammps"] - k.mu_i["mu_r0_lammps"])
@@ -411,6 +412,8 @@ def test_a_reading_in_lammps_beside_its_yade_counterpart(tmp_path):
     assert readings.set_index("variant").effect_from["own_spin"] == "mu_r0"
     ko = readings.set_index("variant").loc["keep_own_spin_lammps"]     # its rolling effect within keep: 0.32 - 0.30
     assert ko.effect_from == "keep_lammps" and ko.rolling_effect == pytest.approx(0.02, abs=0.004)
+    kl = readings.set_index("variant").loc["own_spin_literal_lammps"]  # cause 2 in LAMMPS: 0.35 - 0.33
+    assert kl.effect_from == "mu_r0_lammps" and kl.rolling_effect == pytest.approx(0.02, abs=0.004)
     kr = readings.set_index("variant").loc["keep_rolling_lammps"]      # the rolling spring within keep: 0.39 - 0.30
     assert kr.effect_from == "keep_lammps" and kr.rolling_effect == pytest.approx(0.09, abs=0.004)
     pairs = attribution_report.reading_pairs(readings, attribution.LAMMPS_PAIRS, 3.0)
