@@ -631,13 +631,15 @@ def main(argv=None):
         return 0
     results = a.results if a.cmd == "run" else os.path.dirname(os.path.abspath(a.path))
     now, todo, secs, source = plan(a.stages, results, a.jobs, left_s, a.engine)
+    by_name = {P.run_name(p): t for p, t in zip(todo, secs)}
+    now_secs = [by_name[P.run_name(p)] for p in now]      # not todo's first: fit passes over lines
     print("granshear: campaign stages %s: %d lines missing from the run table (%.1f core-hours at %s);"
           " %d fit %s" % (",".join(map(str, a.stages)), len(todo), sum(secs) / 3600.0, source, len(now),
                           "the time left (%s, each started with %.1f x its estimate to spare)" % (left, START_FACTOR)
                           if left else "(no time limit)"))
     if a.cmd == "table":
         write_table(a.path, now, engine=a.engine)
-        write_estimates(os.path.splitext(a.path)[0] + ".estimates.json", now, secs, source)   # for run_batch
+        write_estimates(os.path.splitext(a.path)[0] + ".estimates.json", now, now_secs, source)   # for run_batch
         return 0
     if a.cmd == "run":
         collect(a.results, a.engine)
@@ -646,7 +648,7 @@ def main(argv=None):
         path = os.path.join(a.results, "study.table")
         write_table(path, now, engine=a.engine)
         estimates = os.path.join(a.results, "study.estimates.json")
-        write_estimates(estimates, now, secs, source)                  # now: todo's first lines
+        write_estimates(estimates, now, now_secs, source)
         eng = ENGINES[a.engine]
         cmd = [sys.executable, os.path.join(HERE, "run_batch.py"), path, a.results, "--jobs", str(a.jobs), "--pinned",
                "--estimates", estimates,

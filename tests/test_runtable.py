@@ -132,6 +132,21 @@ def test_fit_sizes_to_the_time_left():
     assert campaign.fit(lines, secs, 2, None) == lines
 
 
+def test_the_plans_estimates_are_the_lines_it_starts(tmp_path, monkeypatch):
+    """The study table's estimates (run_batch --estimates) are each started line's own, also
+    when the plan passed over a line that would be cut at the limit (LAMMPS)."""
+    lines = [campaign.line(0.5, 0.1, "cohfrict", phi, 1) for phi in (0.62, 0.61, 0.60)]
+    secs = [5000.0, 900.0, 800.0]
+    now = campaign.fit(lines, secs, 1, 3000.0, partial=False)
+    assert now == lines[1:]
+    monkeypatch.setattr(campaign, "plan", lambda *a: (now, lines, secs, "test rates"))
+    path = tmp_path / "study.table"
+    assert campaign.main(["table", str(path), "--stages", "2", "--engine", "lammps", "--time-left", "50m"]) == 0
+    est = json.loads((tmp_path / "study.estimates.json").read_text())
+    assert est["seconds"] == {P.run_name(lines[1]): 900.0, P.run_name(lines[2]): 800.0}
+    assert [d for _, d, _ in P.check_table(str(path))] == [P.run_name(p) for p in now]
+
+
 def test_cost_lines_name_each_stages_longest_line(tmp_path):
     """`make cost`: per stage the lines to run and their core-hours; where lines are left, the
     longest, and for LAMMPS (no checkpoint) the stretch that starts it, START_FACTOR x it."""
