@@ -80,7 +80,8 @@ RUN_TABLE = os.path.join(HERE, "reference", "table5_runs.jsonl")
 # rolling law of a reference reading, mu_s, the setting's changes from SETTING), run in that
 # order, each series whole before the next.  At mu_r > 0 the pair adds pair granular's rolling
 # sds (in granshear/lsd, its displacement kept the same from either atom), matched to cohfrict's
-# spring and eq. 5's cap (lammps_export.pair_coeff): the default reading of eq. 5 with both dashpots, so its mu_r 0 -> 0.1 effect is measured within one law at about a tenth of
+# spring and eq. 5's cap (lammps_export.pair_coeff): the default reading of eq. 5 with both
+# dashpots, so its mu_r 0 -> 0.1 effect is measured within one law at about a tenth of
 # cohfrict's cost here.  Beside it, as in YADE's STAGES (the rule of issue 19), eq. 5 on the own
 # spin with the paper's dashpots (granshear/lsd own_spin) at the paper's dt, the one it needs
 # (settings.LAMMPS_OWN_SPIN_DT_FRAC): 3.3 x the steps; each mu_s's own-spin series runs after
@@ -345,13 +346,14 @@ def write_table(path, lines, what=None, engine="yade"):
 
 
 def plan(stages, results, jobs, time_left_s, engine="yade"):
-    """(lines to run now, every line still missing, throughput source): what the engine's run
-    table lacks for `stages`, resumed runs first (their checkpoints are here), sized to the time.
+    """(lines to run now, their estimated seconds, every line still missing, theirs, throughput
+    source): what the engine's run table lacks for `stages`, resumed runs first (their
+    checkpoints are here), sized to the time (fit).
 
     Returns
     -------
-    (list, list, list of float, str)
-        The lines to run now, every missing line, their estimated seconds, the
+    (list, list of float, list, list of float, str)
+        The lines to run now and their estimated seconds, every missing line and theirs, the
         throughput's source.
     """
     rows = runtable.read(ENGINES[engine]["table"])
@@ -362,7 +364,8 @@ def plan(stages, results, jobs, time_left_s, engine="yade"):
     order = sorted(range(len(todo)), key=lambda i: (done[i] == 0, i))
     todo, done = [todo[i] for i in order], [done[i] for i in order]
     secs, source = line_seconds_here(todo, results, engine, yade_rows, done)
-    return fit(todo, secs, jobs, time_left_s, partial=ENGINES[engine]["checkpoints"]), todo, secs, source
+    now = fit(range(len(todo)), secs, jobs, time_left_s, partial=ENGINES[engine]["checkpoints"])
+    return [todo[i] for i in now], [secs[i] for i in now], todo, secs, source
 
 
 def write_estimates(path, lines, seconds, source):
@@ -377,6 +380,17 @@ def write_estimates(path, lines, seconds, source):
         P.run_name(p): s for p, s in zip(lines, seconds)}}, indent=1))
 
 
+def engine_slowdown(rows, fallback=None):
+    """runtable.phi_slowdown of an engine's run table `rows`, each class it has no rows of
+    taken from `fallback` (another phi_slowdown: the YADE table's).
+
+    Returns
+    -------
+    dict
+    """
+    return dict(fallback or {}, **runtable.phi_slowdown(rows))
+
+
 def line_seconds_here(lines, results, engine="yade", slowdown_rows=None, done=None):
     """(seconds, source): each line's estimated wall seconds at this machine's throughput
     (throughput_here, estimate_s), what is left of it where a checkpoint holds `done` of its
@@ -387,8 +401,8 @@ def line_seconds_here(lines, results, engine="yade", slowdown_rows=None, done=No
     -------
     (list of float, str)
     """
-    slow = dict(runtable.phi_slowdown(slowdown_rows) if slowdown_rows is not None else {},
-                **runtable.phi_slowdown(runtable.read(ENGINES[engine]["table"])))    # the engine's classes win
+    slow = engine_slowdown(runtable.read(ENGINES[engine]["table"]),
+                           runtable.phi_slowdown(slowdown_rows) if slowdown_rows is not None else None)
     tp, source = throughput_here(results, slow, engine)
     return [estimate_s(p, tp, f, engine, slow) for p, f in zip(lines, done or [0.0] * len(lines))], source
 
@@ -420,29 +434,29 @@ def cost_lines(stages, results, jobs):
     -------
     list of str
     """
-    rows = runtable.read(RUN_TABLE)
+    tables = {e: runtable.read(eng["table"]) for e, eng in ENGINES.items()}
+    rows = tables["yade"]
     yade_slow = runtable.phi_slowdown(rows)
     tp, source = throughput_here(results, yade_slow)
     out = []
+    held = {e: set(t.key) if len(t) else set() for e, t in tables.items()}
+    slow = {e: engine_slowdown(t, yade_slow) for e, t in tables.items()}
     for engine, st in [("yade", s) for s in sorted(stages) if s in YADE_STAGES] + \
             [("lammps", s) for s in sorted(stages) if s in LAMMPS_STAGES]:
-        held_rows = runtable.read(ENGINES[engine]["table"])
-        held = set(held_rows.key) if len(held_rows) else set()
         lines = design([st], rows if len(rows) else None, engine)
-        todo = missing(lines, held)
-        slow = dict(yade_slow, **runtable.phi_slowdown(held_rows))       # the engine's classes win
-        secs = [estimate_s(p, tp, 0.0, engine, slow) for p in todo]
+        todo = missing(lines, held[engine])
+        secs = [estimate_s(p, tp, 0.0, engine, slow[engine]) for p in todo]
         here = sum(secs) / 3600.0
-        dflt = sum(estimate_s(p, profiles.DEFAULT_THROUGHPUT, 0.0, engine, slow) for p in todo) / 3600.0
+        dflt = sum(estimate_s(p, profiles.DEFAULT_THROUGHPUT, 0.0, engine, slow[engine]) for p in todo) / 3600.0
+        longest = ""
+        if secs:
+            longest = "; its longest line %.1f h here" % (max(secs) / 3600.0)
+            if not ENGINES[engine]["checkpoints"]:        # no checkpoint: it starts only with START_FACTOR x it left
+                longest += ", a stretch of %.1f h to start it" % (START_FACTOR * max(secs) / 3600.0)
         out.append("stage %d%s: %d lines, %d in the run table, %d to run: %.1f core-hours here (%.1f h on %d cores),"
                    " %.1f at the default throughput%s" % (
                        st, " (LAMMPS, --engine lammps)" if engine == "lammps" else "", len(lines),
-                       len(lines) - len(todo), len(todo), here, here / jobs, jobs, dflt,
-                       # a LAMMPS line has no checkpoint: it starts only in a stretch of START_FACTOR x its length
-                       "; its longest line %.1f h here%s" % (max(secs) / 3600.0, ", a stretch of %.1f h to start it"
-                                                            % (START_FACTOR * max(secs) / 3600.0)
-                                                            if not ENGINES[engine]["checkpoints"] else "")
-                       if secs else ""))
+                       len(lines) - len(todo), len(todo), here, here / jobs, jobs, dflt, longest))
     out.append("throughput: " + source)
     if yade_slow:
         out.append("slowdown by phi (committed rows, every law of a class, runtable.phi_slowdown): " + "; ".join(
@@ -630,9 +644,7 @@ def main(argv=None):
         print("granshear: " + report(a.out, a.jobs))
         return 0
     results = a.results if a.cmd == "run" else os.path.dirname(os.path.abspath(a.path))
-    now, todo, secs, source = plan(a.stages, results, a.jobs, left_s, a.engine)
-    by_name = {P.run_name(p): t for p, t in zip(todo, secs)}
-    now_secs = [by_name[P.run_name(p)] for p in now]      # not todo's first: fit passes over lines
+    now, now_secs, todo, secs, source = plan(a.stages, results, a.jobs, left_s, a.engine)
     print("granshear: campaign stages %s: %d lines missing from the run table (%.1f core-hours at %s);"
           " %d fit %s" % (",".join(map(str, a.stages)), len(todo), sum(secs) / 3600.0, source, len(now),
                           "the time left (%s, each started with %.1f x its estimate to spare)" % (left, START_FACTOR)

@@ -139,7 +139,7 @@ def test_the_plans_estimates_are_the_lines_it_starts(tmp_path, monkeypatch):
     secs = [5000.0, 900.0, 800.0]
     now = campaign.fit(lines, secs, 1, 3000.0, partial=False)
     assert now == lines[1:]
-    monkeypatch.setattr(campaign, "plan", lambda *a: (now, lines, secs, "test rates"))
+    monkeypatch.setattr(campaign, "plan", lambda *a: (now, secs[1:], lines, secs, "test rates"))
     path = tmp_path / "study.table"
     assert campaign.main(["table", str(path), "--stages", "2", "--engine", "lammps", "--time-left", "50m"]) == 0
     est = json.loads((tmp_path / "study.estimates.json").read_text())
