@@ -120,7 +120,7 @@ def simulations(runs_path, law="cohfrict", local=None):
     from .simulation import critical_phi
     rows = runtable.read(runs_path)
     if local:
-        extra = local_rows(local, set(rows.key) if len(rows) else set())
+        extra = local_rows(local, runtable.held_keys(rows))
         rows = pd.concat([rows, extra], ignore_index=True) if len(extra) else rows
     if not len(rows):
         raise cal.CalibrationError("%s holds no runs yet" % runs_path)

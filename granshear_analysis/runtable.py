@@ -497,6 +497,21 @@ def read(path):
     return pd.DataFrame([flatten(r) for r in rows]) if rows else pd.DataFrame()
 
 
+def held_keys(rows):
+    """The keys of the runs a table holds.
+
+    Parameters
+    ----------
+    rows : DataFrame
+        read()'s table (empty where the file is missing or empty).
+
+    Returns
+    -------
+    set of str
+    """
+    return set(rows.key) if len(rows) else set()
+
+
 def check_row(row, design):
     """Refuse a row whose parameters differ from the design line of its key.
 

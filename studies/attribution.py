@@ -209,7 +209,7 @@ def main(argv=None):
         except ValueError as exc:
             print("granshear: %s; nothing was written" % exc)
             return 2
-        held = set(runtable.read(table).key) if os.path.exists(table) else set()
+        held = runtable.held_keys(runtable.read(table))
         lines = [p for _, p in design(seeds, wanted) if P.run_name(p) not in held]
         cols = sorted(set().union(*[set(dict(dict(SETTING, **BASE), **known[v][2])) for v in known])) + ["phi", "seed"]
         profiles.write_lines(a.path, lines, cols, "granshear attribution screen (studies/attribution.py): what %s lacks"

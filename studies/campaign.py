@@ -357,7 +357,7 @@ def plan(stages, results, jobs, time_left_s, engine="yade"):
         throughput's source.
     """
     rows = runtable.read(ENGINES[engine]["table"])
-    held = set(rows.key) if len(rows) else set()
+    held = runtable.held_keys(rows)
     yade_rows = runtable.read(RUN_TABLE)
     todo = missing(design(stages, yade_rows if len(yade_rows) else None, engine), held)
     done = [run_batch.checkpoint_share(results, P.run_name(p), p) for p in todo]
@@ -439,7 +439,7 @@ def cost_lines(stages, results, jobs):
     yade_slow = runtable.phi_slowdown(rows)
     tp, source = throughput_here(results, yade_slow)
     out = []
-    held = {e: set(t.key) if len(t) else set() for e, t in tables.items()}
+    held = {e: runtable.held_keys(t) for e, t in tables.items()}
     slow = {e: engine_slowdown(t, yade_slow) for e, t in tables.items()}
     for engine, st in [("yade", s) for s in sorted(stages) if s in YADE_STAGES] + \
             [("lammps", s) for s in sorted(stages) if s in LAMMPS_STAGES]:

@@ -22,6 +22,10 @@
    line and lets the running ones finish (a LAMMPS run, which has no checkpoint, is not lost);
    the time limit still stops them.  The driver removes the file when it has read it, and
    removes a stale one at its start.
+   A file RESULTS_DIR/time_limit holding a duration (`echo 3h > RESULTS_DIR/time_limit`) sets
+   the time limit anew, counted from the batch's start: a longer one lets a line finish that
+   the first limit would cut, a shorter one ends the stretch sooner.  It is read once and
+   removed, like the drain file; a bad duration is named and the limit kept.
    With --pinned the driver runs itself again from a clean git worktree of HEAD (and passes
    its stop signals on to it).
 6. yade-batch exits 0 even when jobs fail, so the outcome comes from the result files: a
@@ -230,6 +234,26 @@ def take_drain(results_dir):
         return True
     except FileNotFoundError:
         return False
+
+
+LIMIT_FILE = "time_limit"  # RESULTS_DIR/time_limit: a new time limit, counted from the batch's start
+
+
+def take_time_limit(results_dir):
+    """The text of RESULTS_DIR/time_limit, if the file is there (then removed, as the drain file).
+
+    Returns
+    -------
+    str or None
+    """
+    path = os.path.join(results_dir, LIMIT_FILE)
+    try:
+        with open(path) as f:
+            text = f.read().strip()
+        os.remove(path)
+        return text
+    except FileNotFoundError:
+        return None
 
 
 def freeze_batch(proc):
@@ -524,6 +548,7 @@ def main(argv=None):
     t_start = time.time()
     try:
         limit_s = None if a.time_limit is None else duration_s(a.time_limit)
+        limit_text = a.time_limit
         given = read_estimates(a.estimates) if a.estimates else None
         if not a.grace > 0:
             raise ValueError("--grace %r: expected a positive number of seconds" % a.grace)
@@ -559,6 +584,8 @@ def main(argv=None):
         old = {s: signal.signal(s, _stopped) for s in STOP_SIGNALS}       # a stop signal: as a time limit
         if take_drain(a.results):
             print("granshear: a stale %s was removed" % os.path.join(a.results, DRAIN_FILE), flush=True)
+        if take_time_limit(a.results) is not None:
+            print("granshear: a stale %s was removed" % os.path.join(a.results, LIMIT_FILE), flush=True)
         proc = subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL)
         progress = BatchProgress(todo, a.results, estimates, a.jobs)
         draining, printed_s = None, time.time()   # the running jobs once a drain was asked for
@@ -569,8 +596,19 @@ def main(argv=None):
                     proc.wait(timeout=POLL_S if left is None else max(0.0, min(left, POLL_S)))
                     break
                 except subprocess.TimeoutExpired:
+                    asked = take_time_limit(a.results)
+                    if asked is not None:
+                        limit_path = os.path.join(a.results, LIMIT_FILE)
+                        try:
+                            limit_s, limit_text = duration_s(asked), asked
+                            left = limit_s - (time.time() - t_start)
+                            print("granshear: time limit set to %s by %s, counted from the batch's start"
+                                  " (%.0f s left)" % (asked, limit_path, max(0.0, left)), flush=True)
+                        except ValueError:
+                            print("granshear: %s: %r is not a positive duration such as 5400, 90m or 2.5h;"
+                                  " the time limit is unchanged" % (limit_path, asked), flush=True)
                     if left is not None and left <= POLL_S:
-                        print("granshear: time limit %s reached" % a.time_limit, flush=True)
+                        print("granshear: time limit %s reached" % limit_text, flush=True)
                         stop_batch(proc, a.grace)
                         break
                     if draining is None and take_drain(a.results):

@@ -95,6 +95,42 @@ def test_time_limit_stops_every_run_at_a_sample_with_a_checkpoint(tmp_path):
     assert "--grace -1.0: expected a positive number" in drive(t, res, "--grace", "-1").stdout
 
 
+def test_a_time_limit_file_sets_the_limit_anew_from_the_batch_start(tmp_path):
+    """RESULTS/time_limit while two long lines run under --time-limit 10m: a bad duration is
+    named and ignored, then '25s' takes over (counted from the batch's start, not from the
+    file): both runs stop as at a time limit; each file is read once; a stale one is removed."""
+    import json
+    import time
+    t = tmp_path / "t.table"
+    t.write_text(COLS + "".join("long%d 150 0.58 200 100 200 0.01 0.5 0.4\n" % k for k in range(3)))
+    res = tmp_path / "res"
+    res.mkdir()
+    (res / "time_limit").write_text("1s\n")                   # stale: obeyed, it would stop at once
+    p = subprocess.Popen(["/usr/bin/python3", DRIVER, str(t), str(res), "--jobs", "2", "--time-limit", "10m",
+                          "--grace", "60"],
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, stdin=subprocess.DEVNULL)
+    t0 = time.time()
+    while time.time() - t0 < 120 and not all((res / ("long%d.json" % k)).exists() for k in range(2)):
+        time.sleep(0.5)                      # both runs have begun their shear (a partial result file)
+    assert not (res / "time_limit").exists()
+    for text in ("soon", "25s"):
+        (res / "time_limit").write_text(text + "\n")
+        while time.time() - t0 < 120 and (res / "time_limit").exists():
+            time.sleep(0.5)
+    out = p.communicate(timeout=300)[0]
+    took = time.time() - t0
+    assert p.returncode == 1, out
+    assert "a stale %s was removed" % (res / "time_limit") in out
+    assert "%s: 'soon' is not a positive duration" % (res / "time_limit") in out and "unchanged" in out
+    assert "time limit set to 25s by %s, counted from the batch's start" % (res / "time_limit") in out, out
+    assert "time limit 25s reached" in out and "every run of the batch stopped" in out
+    assert 25 <= took < 25 + 60, took
+    assert "batch summary (%s): 2 interrupted, 1 missing" % res in out
+    for k in range(2):
+        assert json.loads((res / ("long%d.json" % k)).read_text())["status"] == "interrupted"
+    assert not (res / "long2.json").exists() and not (res / "time_limit").exists()
+
+
 def test_a_signal_to_the_driver_stops_the_batch_as_a_time_limit(tmp_path):
     """SIGTERM to the driver alone (kill PID, not the process group): yade-batch starts no
     third run and both runs stop at their next sample after a checkpoint, as at a time limit

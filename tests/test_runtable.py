@@ -67,6 +67,7 @@ def test_append_is_atomic_deduplicated_and_refuses_mismatch(tmp_path):
     assert rt.append(path, rows, design) == [rows[1]["key"]]      # the first is held: not replaced
     assert rt.append(path, rows, design) == []
     assert len(rt.read(path)) == 2 and not [f for f in os.listdir(tmp_path) if f.startswith(".tmp")]
+    assert rt.held_keys(rt.read(path)) == set(design) and rt.held_keys(rt.read(path + ".none")) == set()
     before = open(path).read()
     bad = rt.run_row(fake_result(dict(ps[0], seed=1, dt_frac=0.02)), P.run_name(ps[0]))
     bad["key"] = "mus0.5_mur0_phi0.58_g100_N2000_frictvisco_s1"
