@@ -7,6 +7,7 @@ campaign's run table, the contact-law comparison).
 * order_rows(rows)                 cause 7: the runs' Q6 against the crystal and disorder
 * dashpot_rows, dashpot_loci       cause 6: the LAMMPS column against frictvisco, by phi and over the seven
 * gap_over_mu_s(column, paper)     the mu_r 0 gap series by series: an offset in mu_i, or a shift in mu_s
+* readings_figure_rows(...)        the readings of eq. 5 and the mu_r 0 of each one's model, for their figure
 * write(screen, out, ...)          the page; returns a one-line summary
 """
 import math
@@ -467,6 +468,57 @@ def readings_rows(screen, paper, paper_se, z_differs, readings=READINGS, baselin
     return pd.DataFrame(out, columns=cols)
 
 
+def readings_figure_rows(readings, rolling, column, mu_s, yade_readings=READINGS):
+    """The rows of the readings' figure (plots.readings_side_by_side): each screened reading of
+    eq. 5 and each whole mu_r 0.1 series at the screen's mu_s, with the mu_r 0 of its own model,
+
+        mu_i_r0 = mu_i - rolling_effect                 (a screened reading: its effect_from),
+        mu_i_r0 = mu_i of the mu_r 0 series of its law  (a whole series: the law without its
+                                                          reading of eq. 5, the same mu_s).
+
+    Parameters
+    ----------
+    readings : DataFrame or None
+        readings_rows.
+    rolling : DataFrame or None
+        The whole mu_r 0.1 series (campaign_report.paper_column: contact_law, mu_s, mu_i,
+        mu_i_se, scatter_from: "none" where one seed's own SEs make it, a floor).
+    column : DataFrame or None
+        runtable.column's series of every engine (for the mu_r 0 series).
+    mu_s : float
+        The screen's mu_s, where Table 5's value is the figure's line.
+    yade_readings : tuple of str
+        The readings screened in YADE; the others are LAMMPS's.
+
+    Returns
+    -------
+    DataFrame
+        label, group, mu_i, mu_i_se, mu_i_r0, mu_i_r0_se (NaN where the mu_r 0 is missing).
+    """
+    cols = ["label", "group", "mu_i", "mu_i_se", "mu_i_r0", "mu_i_r0_se"]
+    out = []
+    for r in (readings.itertuples() if readings is not None and len(readings) else ()):
+        yade = r.variant in yade_readings
+        out.append({"label": "%s (%d seed%s)" % (r.variant, r.seeds, "" if r.seeds == 1 else "s"),
+                    "group": "N 500 screen, %s" % ("YADE" if yade else "LAMMPS"),
+                    "mu_i": r.mu_i, "mu_i_se": r.mu_i_se, "mu_i_r0": r.mu_i - r.rolling_effect,
+                    "mu_i_r0_se": math.sqrt(max(r.rolling_effect_se ** 2 - r.mu_i_se ** 2, 0.0))})
+    full = rolling[np.isclose(rolling.mu_s, mu_s)] if rolling is not None and len(rolling) else ()
+    for r in (full.itertuples() if len(full) else ()):
+        base_law = r.contact_law
+        for reading in ("+own_spin_literal", "+own_spin"):
+            base_law = base_law.replace(reading, "")
+        b = column[(column.contact_law == base_law) & np.isclose(column.mu_s, mu_s) & (column.mu_r == 0)
+                   & (column.n_phi >= r.n_phi)] if column is not None and len(column) else ()
+        floor = getattr(r, "scatter_from", "series") == "none"
+        out.append({"label": r.contact_law + (" (rolling spring)" if base_law == r.contact_law else "")
+                    + (", SE a floor" if floor else ""), "group": "N 2000, seven phi (LAMMPS)",
+                    "mu_i": r.mu_i, "mu_i_se": r.mu_i_se,
+                    "mu_i_r0": float(b.mu_i.iloc[0]) if len(b) else math.nan,
+                    "mu_i_r0_se": float(b.mu_i_se.iloc[0]) if len(b) else math.nan})
+    return pd.DataFrame(out, columns=cols)
+
+
 def _md(df, floatfmt=4):
     from .report import _md as md
     return md(df, floatfmt)
@@ -648,9 +700,9 @@ def reading_pairs(readings, pairs, z_differs, models=None):
     return pd.DataFrame(out, columns=cols)
 
 
-def _readings_section(readings, z_counts, paper_se_text, pairs=None):
-    """The readings of eq. 5 side by side against Table 5, each engine's reading against its
-    counterpart, and the finding where one agrees and another differs."""
+def _readings_section(readings, z_counts, paper_se_text, pairs=None, figure=None):
+    """The readings of eq. 5 side by side against Table 5 (and their figure), each engine's
+    reading against its counterpart, and the finding where one agrees and another differs."""
     if readings is None or not len(readings):
         return []
     md = ["## The readings of eq. 5 side by side, against Table 5", "",
@@ -659,6 +711,8 @@ def _readings_section(readings, z_counts, paper_se_text, pairs=None):
           "has it: the gap at mu_r 0, common to every reading, cancels) against the paper's; a difference counts "
           "at |z| >= %g, as in the rule. %s" % (z_counts, paper_se_text),
           "", _md(readings), ""]
+    if figure:
+        md += ["![The readings of eq. 5 at mu_r 0.1 against Table 5](%s)" % figure, ""]
     if pairs is not None and len(pairs):
         md += ["- %s - %s: %+.4f +- %.4f in mu_i (z %+.1f): %s. The same reading of eq. 5 in two models: %s "
                "against %s%s, so this is the models' and the steps' difference together." % (
@@ -947,7 +1001,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           campaign_col=None, paper_mu_i=None, order=None, rate_unit=None, readings=None, paper_se_text="",
           dashpot=None, dashpot_loci=None, gap=None, rolling=None, phi_c=None, pairs=None, lammps_screen=None,
           lammps_base="mu_r0_lammps", lammps_mu_r0=(), paper_mu_r0=None, reading_gap=None, reading_source="",
-          reading_figure=None):
+          reading_figure=None, readings_figure=None):
     """docs/PAPER_COMPARISON.md from the committed rows, one section function each: the gap
     and its shape over mu_s, the rule and the attribution table, the readings of eq. 5, the stress readings (cause 5),
     the dashpot (cause 6), order (cause 7), other readings (cause 8), what remains unexplained.
@@ -969,6 +1023,8 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
         The run tables behind reading_gap.
     reading_figure : str or None
         Its figure's path relative to the page (plots.stress_readings_column).
+    readings_figure : str or None
+        The readings of eq. 5's figure, relative to the page (plots.readings_side_by_side).
     paper_mu_i : float or None
         Table 5's mu_i at the screen's setting.
     order : DataFrame or None
@@ -1014,7 +1070,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           + _gap_shape_section(gap, phi_c)
           + _screen_section(screen, setting, setting_text, se_target, z_counts)
           + _lammps_screen_section(lammps_screen, lammps_base, setting_text)
-          + _readings_section(readings, z_counts, paper_se_text, pairs)
+          + _readings_section(readings, z_counts, paper_se_text, pairs, readings_figure)
           + _stress_section(stress, stress_source, reading_gap, reading_source, reading_figure)
           + _dashpot_section(law_rows, campaign_col, dashpot, dashpot_loci)
           + _order_section(order, bool(len(screen)) and "poly5" in set(screen.variant))

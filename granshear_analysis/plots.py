@@ -567,6 +567,60 @@ def calibration_map(points, shape, post, region, gp, col, target, path, label):
     return _save(fig, path, label + "  Grey: the surrogate's mu_i.")
 
 
+def readings_side_by_side(rows, paper, paper_se, path, label):
+    """The readings of eq. 5 against Table 5: each reading's mu_i at mu_r 0.1 (filled, +- 1 SE)
+    and the mu_r 0 of its own model (open, grey), an arrow between them (the rolling effect),
+    one row a reading, grouped by setting; Table 5's mu_i at mu_r 0.1 as a line with its likely
+    noise as a band, its mu_r 0 value dashed (the paper's rolling effect is the distance).
+
+    Parameters
+    ----------
+    rows : DataFrame
+        attribution_report.readings_figure_rows.
+    paper : (float, float)
+        Table 5's mu_i at mu_r 0.1 and at mu_r 0.
+    paper_se : (float, float)
+        The paper's likely noise on each.
+    path, label : str
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
+    if rows is None or rows.empty:
+        return None
+    groups = list(dict.fromkeys(rows.group))
+    fig, ax = plt.subplots(figsize=(7.6, 0.42 * len(rows) + 0.5 * len(groups) + 1.6))
+    ax.axvspan(paper[0] - paper_se[0], paper[0] + paper_se[0], color="0.85", zorder=0)
+    ax.axvline(paper[0], color="k", lw=1.6, label=r"Table 5, $\mu_r$ = 0.1 (band: its likely noise)")
+    ax.axvline(paper[1], color="k", lw=1.0, ls="--", label=r"Table 5, $\mu_r$ = 0")
+    y, ticks, names = 0.0, [], []
+    for c, grp in enumerate(groups):
+        g = rows[rows.group == grp]
+        for r in g.itertuples():
+            if np.isfinite(r.mu_i_r0):
+                ax.annotate("", xy=(r.mu_i, y), xytext=(r.mu_i_r0, y),
+                            arrowprops=dict(arrowstyle="->", color="0.6", lw=1.0))
+                ax.errorbar(r.mu_i_r0, y, xerr=r.mu_i_r0_se if np.isfinite(r.mu_i_r0_se) else None, fmt="o",
+                            mfc="none", color="0.5", capsize=2, ms=5)
+            ax.errorbar(r.mu_i, y, xerr=r.mu_i_se, fmt="o", color=("C0", "C1", "C3", "C2", "C4")[c % 5], capsize=3, ms=6,
+                        label=grp if r.Index == g.index[0] else None)
+            ticks.append(y)
+            names.append(r.label)
+            y -= 1.0
+        y -= 0.6
+    ax.errorbar([], [], xerr=[], fmt="o", mfc="none", color="0.5", label=r"its own model at $\mu_r$ = 0")
+    ax.set_yticks(ticks)
+    ax.set_yticklabels(names, fontsize=8)
+    ax.set_xlabel(r"internal friction $\mu_i$ (-)")
+    ax.set_title(r"The readings of eq. 5 at $\mu_r$ = 0.1 against Table 5")
+    ax.grid(axis="x", alpha=0.3)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2)
+    return _save(fig, path, label + "  Error bars: +- 1 SE; the arrow is each reading's rolling effect within its "
+                 "own model, to be set beside the distance between Table 5's two lines.")
+
+
 def stress_readings_column(series, published, path, label, gamma=100.0):
     """Table 5's mu_r 0 column against mu_s beside each law's whole series under each reading
     of sigma (attribution_report.stress_reading_gap's series): one colour a law, the readings

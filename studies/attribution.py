@@ -298,6 +298,13 @@ def write_doc(out=DOC):
                float(ref.mu_i.iloc[0])))
     reading_gap = attribution_report.stress_reading_gap(
         {"tau/" + n: runtable.column(r, rel) for n, r in by_reading.items()}, paper, SETTING["gamma"], len(campaign.PHI))
+    rolling = rolling_series(series, paper)
+    readings_figure = plots.readings_side_by_side(
+        attribution_report.readings_figure_rows(readings, rolling, series, SETTING["mu_s"]), (p1, p0), (se1, se0),
+        os.path.join(os.path.dirname(out), "figures", "readings_eq5.png"),
+        "mu_s %g, 100 1/s. The N 500 screens: three phi, seeds averaged first; N 2000: the campaign's whole series "
+        "(LAMMPS, seven phi). Table 5's band: the paper's likely noise as the page's readings table takes it."
+        % SETTING["mu_s"]) if readings is not None else None
     figure = plots.stress_readings_column(
         reading_gap[0], paper, os.path.join(os.path.dirname(out), "figures", "mu_r0_stress_readings.png"),
         "Whole mu_r 0 series of the campaign's run tables (N 2000, tc/15, window 3-12, 100 1/s), each reading of sigma "
@@ -325,10 +332,11 @@ def write_doc(out=DOC):
         dashpot_loci=attribution_report.dashpot_loci(series, len(campaign.PHI)),
         gap=attribution_report.gap_over_mu_s(series, paper, SETTING["gamma"], len(campaign.PHI),
                                              species.WALL_FRICTION_SHARE),
-        rolling=rolling_series(series, paper), phi_c=phi_c_beside_table4(every), lammps_screen=an_lmp,
+        rolling=rolling, phi_c=phi_c_beside_table4(every), lammps_screen=an_lmp,
         lammps_base=LAMMPS_BASE, lammps_mu_r0=LAMMPS_MU_R0_READINGS,
         paper_mu_r0=(p0, float(ref.mu_i_se_paper.iloc[0])) if p0 is not None and len(ref) else None,
         reading_gap=reading_gap, reading_figure=os.path.relpath(figure, os.path.dirname(out)) if figure else None,
+        readings_figure=os.path.relpath(readings_figure, os.path.dirname(out)) if readings_figure else None,
         reading_source="%s; the blocks' s_zz is the window's to %.1g at most, relative" % (
             " and ".join("%s, %d runs" % (os.path.relpath(t, ROOT), len(runtable.read_rows(t))) for t in tables),
             block_agreement))
