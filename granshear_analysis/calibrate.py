@@ -31,8 +31,10 @@ class CalibrationError(ValueError):
     """Inputs refused: mixed settings, too few series, a target without an SE."""
 
 
-def series_table(col, rows, setting_cols=("N", "dt_frac", "strain_end", "window_start", "window_end", "gamma")):
-    """The series of runtable.column(rows) with the one setting they share.
+def series_table(col, rows, setting_cols=("N", "dt_frac", "window_start", "gamma")):
+    """The series of runtable.column(rows) with the one setting they share (the run's length
+    is not part of it: a run to 8 and one to 12 average the same steady state from gamma*t 3,
+    as the campaign's rolling stages and its mu_r 0 stage do).
 
     Parameters
     ----------

@@ -164,11 +164,11 @@ def run(a):
     z, near, m = first["reach_mu_i"]
     lines = ["target mu_i %.3f +- %.3f (%s; %s, %s locus)" % (t["mu_i"][0], t["mu_i"][1], t["mu_i"][2], a.material,
                                                               a.which),
-             "simulated series: %d (law %s, %s), N %s, dt tc/%s, window %s, gamma*t to %g" % (
+             "simulated series: %d (law %s, %s), N %s, dt tc/%s, window %s, gamma*t to %s" % (
                  len(col), a.law, ", ".join("(%g, %g)" % xy for xy in zip(col.mu_s, col.mu_r)),
                  "/".join("%d" % v for v in sorted(rows.N.unique())),
                  "/".join("%g" % (1 / v) for v in sorted(rows.dt_frac.unique())),
-                 "/".join(sorted(rows.main_window.unique())), rows.strain_end.iloc[0]),
+                 "/".join(sorted(rows.main_window.unique())), "/".join("%g" % v for v in sorted(rows.strain_end.unique()))),
              "surrogate leave-one-series-out: rms error %.4f, rms z %.2f" % first["loo_mu_i"],
              "regime of the series: inertial number %.2g-%.2g, sigma d/kn %.2g-%.2g (the shear cell is quasi-static at"
              " a few kPa; only %s 1/s simulated, so a rate dependence of the answer cannot be checked here)" % (

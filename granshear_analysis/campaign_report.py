@@ -7,7 +7,7 @@ committed run table (runtable.read).
                              likely noise (runtable.column's mu_i_se_paper)
 * effects(col, paper)        the paper's effects (mu_r 0 -> 0.1, 0.1 -> 0.2, the law at
                              mu_r 0, the mu_s trend) ours beside the paper's, with z-scores
-* window_check(rows, col)    3-6 against 6-12, per run and per series
+* window_check(rows, col)    3-6 against 6 to the run's end, per run and per series
 * as_points(rows)            the seed-averaged points in the layout of simulation.run_row
 * write(rows, out, ...)      the page, its CSV tables and figures; returns a summary line
 """
@@ -149,24 +149,25 @@ def effects(col, paper, gamma=100.0):
 
 
 def window_check(rows, col):
-    """The two non-overlapping windows against each other: per run
-    z = (mu_app(3-6) - mu_app(6-12)) / hypot(SE, SE), each SE the larger of block and
-    autocorrelation SE; per series the same for mu_i.  Returns (summary dict, per-series
-    DataFrame); rms z near 1 says the windows agree within their SEs, larger says a drift
-    or SEs too small."""
+    """The two non-overlapping windows against each other (runtable.SUB_WINDOWS: 3-6, and 6 to
+    the run's end, 6-12 or 6-8): per run z = (mu_app(early) - mu_app(late)) / hypot(SE, SE),
+    each SE the larger of block and autocorrelation SE; per series the same for mu_i.  Returns
+    (summary dict, per-series DataFrame); rms z near 1 says the windows agree within their SEs,
+    larger says a drift or SEs too small."""
     if not len(rows):
         return {}, pd.DataFrame()
-    se1 = np.maximum(rows.mu_app_se_w3_6, rows.mu_app_se_iat_w3_6)
-    se2 = np.maximum(rows.mu_app_se_w6_12, rows.mu_app_se_iat_w6_12)
-    d = rows.mu_app_w3_6 - rows.mu_app_w6_12
+    early, late = rt.SUB_WINDOWS
+    se1 = np.maximum(rows["mu_app_se" + early], rows["mu_app_se_iat" + early])
+    se2 = np.maximum(rows["mu_app_se" + late], rows["mu_app_se_iat" + late])
+    d = rows["mu_app" + early] - rows["mu_app" + late]
     z = d / np.hypot(se1, se2)
     summary = {"runs": int(len(rows)), "mean_diff": float(d.mean()), "mean_diff_se": float(d.std(ddof=1) / math.sqrt(len(d)))
                if len(d) > 1 else math.nan, "rms_z": float(np.sqrt(np.mean(z ** 2))), "n_abs_z_gt_2": int((z.abs() > 2).sum())}
     per = pd.DataFrame()
     if len(col):
-        per = col[rt.SERIES + ["mu_i_w3_6", "mu_i_se_w3_6", "mu_i_w6_12", "mu_i_se_w6_12"]].copy()
-        per["diff"] = per.mu_i_w3_6 - per.mu_i_w6_12
-        per["z"] = per["diff"] / np.hypot(per.mu_i_se_w3_6, per.mu_i_se_w6_12)
+        per = col[rt.SERIES + ["mu_i" + early, "mu_i_se" + early, "mu_i" + late, "mu_i_se" + late]].copy()
+        per["diff"] = per["mu_i" + early] - per["mu_i" + late]
+        per["z"] = per["diff"] / np.hypot(per["mu_i_se" + early], per["mu_i_se" + late])
     return summary, per
 
 
@@ -175,7 +176,8 @@ def shorter_run(rows, strain_end=12.0, cut=8.0):
     3-`strain_end`, from the committed block means (runtable.BLOCK_WINDOWS): per series with
     3 or more phi, mu_i over 3-8 and over 8-12 (non-overlapping windows, so their z =
     (mu_i(3-8) - mu_i(8-12)) / hypot(SE, SE) tests for a drift), and mu_i over 3-12 from the
-    same blocks, so that the SE ratio SE(3-8)/SE(3-12) compares like with like.  The SEs are
+    same blocks, so that the SE ratio SE(3-8)/SE(3-12) compares like with like (the runs to
+    `strain_end` only; a series' runs to 8 are left out of it).  The SEs are
     the points' block-mean SEs scaled by the main window's seed scatter (scatter_factors);
     mu_i_se_main is the campaign's own SE of 3-12 (from every sample), which the coarse
     blocks understate: SE(3-8) is about se_ratio x mu_i_se_main.  A run to 8 costs about
@@ -190,6 +192,7 @@ def shorter_run(rows, strain_end=12.0, cut=8.0):
     """
     if not len(rows) or "tau_Pa_b3_8" not in rows:
         return pd.DataFrame()
+    rows = rows[rows.strain_end >= strain_end]        # the runs to 12 only: the others have no 8-12
     factors = rt.scatter_factors(rows)
     out = []
     for key, g in rows.groupby(rt.SERIES, sort=True):
@@ -352,7 +355,7 @@ def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), so
         md += ["## The paper's effects, with their significance", "",
                "An effect counts at |z| >= 3. `paper_z` is the paper's own effect over its own likely noise.", "",
                _md(eff), ""]
-    md += ["## The two windows against each other (3-6 and 6-12)", ""]
+    md += ["## The two windows against each other (3-6 and 6 to the run's end: 6-12, or 6-8 for a run to 8)", ""]
     if summary:
         md += ["Over %d runs: mean difference of tau/sigma %+.4f +- %.4f, rms z %.2f, %d with |z| > 2." % (
             summary["runs"], summary["mean_diff"], summary["mean_diff_se"], summary["rms_z"], summary["n_abs_z_gt_2"]), ""]

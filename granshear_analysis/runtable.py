@@ -14,7 +14,8 @@ once the result files are gone.
                            scaled by the seed scatter (scatter_factors)
 
 The file is JSON lines (one run a line), sorted by key.  Each row holds the parameters
-with the seed, per window (WINDOWS) the means of tau, sigma, p, tau/sigma and tau_zy with
+with the seed, per window (windows_for: the main one from window_start to the run's end, and
+the two sub-windows 3-6 and 6 to the end) the means of tau, sigma, p, tau/sigma and tau_zy with
 their block SE (stats.block_se) and autocorrelation SE (stats.iat_se), the covariance of
 the means of tau and sigma (stats.mean_cov), the mean contact and kinetic stress tensors,
 Z, the overlap, the inertial number, the cost with this machine's throughput and CPU, the
@@ -33,8 +34,33 @@ from .files import write_atomic
 from .stats import block_se, iat_se, mean_corr, mean_cov, ratio_se
 
 FORMAT = "granshear-runrow/1"
-WINDOWS = ((3.0, 12.0), (3.0, 6.0), (6.0, 12.0))
+SPLIT_STRAIN = 6.0        # where a run's two non-overlapping sub-windows meet
+
+
+def windows_for(start, end, split=SPLIT_STRAIN):
+    """The windows of a run averaged from `start` to `end`: the main one, then the two
+    sub-windows that do not overlap, (start, split) and (split, end).
+
+    Parameters
+    ----------
+    start, end : float
+        gamma*t of the main window (window_start, window_end).
+    split : float
+        Where the sub-windows meet; the main window's middle where it is not inside it.
+
+    Returns
+    -------
+    tuple of (float, float)
+        ((3, 12), (3, 6), (6, 12)) for the campaign's runs to 12; ((3, 8), (3, 6), (6, 8)) for
+        its rolling stages' runs to 8.
+    """
+    split = split if start < split < end else 0.5 * (start + end)
+    return (start, end), (start, split), (split, end)
+
+
+WINDOWS = windows_for(3.0, 12.0)
 MAIN_WINDOW = "3-12"
+SUB_WINDOWS = ("_early", "_late")   # flatten's suffixes: the sub-window from the main's start, the one to its end
 BLOCK_STRAIN = 0.25
 TENSOR = ("s_xx", "s_xy", "s_xz", "s_yx", "s_yy", "s_yz", "s_zx", "s_zy", "s_zz")
 KINETIC = ("k_xx", "k_yy", "k_zz", "k_xy", "k_xz", "k_yz")
@@ -222,7 +248,7 @@ def block_means(series, every=BLOCK_STRAIN):
     return out
 
 
-def run_row(result, key, windows=WINDOWS):
+def run_row(result, key, windows=None):
     """The run-table row of one complete result file: the trajectory parameters with the seed,
     each window's values (window_stats; the main window the first of `windows`), the mean
     contact and kinetic tensors, structure, cost and provenance, and the block means.
@@ -233,7 +259,8 @@ def run_row(result, key, windows=WINDOWS):
         A loaded granshear-result/1 file.
     key : str
         The row's key (the run's name).
-    windows : tuple of (float, float)
+    windows : tuple of (float, float) or None
+        None: the line's own, windows_for(window_start, window_end).
 
     Returns
     -------
@@ -243,6 +270,7 @@ def run_row(result, key, windows=WINDOWS):
         raise RunTableError("%s: status %r, not complete" % (key, result.get("status")))
     p, d, prov, cost = result["params"], result["derived"], result["provenance"], result["cost"]
     series = result["series"]
+    windows = windows or windows_for(float(p["window_start"]), float(p["window_end"]))
     win = {window_name(w): window_stats(series, w) for w in windows}
     main = win[window_name(windows[0])]
     sigma = main["sigma_Pa"]["mean"]
@@ -431,8 +459,9 @@ def rows_of_text(text):
 
 
 def flatten(row):
-    """The tidy columns of one row: the parameters, the main window's values and the
-    sub-windows' with a _w<from>_<to> suffix, cost and provenance.
+    """The tidy columns of one row: the parameters, the main window's values and the two
+    sub-windows' (SUB_WINDOWS: _early, the one from the main window's start, _late, the one to
+    its end: 3-6 and 6-12 of a run to 12, 6-8 of one to 8), the block windows', cost and provenance.
 
     Parameters
     ----------
@@ -447,8 +476,11 @@ def flatten(row):
     out["contact_law"] = record_law(row)
     main = row.get("main_window", MAIN_WINDOW)
     out["main_window"] = main
+    main_from, main_to = window_bounds(main)
     for name, w in row["windows"].items():
-        suffix = "" if name == main else "_w" + name.replace("-", "_")
+        start, end = window_bounds(name)
+        suffix = "" if name == main else SUB_WINDOWS[0] if start == main_from else SUB_WINDOWS[1] if end == main_to \
+            else "_w" + name.replace("-", "_")
         for q in ("tau_Pa", "sigma_Pa", "p_Pa", "tau_zy_Pa", "mu_app"):
             unit = q[q.find("_Pa"):] if q.endswith("_Pa") else ""
             base = q[: len(q) - len(unit)]
@@ -512,8 +544,13 @@ def held_keys(rows):
     return set(rows.key) if len(rows) else set()
 
 
+LONGER_HOLDS = ("strain_end",)      # a row's value above its line's is not a mismatch (check_row)
+
+
 def check_row(row, design):
-    """Refuse a row whose parameters differ from the design line of its key.
+    """Refuse a row whose parameters differ from the design line of its key; a run sheared
+    further than its line (strain_end, LONGER_HOLDS) is not refused: it holds the line's window
+    and more (the rolling stages' lines were shortened to gamma*t 8 after their first runs to 12).
 
     Parameters
     ----------
@@ -534,8 +571,8 @@ def check_row(row, design):
         raise RunTableError("%s: not a line of the campaign's design" % row["key"])
     want = design[row["key"]]
     have = {k: row["params"].get(k, PARAM_DEFAULTS.get(k)) for k in PARAM_KEYS}
-    diff = [(k, have[k], want.get(k, PARAM_DEFAULTS.get(k))) for k in PARAM_KEYS
-            if have[k] != want.get(k, PARAM_DEFAULTS.get(k))]
+    diff = [(k, have[k], w) for k, w in ((k, want.get(k, PARAM_DEFAULTS.get(k))) for k in PARAM_KEYS)
+            if have[k] != w and not (k in LONGER_HOLDS and have[k] > w)]
     if diff:
         raise RunTableError("%s: made with other parameters than its design line (%s)" % (
             row["key"], ", ".join("%s %r, the design %r" % d for d in diff)))
@@ -562,7 +599,7 @@ def append(path, new_rows, design=None):
     return added
 
 
-def collect(folder, path, design, windows=WINDOWS, defect=None):
+def collect(folder, path, design, windows=None, defect=None):
     """Append to the run table the rows of the complete runs of `folder` that it lacks and the
     design holds (written atomically; a held row is never replaced), but for those `defect`
     names a defect of (a law since found wrong: its runs stay in results/, out of the table).
@@ -575,7 +612,8 @@ def collect(folder, path, design, windows=WINDOWS, defect=None):
         The run table.
     design : dict
         {key: validated params}; a run whose parameters differ from its line is refused.
-    windows : tuple of (float, float)
+    windows : tuple of (float, float) or None
+        None: each run's own (run_row).
     defect : callable or None
         defect(result) -> str or None: why a result may not make a row.
 
@@ -914,8 +952,8 @@ def column(rows, paper_rel_sd=None, series=SERIES, pool_by=POOL_BY):
     mu_i, one run per phi, each tau_i off by r tau_i at its sigma_i:
         SE_paper^2 = sum_i (d mu_i / d tau_i)^2 (r tau_i)^2.
     Returns one row per series: mu_i, mu_i_se, tau0_Pa, mu_i_se_resid, chi2, n, n_phi,
-    n_runs, k2_tau, k2_sigma, scatter_dof, scatter_from, and the sub-windows' mu_i (3-6,
-    6-12) with their SEs."""
+    n_runs, k2_tau, k2_sigma, scatter_dof, scatter_from, and the sub-windows' mu_i (SUB_WINDOWS:
+    3-6, and 6 to each run's end) with their SEs."""
     if rows is None or not len(rows):
         return pd.DataFrame()
     factors = scatter_factors(rows, series, pool_by)
@@ -927,7 +965,7 @@ def column(rows, paper_rel_sd=None, series=SERIES, pool_by=POOL_BY):
         kt, ks, dof, source = factors[key]
         rec = dict(zip(series, key), n_phi=int(g.phi.nunique()), n_runs=len(g), k2_tau=kt, k2_sigma=ks,
                    scatter_dof=dof, scatter_from=source, phi_min=float(g.phi.min()), phi_max=float(g.phi.max()))
-        for suffix in [""] + sorted({c[len("tau_Pa"):] for c in g.columns if c.startswith("tau_Pa_w")}):
+        for suffix in [""] + [w for w in SUB_WINDOWS if "tau_Pa" + w in g]:
             pt = series_points(g, kt, ks, suffix)
             f = locus_fit(pt.sigma_Pa, pt.tau_Pa, pt.var_sigma, pt.var_tau, pt.cov_Pa2)
             if suffix == "":

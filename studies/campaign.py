@@ -7,7 +7,8 @@
     /usr/bin/python3 studies/campaign.py report  [--out report/reproduce]
 
 The setting is the paper-equivalent one (profiles.PROFILES["paper_equivalent"]: N = 2000,
-dt = tc/15, gamma*t to 12), averaged over 3-12; every run also reports 3-6 and 6-12.
+dt = tc/15, gamma*t to 12), averaged over 3-12; every run also reports 3-6 and 6-12.  The
+rolling stages' lines end at gamma*t 8, averaged over 3-8, with 3-6 and 6-8 (ROLLING_SHORT).
 Stages, each a result on its own:
 1. mu_r = 0: mu_s {0.5, 0.3, 0.7, 0.1, 0.9} x the seven phi, with both frictvisco (the
    default law at mu_r = 0) and cohfrict (the default at mu_r > 0, so that the rolling
@@ -69,6 +70,13 @@ STAGES = {1: [(0.0, "frictvisco"), (0.0, "cohfrict")],
           4: [(0.2, "cohfrict"), (0.2, "cohfrict+own_spin")]}
 YADE_STAGES = (1, 2, 3, 4)                # 3: more seeds for the rolling stages
 SE_TARGET = {0.0: 0.004, 0.1: 0.01, 0.2: 0.01}
+# The rolling stages' lines end at gamma*t 8 and average over 3-8 (issue 19's shorter run, a
+# fair trade where it meets the targets): the first whole mu_r 0.1 series (LAMMPS, mu_s 0.5, to
+# 12) gives mu_i 0.4138 over 3-8 against 0.4115 over 8-12 (z +0.28) and an SE over 3-8 of about
+# 0.0064 (report/reproduce, "A shorter run"), inside the 0.01 target, for 8/12 of the steps.
+# Its runs to 12, and the others made before, stay: each run's row is its own main window,
+# 3 to its end (runtable.windows_for), and a row from a longer run holds its line (check_row).
+ROLLING_SHORT = dict(strain_end=8.0, window_end=8.0)
 START_FACTOR = 1.3                        # start a run only if the time left is 1.3 x its estimate
 PARTIAL_MIN_S = 900.0                     # ... or, one per slot, to checkpoint: less is mostly packing
 RUN_TABLE = os.path.join(HERE, "reference", "table5_runs.jsonl")
@@ -111,14 +119,15 @@ ENGINES = {"yade": dict(table=RUN_TABLE, scene="lebc_shear.py", kind="lebc", res
 def line(mu_s, mu_r, law, phi, seed, setting=None):
     """One validated run of the campaign; `law` a series' model, a contact law or
     "<contact law>+<rolling law>" (runtable.series_law); `setting` the series' changes
-    from SETTING (LAMMPS_STAGES).
+    from SETTING (LAMMPS_STAGES); at mu_r > 0 the run ends at gamma*t 8 (ROLLING_SHORT).
 
     Returns
     -------
     dict
     """
     contact, _, rolling = law.partition("+")
-    return P.validate(dict(SETTING, **(setting or {}), mu_s=mu_s, mu_r=mu_r, contact_law=contact, phi=phi,
+    short = ROLLING_SHORT if mu_r > 0 else {}
+    return P.validate(dict(SETTING, **short, **(setting or {}), mu_s=mu_s, mu_r=mu_r, contact_law=contact, phi=phi,
                            gamma=GAMMA, seed=seed, **({"rolling_law": rolling} if rolling else {})))
 
 
@@ -540,8 +549,10 @@ def report(out, jobs=2):
     """
     import pandas as pd
     from granshear_analysis import campaign_report
-    setting = "N = %d, dt = tc/%g, gamma*t to %g, window %g-%g, %g 1/s" % (
-        SETTING["N"], 1 / SETTING["dt_frac"], SETTING["strain_end"], SETTING["window_start"], SETTING["window_end"], GAMMA)
+    setting = "N = %d, dt = tc/%g, gamma*t to %g, window %g-%g, %g 1/s; at mu_r > 0 to %g, window %g-%g (a run made " \
+        "before that to 12 is averaged over 3-12)" % (
+            SETTING["N"], 1 / SETTING["dt_frac"], SETTING["strain_end"], SETTING["window_start"], SETTING["window_end"],
+            GAMMA, ROLLING_SHORT["strain_end"], SETTING["window_start"], ROLLING_SHORT["window_end"])
     rows = runtable.read(RUN_TABLE)
     lmp = runtable.read(ENGINES["lammps"]["table"])
     if len(lmp):

@@ -53,6 +53,19 @@ def test_row_windows_and_blocks():
     assert abs(w["3-12"]["cov_tau_sigma_Pa2"]) < 3 * 10 * 20 / 901
     b = row["blocks"]
     assert len(b["strain_from"]) == 49 and b["strain_from"][12] == 3.0 and b["n"][12] == 25
+    assert rt.WINDOWS == ((3.0, 12.0), (3.0, 6.0), (6.0, 12.0))
+    assert rt.windows_for(6.0, 12.0) == ((6.0, 12.0), (6.0, 9.0), (9.0, 12.0))   # 6 not inside: the middle
+    # a rolling line runs to 8: its own windows, 3-8 the main, 3-6 and 6-8 the two that do not overlap
+    q = campaign.line(0.5, 0.1, "cohfrict", 0.60, 1)
+    assert (q["strain_end"], q["window_end"]) == (8.0, 8.0)
+    short = rt.run_row(fake_result(q), P.run_name(q))
+    assert set(short["windows"]) == {"3-8", "3-6", "6-8"} and short["main_window"] == "3-8"
+    assert short["windows"]["3-8"]["n_samples"] == 501
+    flat, long_flat = rt.flatten(short), rt.flatten(row)
+    assert flat["tau_Pa"] == short["windows"]["3-8"]["tau_Pa"]["mean"]
+    assert flat["tau_Pa_early"] == short["windows"]["3-6"]["tau_Pa"]["mean"]
+    assert flat["tau_Pa_late"] == short["windows"]["6-8"]["tau_Pa"]["mean"]
+    assert long_flat["tau_Pa_late"] == w["6-12"]["tau_Pa"]["mean"] and not any(c.startswith("tau_Pa_w") for c in long_flat)
     assert set(rt.BLOCK_COLUMNS) <= set(b)
     assert len(json.dumps(row)) < 30000                       # a few kB a run
     assert row["cost"]["cpu_model"] == "EPYC" and row["provenance"]["dirty"] is False
@@ -67,6 +80,11 @@ def test_append_is_atomic_deduplicated_and_refuses_mismatch(tmp_path):
     assert rt.append(path, rows, design) == [rows[1]["key"]]      # the first is held: not replaced
     assert rt.append(path, rows, design) == []
     assert len(rt.read(path)) == 2 and not [f for f in os.listdir(tmp_path) if f.startswith(".tmp")]
+    # a run sheared further than its line holds it (the rolling lines were shortened to 8); a shorter one does not
+    q = campaign.line(0.5, 0.1, "cohfrict", 0.60, 1)
+    rt.check_row(rt.run_row(fake_result(dict(q, strain_end=12.0, window_end=12.0)), P.run_name(q)), {P.run_name(q): q})
+    with pytest.raises(rt.RunTableError, match="strain_end 8.0, the design 12.0"):
+        rt.check_row(rt.run_row(fake_result(dict(ps[0], strain_end=8.0)), P.run_name(ps[0])), design)
     assert rt.held_keys(rt.read(path)) == set(design) and rt.held_keys(rt.read(path + ".none")) == set()
     before = open(path).read()
     bad = rt.run_row(fake_result(dict(ps[0], seed=1, dt_frac=0.02)), P.run_name(ps[0]))
@@ -182,7 +200,7 @@ def synthetic_rows(mu_i, tau0=50.0, k=1.0, seeds_at=(0.61, 0.62), rng=None, mu_r
             r = {"mu_s": 0.5, "mu_r": mu_r, "gamma": 100.0, "contact_law": law, "phi": phi, "seed": seed,
                  "mu_app": t / s, "mu_app_se": t / s * math.hypot(se_t / t, se_s / s)}
             r["mu_app_se_iat"] = r["mu_app_se"]
-            for suf in ("", "_w3_6", "_w6_12"):
+            for suf in ("",) + rt.SUB_WINDOWS:
                 r.update({"tau_Pa" + suf: t, "sigma_Pa" + suf: s, "tau_se_Pa" + suf: se_t,
                           "tau_se_iat_Pa" + suf: se_t, "sigma_se_Pa" + suf: se_s, "sigma_se_iat_Pa" + suf: se_s,
                           "cov_tau_sigma_Pa2" + suf: 0.0})
@@ -557,6 +575,11 @@ def test_block_window_and_the_shorter_run_trade():
     trade = cr.shorter_run(pd.DataFrame(rows)).iloc[0]
     assert trade.mu_i_3_8 == pytest.approx(0.4, abs=0.01) and trade.mu_i_8_12 == pytest.approx(0.4, abs=0.01)
     assert abs(trade.z_3_8_vs_8_12) < 4 and 1.0 < trade.se_ratio < 2.0
+    # a run to 8 has no 8-12: it is left out of the trade, which the runs to 12 make alone
+    q = dict(campaign.line(0.5, 0.0, "frictvisco", 0.61, 1), strain_end=8.0, window_end=8.0)
+    short = rt.flatten(rt.run_row(fake_result(q, tau=50.0 + 0.5 * 2500.0, sigma=2500.0, seed=9), P.run_name(q)))
+    mixed = cr.shorter_run(pd.DataFrame(rows + [short])).iloc[0]
+    assert mixed.n_phi == 3 and mixed.mu_i_3_8 == trade.mu_i_3_8
 
 
 def test_block_drift_is_the_second_half_minus_the_first():
