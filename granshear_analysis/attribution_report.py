@@ -533,7 +533,8 @@ def _gap_section(source, campaign_col):
           "As the gap was found: at mu_s 0.5, 100 1/s, mu_r 0 gave mu_i 0.366 +- 0.003 against Table 5's 0.340 (a "
           "new user's seven-phi locus, N 2000, tc/15, window 3-8); at mu_r 0.1 the quick profile's mu_i at mu_s 0.3 "
           "was 0.463 against 0.365, and LAMMPS with the paper-like model agreed with YADE at both. The campaign "
-          "(`make reproduce`, report/reproduce) measures the column at N 2000, tc/15, window 3-12; this page names "
+          "(`make reproduce`, report/reproduce) measures the column at N 2000, tc/15, window 3-12 (the rolling "
+          "stages' runs to 8, window 3-8); this page names "
           "the causes.", ""]
     if campaign_col is not None and len(campaign_col):
         md += ["The campaign's whole series so far (seven phi; mu_i_se propagated from the seed-scaled points):", "",
