@@ -875,8 +875,9 @@ def _rolling_gap_text(rolling):
         return ("at full size the gap is what Table 5 minus the campaign's mu_r 0.1 column leaves, and no "
                 "whole mu_r 0.1 series has run yet")
     return "at full size (whole series, seven phi): " + "; ".join(
-        "%s at mu_s %g: %.3f +- %.3f against Table 5's %.3f (%+.3f, z %+.1f)" % (
-            r.contact_law, r.mu_s, r.mu_i, r.mu_i_se, r.mu_i_paper, r.diff, r.z) for r in rolling.itertuples())
+        "%s at mu_s %g: %.3f +- %.3f%s against Table 5's %.3f (%+.3f, z %+.1f)" % (
+            r.contact_law, r.mu_s, r.mu_i, r.mu_i_se, " (one seed a phi: its SE a floor)"
+            if getattr(r, "scatter_from", "") == "none" else "", r.mu_i_paper, r.diff, r.z) for r in rolling.itertuples())
 
 
 def _stress_reading_text(reading_gap):

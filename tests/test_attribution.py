@@ -342,6 +342,8 @@ def test_the_mu_r_0p1_gap_at_full_size_is_quoted_from_whole_series_only():
                             "mu_i_paper": [0.362], "diff": [0.068], "z": [5.9]})
     text = attribution_report._rolling_gap_text(rolling)
     assert "lammps_paper at mu_s 0.5: 0.430 +- 0.004 against Table 5's 0.362 (+0.068, z +5.9)" in text
+    floor = attribution_report._rolling_gap_text(rolling.assign(scatter_from="none"))     # no replicate yet
+    assert "0.430 +- 0.004 (one seed a phi: its SE a floor) against Table 5's 0.362" in floor
 
 
 def test_phi_c_beside_table4_at_our_mu_s_and_under_the_wall_share_reading():
