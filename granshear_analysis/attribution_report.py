@@ -17,6 +17,7 @@ import pandas as pd
 from scipy.stats import chi2 as chi2_dist
 
 from .campaign_report import paper_column
+from .runtable import mu_r0_law
 from .files import write_atomic
 from .frontier import mean_se_over_runs
 
@@ -505,9 +506,7 @@ def readings_figure_rows(readings, rolling, column, mu_s, yade_readings=READINGS
                     "mu_i_r0_se": math.sqrt(max(r.rolling_effect_se ** 2 - r.mu_i_se ** 2, 0.0))})
     full = rolling[np.isclose(rolling.mu_s, mu_s)] if rolling is not None and len(rolling) else ()
     for r in (full.itertuples() if len(full) else ()):
-        base_law = r.contact_law
-        for reading in ("+own_spin_literal", "+own_spin"):
-            base_law = base_law.replace(reading, "")
+        base_law = mu_r0_law(r.contact_law)
         b = column[(column.contact_law == base_law) & np.isclose(column.mu_s, mu_s) & (column.mu_r == 0)
                    & (column.n_phi >= r.n_phi)] if column is not None and len(column) else ()
         floor = getattr(r, "scatter_from", "series") == "none"

@@ -100,6 +100,18 @@ def series_law(params, scene_law=None):
             + ("+keep" if params.get("tangential_spring") == "keep" else ""))
 
 
+def mu_r0_law(law):
+    """The series law of the same model at mu_r 0: `law` (series_law's label) without its
+    reference reading of eq. 5 ("lammps_paper+own_spin+keep" -> "lammps_paper+keep"; at
+    mu_r 0 the torque is zero and the runs are the contact law's own).
+
+    Returns
+    -------
+    str
+    """
+    return "+".join(part for part in law.split("+") if part not in REFERENCE_ROLLING)
+
+
 def record_law(record):
     """series_law of a result file or a run table row (both have scene, params, contact).
 
@@ -569,10 +581,10 @@ def check_row(row, design):
     """
     if row["key"] not in design:
         raise RunTableError("%s: not a line of the campaign's design" % row["key"])
-    want = design[row["key"]]
     have = {k: row["params"].get(k, PARAM_DEFAULTS.get(k)) for k in PARAM_KEYS}
-    diff = [(k, have[k], w) for k, w in ((k, want.get(k, PARAM_DEFAULTS.get(k))) for k in PARAM_KEYS)
-            if have[k] != w and not (k in LONGER_HOLDS and have[k] > w)]
+    want = {k: design[row["key"]].get(k, PARAM_DEFAULTS.get(k)) for k in PARAM_KEYS}
+    diff = [(k, have[k], want[k]) for k in PARAM_KEYS
+            if have[k] != want[k] and not (k in LONGER_HOLDS and have[k] > want[k])]
     if diff:
         raise RunTableError("%s: made with other parameters than its design line (%s)" % (
             row["key"], ", ".join("%s %r, the design %r" % d for d in diff)))

@@ -644,6 +644,9 @@ def test_rolling_stages_run_the_own_spin_reading_as_a_series_of_its_own(tmp_path
     assert rt.series_law(p_os) == "cohfrict+own_spin" and rt.series_law(p_ep) == "cohfrict"
     assert rt.series_law(p_ep, "lammps_paper") == "lammps_paper"
     assert rt.series_law(p_os, "lammps_paper") == "lammps_paper+own_spin"
+    assert rt.mu_r0_law(rt.series_law(p_os, "lammps_paper")) == "lammps_paper" == rt.mu_r0_law("lammps_paper")
+    assert rt.mu_r0_law("lammps_paper+own_spin+keep") == "lammps_paper+keep"
+    assert rt.mu_r0_law("cohfrict+own_spin_literal") == "cohfrict"
     ps = [campaign.line(0.5, 0.1, law, phi, 1) for law in ("cohfrict", "cohfrict+own_spin") for phi in (0.58, 0.60, 0.62)]
     rows = pd.DataFrame([rt.flatten(rt.run_row(fake_result(p, tau=400.0 + 300 * (p["phi"] - 0.58) / 0.04 * (
         1.0 if p["rolling_law"] == "own_spin" else 1.2), sigma=1000.0 + 750 * (p["phi"] - 0.58) / 0.04, seed=k),
