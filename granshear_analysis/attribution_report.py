@@ -436,12 +436,13 @@ def readings_rows(screen, paper, paper_se, z_differs, readings=READINGS, baselin
     Returns
     -------
     DataFrame
-        variant, reading, seeds, mu_i, mu_i_se, table5, z_value, value, rolling_effect,
-        rolling_effect_se, effect_from (the mu_r 0 variant subtracted), table5_effect,
-        z_effect, effect.
+        variant, reading, seeds, mu_i, mu_i_se, table5, table5_se (the paper's noise on it),
+        z_value, value, rolling_effect, rolling_effect_se, effect_from (the mu_r 0 variant
+        subtracted), mu_i_r0, mu_i_r0_se (its mu_i), table5_effect, z_effect, effect.
     """
-    cols = ["variant", "reading", "seeds", "mu_i", "mu_i_se", "table5", "z_value", "value", "rolling_effect",
-            "rolling_effect_se", "effect_from", "table5_effect", "z_effect", "effect"]
+    cols = ["variant", "reading", "seeds", "mu_i", "mu_i_se", "table5", "table5_se", "z_value", "value",
+            "rolling_effect", "rolling_effect_se", "effect_from", "mu_i_r0", "mu_i_r0_se", "table5_effect", "z_effect",
+            "effect"]
     have = set(screen.variant) if len(screen) else set()
     if "mu_r0" not in have:
         return pd.DataFrame(columns=cols)
@@ -462,20 +463,19 @@ def readings_rows(screen, paper, paper_se, z_differs, readings=READINGS, baselin
             return "differs" if abs(z) >= z_differs else "agrees" if r.meets_se_target else "not yet: SE above target"
         out.append({"variant": v, "reading": "the default: elastic-plastic on the relative rotation, kr = 2 R^2 kt"
                     if v == "base" else r.reading, "seeds": int(r.seeds), "mu_i": r.mu_i, "mu_i_se": r.mu_i_se,
-                    "table5": paper[0], "z_value": z_v, "value": verdict(z_v),
+                    "table5": paper[0], "table5_se": paper_se[0], "z_value": z_v, "value": verdict(z_v),
                     "rolling_effect": eff, "rolling_effect_se": eff_se, "effect_from": b,
-                    "table5_effect": p_effect, "z_effect": z_e,
+                    "mu_i_r0": r0.mu_i, "mu_i_r0_se": r0.mu_i_se, "table5_effect": p_effect, "z_effect": z_e,
                     "effect": verdict(z_e)})
     return pd.DataFrame(out, columns=cols)
 
 
 def readings_figure_rows(readings, rolling, column, mu_s, yade_readings=READINGS):
     """The rows of the readings' figure (plots.readings_side_by_side): each screened reading of
-    eq. 5 and each whole mu_r 0.1 series at the screen's mu_s, with the mu_r 0 of its own model,
-
-        mu_i_r0 = mu_i - rolling_effect                 (a screened reading: its effect_from),
-        mu_i_r0 = mu_i of the mu_r 0 series of its law  (a whole series: the law without its
-                                                          reading of eq. 5, the same mu_s).
+    eq. 5 and each whole mu_r 0.1 series at the screen's mu_s, with the mu_r 0 of its own model
+    (a screened reading: its effect_from; a whole series: the mu_r 0 series of its law without
+    its reading of eq. 5, the same mu_s) and the paper's noise on Table 5's value for that
+    row's estimand (the screen's three phi at N 500, or the campaign's seven at N 2000).
 
     Parameters
     ----------
@@ -483,7 +483,7 @@ def readings_figure_rows(readings, rolling, column, mu_s, yade_readings=READINGS
         readings_rows.
     rolling : DataFrame or None
         The whole mu_r 0.1 series (campaign_report.paper_column: contact_law, mu_s, mu_i,
-        mu_i_se, scatter_from: "none" where one seed's own SEs make it, a floor).
+        mu_i_se, mu_i_se_paper, scatter_from: "none" where one seed's own SEs make it, a floor).
     column : DataFrame or None
         runtable.column's series of every engine (for the mu_r 0 series).
     mu_s : float
@@ -494,16 +494,17 @@ def readings_figure_rows(readings, rolling, column, mu_s, yade_readings=READINGS
     Returns
     -------
     DataFrame
-        label, group, mu_i, mu_i_se, mu_i_r0, mu_i_r0_se (NaN where the mu_r 0 is missing).
+        label, group, mu_i, mu_i_se, mu_i_r0, mu_i_r0_se (NaN where the mu_r 0 is missing),
+        paper_se.
     """
-    cols = ["label", "group", "mu_i", "mu_i_se", "mu_i_r0", "mu_i_r0_se"]
+    cols = ["label", "group", "mu_i", "mu_i_se", "mu_i_r0", "mu_i_r0_se", "paper_se"]
     out = []
     for r in (readings.itertuples() if readings is not None and len(readings) else ()):
         yade = r.variant in yade_readings
         out.append({"label": "%s (%d seed%s)" % (r.variant, r.seeds, "" if r.seeds == 1 else "s"),
                     "group": "N 500 screen, %s" % ("YADE" if yade else "LAMMPS"),
-                    "mu_i": r.mu_i, "mu_i_se": r.mu_i_se, "mu_i_r0": r.mu_i - r.rolling_effect,
-                    "mu_i_r0_se": math.sqrt(max(r.rolling_effect_se ** 2 - r.mu_i_se ** 2, 0.0))})
+                    "mu_i": r.mu_i, "mu_i_se": r.mu_i_se, "mu_i_r0": r.mu_i_r0, "mu_i_r0_se": r.mu_i_r0_se,
+                    "paper_se": r.table5_se})
     full = rolling[np.isclose(rolling.mu_s, mu_s)] if rolling is not None and len(rolling) else ()
     for r in (full.itertuples() if len(full) else ()):
         base_law = mu_r0_law(r.contact_law)
@@ -514,7 +515,8 @@ def readings_figure_rows(readings, rolling, column, mu_s, yade_readings=READINGS
                     + (", SE a floor" if floor else ""), "group": "N 2000, seven phi (LAMMPS)",
                     "mu_i": r.mu_i, "mu_i_se": r.mu_i_se,
                     "mu_i_r0": float(b.mu_i.iloc[0]) if len(b) else math.nan,
-                    "mu_i_r0_se": float(b.mu_i_se.iloc[0]) if len(b) else math.nan})
+                    "mu_i_r0_se": float(b.mu_i_se.iloc[0]) if len(b) else math.nan,
+                    "paper_se": r.mu_i_se_paper})
     return pd.DataFrame(out, columns=cols)
 
 
@@ -710,7 +712,7 @@ def _readings_section(readings, z_counts, paper_se_text, pairs=None, figure=None
           "effect (mu_i minus the mu_r 0 named in `effect_from`, the reading's own model and dt where the screen "
           "has it: the gap at mu_r 0, common to every reading, cancels) against the paper's; a difference counts "
           "at |z| >= %g, as in the rule. %s" % (z_counts, paper_se_text),
-          "", _md(readings), ""]
+          "", _md(readings.drop(columns=["table5_se", "mu_i_r0", "mu_i_r0_se"])), ""]     # the figure's, in the text
     if figure:
         md += ["![The readings of eq. 5 at mu_r 0.1 against Table 5](%s)" % figure, ""]
     if pairs is not None and len(pairs):

@@ -567,11 +567,12 @@ def calibration_map(points, shape, post, region, gp, col, target, path, label):
     return _save(fig, path, label + "  Grey: the surrogate's mu_i.")
 
 
-def readings_side_by_side(rows, paper, paper_se, path, label):
+def readings_side_by_side(rows, paper, path, label):
     """The readings of eq. 5 against Table 5: each reading's mu_i at mu_r 0.1 (filled, +- 1 SE)
     and the mu_r 0 of its own model (open, grey), an arrow between them (the rolling effect),
-    one row a reading, grouped by setting; Table 5's mu_i at mu_r 0.1 as a line with its likely
-    noise as a band, its mu_r 0 value dashed (the paper's rolling effect is the distance).
+    one row a reading, grouped by setting; Table 5's mu_i at mu_r 0.1 as a line, with behind each
+    row a band of the paper's likely noise for that row's estimand (paper_se), its mu_r 0
+    value dashed (the paper's rolling effect is the distance).
 
     Parameters
     ----------
@@ -579,8 +580,6 @@ def readings_side_by_side(rows, paper, paper_se, path, label):
         attribution_report.readings_figure_rows.
     paper : (float, float)
         Table 5's mu_i at mu_r 0.1 and at mu_r 0.
-    paper_se : (float, float)
-        The paper's likely noise on each.
     path, label : str
 
     Returns
@@ -592,13 +591,15 @@ def readings_side_by_side(rows, paper, paper_se, path, label):
         return None
     groups = list(dict.fromkeys(rows.group))
     fig, ax = plt.subplots(figsize=(7.6, 0.42 * len(rows) + 0.5 * len(groups) + 1.6))
-    ax.axvspan(paper[0] - paper_se[0], paper[0] + paper_se[0], color="0.85", zorder=0)
-    ax.axvline(paper[0], color="k", lw=1.6, label=r"Table 5, $\mu_r$ = 0.1 (band: its likely noise)")
+    ax.axvline(paper[0], color="k", lw=1.6, label=r"Table 5, $\mu_r$ = 0.1 (band: its likely noise for the row's estimand)")
     ax.axvline(paper[1], color="k", lw=1.0, ls="--", label=r"Table 5, $\mu_r$ = 0")
     y, ticks, names = 0.0, [], []
     for c, grp in enumerate(groups):
         g = rows[rows.group == grp]
         for r in g.itertuples():
+            if np.isfinite(r.paper_se):
+                ax.fill_betweenx([y + 0.5, y - 0.5], paper[0] - r.paper_se, paper[0] + r.paper_se, color="0.85",
+                                 zorder=0, lw=0)
             if np.isfinite(r.mu_i_r0):
                 ax.annotate("", xy=(r.mu_i, y), xytext=(r.mu_i_r0, y),
                             arrowprops=dict(arrowstyle="->", color="0.6", lw=1.0))

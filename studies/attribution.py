@@ -300,10 +300,11 @@ def write_doc(out=DOC):
         {"tau/" + n: runtable.column(r, rel) for n, r in by_reading.items()}, paper, SETTING["gamma"], len(campaign.PHI))
     rolling = rolling_series(series, paper)
     readings_figure = plots.readings_side_by_side(
-        attribution_report.readings_figure_rows(readings, rolling, series, SETTING["mu_s"]), (p1, p0), (se1, se0),
+        attribution_report.readings_figure_rows(readings, rolling, series, SETTING["mu_s"]), (p1, p0),
         os.path.join(os.path.dirname(out), "figures", "readings_eq5.png"),
         "mu_s %g, 100 1/s. The N 500 screens: three phi, seeds averaged first; N 2000: the campaign's whole series "
-        "(LAMMPS, seven phi). Table 5's band: the paper's likely noise as the page's readings table takes it."
+        "(LAMMPS, seven phi). Table 5's band: the paper's likely noise as each row's table takes it (the screens': the "
+        "readings table's; a whole series': the campaign column's)."
         % SETTING["mu_s"]) if readings is not None else None
     figure = plots.stress_readings_column(
         reading_gap[0], paper, os.path.join(os.path.dirname(out), "figures", "mu_r0_stress_readings.png"),

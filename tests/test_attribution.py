@@ -143,17 +143,19 @@ def test_readings_side_by_side_against_hand_values():
 
 
 def test_the_readings_figure_rows_take_each_readings_own_mu_r_0(tmp_path):
-    """A screened reading's mu_r 0 is mu_i minus its rolling effect (0.44 - 0.07 = 0.37, SE
-    sqrt(se_eff^2 - se^2) = 0.001); a whole mu_r 0.1 series' is its law's mu_r 0 series at the
-    same mu_s with the reading of eq. 5 taken off (lammps_paper+own_spin -> lammps_paper), NaN
-    where none; only the screen's mu_s; the figure is drawn, and nothing is drawn from no rows."""
+    """A screened reading's mu_r 0 is the screen's mu_r 0 variant (0.37 +- 0.001), its paper
+    noise the readings table's (0.01); a whole mu_r 0.1 series' mu_r 0 is its law's mu_r 0
+    series at the same mu_s with the reading of eq. 5 taken off (lammps_paper+own_spin ->
+    lammps_paper), NaN where none, its paper noise the series' own; only the screen's mu_s; the
+    figure is drawn, and nothing is drawn from no rows."""
     an = pd.DataFrame({"variant": ["base", "own_spin_lammps", "mu_r0"], "reading": ["d", "o", "z"],
                        "seeds": [4, 1, 2], "mu_i": [0.44, 0.365, 0.37], "mu_i_se": [0.008, 0.009, 0.001],
                        "meets_se_target": [True, False, True]})
     readings = attribution_report.readings_rows(an, (0.36, 0.34), (0.01, 0.002), 3.0, ("base", "own_spin_lammps"))
     rolling = pd.DataFrame({"contact_law": ["lammps_paper", "lammps_paper+own_spin", "lammps_paper+keep", "lammps_paper"],
                             "mu_s": [0.5, 0.5, 0.5, 0.3], "n_phi": 7, "mu_i": [0.41, 0.38, 0.39, 0.4],
-                            "mu_i_se": [0.004, 0.003, 0.005, 0.004], "scatter_from": ["series", "none", "series", "series"]})
+                            "mu_i_se": [0.004, 0.003, 0.005, 0.004], "mu_i_se_paper": [0.015, 0.016, 0.017, 0.014],
+                            "scatter_from": ["series", "none", "series", "series"]})
     column = pd.DataFrame({"contact_law": ["lammps_paper", "lammps_paper", "lammps_paper"], "mu_s": [0.5, 0.5, 0.3],
                            "mu_r": [0.0, 0.1, 0.0], "n_phi": 7, "mu_i": [0.366, 0.41, 0.34], "mu_i_se": [0.001, 0.004, 0.001]})
     f = attribution_report.readings_figure_rows(readings, rolling, column, 0.5).set_index("label")
@@ -163,10 +165,11 @@ def test_the_readings_figure_rows_take_each_readings_own_mu_r_0(tmp_path):
     assert f.mu_i_r0["base (4 seeds)"] == pytest.approx(0.37) and f.mu_i_r0_se["base (4 seeds)"] == pytest.approx(0.001)
     assert f.mu_i_r0["lammps_paper (rolling spring)"] == 0.366 and f.mu_i_r0["lammps_paper+own_spin, SE a floor"] == 0.366
     assert math.isnan(f.mu_i_r0["lammps_paper+keep (rolling spring)"])
+    assert f.paper_se["base (4 seeds)"] == 0.01 and f.paper_se["lammps_paper+own_spin, SE a floor"] == 0.016
     from granshear_analysis import plots
-    figure = plots.readings_side_by_side(f.reset_index(), (0.36, 0.34), (0.01, 0.002), str(tmp_path / "r.png"), "c")
+    figure = plots.readings_side_by_side(f.reset_index(), (0.36, 0.34), str(tmp_path / "r.png"), "c")
     assert figure and os.path.getsize(figure) > 10000
-    assert plots.readings_side_by_side(f.iloc[:0], (0.36, 0.34), (0.01, 0.002), str(tmp_path / "s.png"), "c") is None
+    assert plots.readings_side_by_side(f.iloc[:0], (0.36, 0.34), str(tmp_path / "s.png"), "c") is None
     assert attribution_report.readings_figure_rows(None, None, None, 0.5).empty
     assert "![The readings of eq. 5" in "\n".join(attribution_report._readings_section(readings, 3.0, "", None, "r.png"))
 
