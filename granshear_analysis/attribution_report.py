@@ -618,14 +618,18 @@ def _gap_shape_section(gap, phi_c=None):
     return md + [""] + _phi_c_text(phi_c)
 
 
-def _screen_section(screen, setting, setting_text, se_target, z_counts):
-    """The rule fixed before the screen, and the attribution table: per variant and seed by seed."""
+def _screen_section(screen, setting, setting_text, se_target, z_counts, not_run=None):
+    """The rule fixed before the screen, the variants defined and not run yet, and the
+    attribution table: per variant and seed by seed."""
     md = ["## The rule, fixed before the screen", "",
           "- every screen reaches SE(mu_i) <= %g (seeds added until it does; a variant short of it is "
           "\"not yet\"), an SE from the seeds' own scatter: one seed's SE is its runs' own, a floor;" % se_target,
           "- an effect counts at |z| >= %g, z = (variant - base) / the combined SE;" % z_counts,
           "- causes tried so far: %d variants against the base, listed below with every result, not only "
-          "those that count." % max(len(screen) - 1, 0), "",
+          "those that count%s." % (max(len(screen) - 1, 0), "" if not not_run else
+                                   "; defined and not run yet (no row): " + "; ".join(
+                                       "`%s` (cause %s, %s)" % (v, c, r) for v, c, r in not_run)
+                                   + " (`make attribution VARIANTS=<name>` runs one)"), "",
           "## The attribution table", "",
           "The screen: %s; mu_i is the slope over the three phi (seeds averaged first, each point's SE scaled "
           "by the variant's own seed scatter); every variant has the same seeds, one thing changed from the base "
@@ -1004,7 +1008,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           campaign_col=None, paper_mu_i=None, order=None, rate_unit=None, readings=None, paper_se_text="",
           dashpot=None, dashpot_loci=None, gap=None, rolling=None, phi_c=None, pairs=None, lammps_screen=None,
           lammps_base="mu_r0_lammps", lammps_mu_r0=(), paper_mu_r0=None, reading_gap=None, reading_source="",
-          reading_figure=None, readings_figure=None):
+          reading_figure=None, readings_figure=None, not_run=()):
     """docs/PAPER_COMPARISON.md from the committed rows, one section function each: the gap
     and its shape over mu_s, the rule and the attribution table, the readings of eq. 5, the stress readings (cause 5),
     the dashpot (cause 6), order (cause 7), other readings (cause 8), what remains unexplained.
@@ -1059,6 +1063,8 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
         The LAMMPS variants that are readings at mu_r 0 (what remains: against the base and Table 5).
     paper_mu_r0 : (float, float) or None
         Table 5's mu_i at the screen's mu_s and rate at mu_r 0, and its noise.
+    not_run : sequence of (str, str, str)
+        The variants defined and without a row yet: (name, cause, reading).
 
     Returns
     -------
@@ -1071,7 +1077,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
     counted = screen[screen.counts] if len(screen) and "counts" in screen else pd.DataFrame()
     md = (_gap_section(source, campaign_col)
           + _gap_shape_section(gap, phi_c)
-          + _screen_section(screen, setting, setting_text, se_target, z_counts)
+          + _screen_section(screen, setting, setting_text, se_target, z_counts, not_run)
           + _lammps_screen_section(lammps_screen, lammps_base, setting_text)
           + _readings_section(readings, z_counts, paper_se_text, pairs, readings_figure)
           + _stress_section(stress, stress_source, reading_gap, reading_source, reading_figure)

@@ -338,6 +338,8 @@ def write_doc(out=DOC):
         paper_mu_r0=(p0, float(ref.mu_i_se_paper.iloc[0])) if p0 is not None and len(ref) else None,
         reading_gap=reading_gap, reading_figure=os.path.relpath(figure, os.path.dirname(out)) if figure else None,
         readings_figure=os.path.relpath(readings_figure, os.path.dirname(out)) if readings_figure else None,
+        not_run=[(v, c, r) for variants, done in ((VARIANTS, an), (LAMMPS_VARIANTS, an_lmp))
+                 for v, (c, r, _) in variants.items() if v not in set(done.variant if len(done) else ())],
         reading_source="%s; the blocks' s_zz is the window's to %.1g at most, relative" % (
             " and ".join("%s, %d runs" % (os.path.relpath(t, ROOT), len(runtable.read_rows(t))) for t in tables),
             block_agreement))

@@ -45,9 +45,11 @@ def test_effects_and_the_rule_on_synthetic_rows(tmp_path):
                                                                      t.loc["base", "mu_i_se"]))
     page = tmp_path / "PAPER_COMPARISON.md"
     line = attribution_report.write(t.reset_index(), str(page), attribution.SETTING, attribution.PHI,
-                                    attribution.SE_TARGET, attribution.Z_COUNTS, "att.jsonl")
+                                    attribution.SE_TARGET, attribution.Z_COUNTS, "att.jsonl",
+                                    not_run=[("kr10", "3", "kr x 10")])
     text = page.read_text()
     assert "2 variants screened, 1 count" in line
+    assert "2 variants against the base" in text and "not run yet (no row): `kr10` (cause 3, kr x 10)" in text
     assert "| cause | reading | setting | effect on tau/sigma (phi 0.60) | effect on mu_i | SE | z | counts | cost |" in text
     assert "own_spin (eq. 5 on the particle's own spin" in text          # named in what remains
 
