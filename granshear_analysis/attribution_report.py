@@ -372,6 +372,61 @@ def phi_c_readings(crit, table4, wall_share, mu_r=0.0):
     return c[cols].sort_values(["scene", "mu_s"]).reset_index(drop=True)
 
 
+def phi_c_rolling(crit, table4, mu_r=0.1, outside_max=0.05):
+    """The critical filling fraction of each whole series at mu_r > 0 beside Table 4 and beside
+    its own model at mu_r 0 (runtable.mu_r0_law: the law without its reading of eq. 5), a
+    second observable for the readings of eq. 5 (Table 4 has it fall a little with mu_r:
+    0.589 -> 0.585 at mu_s 0.5),
+
+        d_phi_c = phi_c(mu_r) - phi_c(mu_r 0),   SE = sqrt(sd(mu_r)^2 + sd(0)^2),
+        z_table4 = (phi_c - phi_c_table4) / sqrt(sd^2 + 0.0005^2 / 3).
+
+    A series whose two lines meet outside the simulated phi in more than `outside_max` of the
+    bootstrap draws (phi_c_boot_outside: lines near parallel) has no phi_c in that range: its
+    phi_c, d_phi_c and z are left blank.  Table 4 is at 10 1/s: a check, as phi_c_readings.
+
+    Parameters
+    ----------
+    crit : DataFrame
+        simulation.critical_phi with n_boot, every mu_r (scene "lebc:<law>").
+    table4 : DataFrame
+        data/paper's Table 4 (mu_s, mu_r, gamma_1_s, phi_c).
+    mu_r : float
+    outside_max : float
+
+    Returns
+    -------
+    DataFrame
+        scene, mu_s, transition, phi_c, phi_c_boot_sd, phi_c_boot_outside, phi_c_table4,
+        z_table4, phi_c_mu_r0, d_phi_c, d_phi_c_se, table4_d_phi_c, note.
+    """
+    cols = ["scene", "mu_s", "transition", "phi_c", "phi_c_boot_sd", "phi_c_boot_outside", "phi_c_table4",
+            "z_table4", "phi_c_mu_r0", "d_phi_c", "d_phi_c_se", "table4_d_phi_c", "note"]
+    if crit is None or not len(crit) or "phi_c_boot_sd" not in crit:
+        return pd.DataFrame(columns=cols)
+    t4 = {(round(r.mu_s, 6), round(r.mu_r, 6)): r.phi_c for r in table4.itertuples()}
+    base = {(r.scene, round(r.mu_s, 6)): r for r in crit[np.isclose(crit.mu_r, 0.0)].itertuples()}
+    out = []
+    for r in crit[np.isclose(crit.mu_r, mu_r)].sort_values(["scene", "mu_s"]).itertuples():
+        seen = bool(np.isfinite(r.phi_c)) and r.phi_c_boot_outside <= outside_max
+        p4, p40 = t4.get((round(r.mu_s, 6), round(mu_r, 6)), math.nan), t4.get((round(r.mu_s, 6), 0.0), math.nan)
+        b = base.get(("lebc:" + mu_r0_law(r.scene.split(":", 1)[1]), round(r.mu_s, 6)))
+        b_ok = b is not None and np.isfinite(b.phi_c) and b.phi_c_boot_outside <= outside_max
+        note = "" if seen else r.note if not np.isfinite(r.phi_c) else (
+            "the two lines are near parallel (tau/sigma steps between the split's phi rather than bends): they meet "
+            "outside the simulated phi in %.0f %% of the bootstrap draws" % (100 * r.phi_c_boot_outside))
+        out.append({"scene": r.scene, "mu_s": r.mu_s, "transition": seen,
+                    "phi_c": r.phi_c if seen else math.nan, "phi_c_boot_sd": r.phi_c_boot_sd if seen else math.nan,
+                    "phi_c_boot_outside": r.phi_c_boot_outside, "phi_c_table4": p4,
+                    "z_table4": (r.phi_c - p4) / math.hypot(r.phi_c_boot_sd, 0.0005 / math.sqrt(3.0)) if seen
+                    else math.nan,
+                    "phi_c_mu_r0": b.phi_c if b_ok else math.nan,
+                    "d_phi_c": r.phi_c - b.phi_c if seen and b_ok else math.nan,
+                    "d_phi_c_se": math.hypot(r.phi_c_boot_sd, b.phi_c_boot_sd) if seen and b_ok else math.nan,
+                    "table4_d_phi_c": p4 - p40, "note": note})
+    return pd.DataFrame(out, columns=cols)
+
+
 def rate_unit_reading(rows, paper, cell_side_m, jammed_phi=0.59):
     """Cause 8, the unit of the paper's shear rates ("0.1 and 0.01 ms-1"): per millisecond
     (SPEC.md: gamma 100 and 10 1/s) or a speed v of the images, gamma = v / H with H the
@@ -706,9 +761,10 @@ def reading_pairs(readings, pairs, z_differs, models=None):
     return pd.DataFrame(out, columns=cols)
 
 
-def _readings_section(readings, z_counts, paper_se_text, pairs=None, figure=None):
+def _readings_section(readings, z_counts, paper_se_text, pairs=None, figure=None, phi_c=None):
     """The readings of eq. 5 side by side against Table 5 (and their figure), each engine's
-    reading against its counterpart, and the finding where one agrees and another differs."""
+    reading against its counterpart, the critical filling fraction of each reading's whole
+    series (phi_c_rolling), and the finding where one agrees and another differs."""
     if readings is None or not len(readings):
         return []
     md = ["## The readings of eq. 5 side by side, against Table 5", "",
@@ -726,6 +782,18 @@ def _readings_section(readings, z_counts, paper_se_text, pairs=None, figure=None
                    "; the limited own-spin torque's limit I |w| / dt moves with the step by construction "
                    "(docs/CONTACT_LAWS.md)" if "own_spin" in r.variant else "")
                for r in pairs.itertuples()] + [""]
+    if phi_c is not None and len(phi_c):
+        md += ["A second observable, the critical filling fraction of each reading's whole series (the paper's "
+               "construction and split, a bootstrap SD), against Table 4 at mu_r 0.1 and against the same model at "
+               "mu_r 0 (`d_phi_c`; Table 4's own change: `table4_d_phi_c`). Table 4 is at 10 1/s, ours at 100 1/s: "
+               "a check, not a test.", "", _md(phi_c), ""]
+        md += ["- %s, mu_s %g: %s." % (r.scene.split(":", 1)[1], r.mu_s, (
+            "phi_c %.4f +- %.4f against Table 4's %.3f (z %+.1f)%s" % (
+                r.phi_c, r.phi_c_boot_sd, r.phi_c_table4, r.z_table4,
+                ", %+.4f +- %.4f from its mu_r 0 (Table 4: %+.3f)" % (r.d_phi_c, r.d_phi_c_se, r.table4_d_phi_c)
+                if np.isfinite(r.d_phi_c) else "") if r.transition else
+            "no phi_c between the simulated phi, where Table 4 has one at %.3f: %s" % (r.phi_c_table4, r.note)))
+            for r in phi_c.itertuples()] + [""]
     agree = readings[(readings.value == "agrees") & (readings.effect == "agrees")]
     differ = readings[(readings.value == "differs") | (readings.effect == "differs")]
     if len(agree) and len(differ):
@@ -1008,7 +1076,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           campaign_col=None, paper_mu_i=None, order=None, rate_unit=None, readings=None, paper_se_text="",
           dashpot=None, dashpot_loci=None, gap=None, rolling=None, phi_c=None, pairs=None, lammps_screen=None,
           lammps_base="mu_r0_lammps", lammps_mu_r0=(), paper_mu_r0=None, reading_gap=None, reading_source="",
-          reading_figure=None, readings_figure=None, not_run=()):
+          reading_figure=None, readings_figure=None, not_run=(), phi_c_rolling=None):
     """docs/PAPER_COMPARISON.md from the committed rows, one section function each: the gap
     and its shape over mu_s, the rule and the attribution table, the readings of eq. 5, the stress readings (cause 5),
     the dashpot (cause 6), order (cause 7), other readings (cause 8), what remains unexplained.
@@ -1063,6 +1131,8 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
         The LAMMPS variants that are readings at mu_r 0 (what remains: against the base and Table 5).
     paper_mu_r0 : (float, float) or None
         Table 5's mu_i at the screen's mu_s and rate at mu_r 0, and its noise.
+    phi_c_rolling : DataFrame or None
+        phi_c_rolling: each whole mu_r 0.1 series' critical filling fraction.
     not_run : sequence of (str, str, str)
         The variants defined and without a row yet: (name, cause, reading).
 
@@ -1079,7 +1149,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           + _gap_shape_section(gap, phi_c)
           + _screen_section(screen, setting, setting_text, se_target, z_counts, not_run)
           + _lammps_screen_section(lammps_screen, lammps_base, setting_text)
-          + _readings_section(readings, z_counts, paper_se_text, pairs, readings_figure)
+          + _readings_section(readings, z_counts, paper_se_text, pairs, readings_figure, phi_c_rolling)
           + _stress_section(stress, stress_source, reading_gap, reading_source, reading_figure)
           + _dashpot_section(law_rows, campaign_col, dashpot, dashpot_loci)
           + _order_section(order, bool(len(screen)) and "poly5" in set(screen.variant))

@@ -299,6 +299,7 @@ def write_doc(out=DOC):
     reading_gap = attribution_report.stress_reading_gap(
         {"tau/" + n: runtable.column(r, rel) for n, r in by_reading.items()}, paper, SETTING["gamma"], len(campaign.PHI))
     rolling = rolling_series(series, paper)
+    phi_c = phi_c_beside_table4(every)
     readings_figure = plots.readings_side_by_side(
         attribution_report.readings_figure_rows(readings, rolling, series, SETTING["mu_s"]), (p1, p0),
         os.path.join(os.path.dirname(out), "figures", "readings_eq5.png"),
@@ -333,7 +334,7 @@ def write_doc(out=DOC):
         dashpot_loci=attribution_report.dashpot_loci(series, len(campaign.PHI)),
         gap=attribution_report.gap_over_mu_s(series, paper, SETTING["gamma"], len(campaign.PHI),
                                              species.WALL_FRICTION_SHARE),
-        rolling=rolling, phi_c=phi_c_beside_table4(every), lammps_screen=an_lmp,
+        rolling=rolling, phi_c=phi_c[0], phi_c_rolling=phi_c[1], lammps_screen=an_lmp,
         lammps_base=LAMMPS_BASE, lammps_mu_r0=LAMMPS_MU_R0_READINGS,
         paper_mu_r0=(p0, float(ref.mu_i_se_paper.iloc[0])) if p0 is not None and len(ref) else None,
         reading_gap=reading_gap, reading_figure=os.path.relpath(figure, os.path.dirname(out)) if figure else None,
@@ -346,19 +347,25 @@ def write_doc(out=DOC):
 
 
 def phi_c_beside_table4(rows):
-    """The campaign's critical filling fractions (every engine, mu_r 0, the paper's split, a
-    bootstrap SD) beside Table 4 (attribution_report.phi_c_readings).
+    """The campaign's critical filling fractions (every engine, the paper's split, a bootstrap
+    SD) beside Table 4: at mu_r 0 (attribution_report.phi_c_readings) and at the screen's
+    mu_r, each reading's whole series, seven phi (attribution_report.phi_c_rolling).
 
     Returns
     -------
-    DataFrame
+    (DataFrame, DataFrame)
     """
     from granshear_analysis import attribution_report, campaign_report, simulation
     if not len(rows):
-        return pd.DataFrame()
-    pts = campaign_report.as_points(rows[rows.mu_r == 0])
+        return pd.DataFrame(), pd.DataFrame()
+    import campaign
+    pts = campaign_report.as_points(rows[rows.mu_r.isin([0.0, BASE["mu_r"]])])
+    whole = pts.groupby(simulation.SERIES).phi.transform("nunique") >= len(campaign.PHI) if len(pts) else None
+    pts = pts[(pts.mu_r == 0) | whole] if len(pts) else pts         # at mu_r 0.1 whole series only
     crit = simulation.critical_phi(pts, split="paper", n_boot=2000) if len(pts) else pd.DataFrame()
-    return attribution_report.phi_c_readings(crit, paper_tables.table4(), species.WALL_FRICTION_SHARE)
+    t4 = paper_tables.table4()
+    return (attribution_report.phi_c_readings(crit, t4, species.WALL_FRICTION_SHARE),
+            attribution_report.phi_c_rolling(crit, t4, BASE["mu_r"]))
 
 
 def rolling_series(column, paper):
