@@ -529,8 +529,9 @@ def readings_figure_rows(readings, rolling, column, mu_s, yade_readings=READINGS
     """The rows of the readings' figure (plots.readings_side_by_side): each screened reading of
     eq. 5 and each whole mu_r 0.1 series at the screen's mu_s, with the mu_r 0 of its own model
     (a screened reading: its effect_from; a whole series: the mu_r 0 series of its law without
-    its reading of eq. 5, the same mu_s) and the paper's noise on Table 5's value for that
-    row's estimand (the screen's three phi at N 500, or the campaign's seven at N 2000).
+    its reading of eq. 5, the same mu_s) and the paper's noise on Table 5's value as the row's
+    own table takes it (a screened reading: readings_rows' table5_se; a whole series: its
+    mu_i_se_paper).
 
     Parameters
     ----------
