@@ -233,7 +233,7 @@ def fig7_mu_i(loci, published, path, label):
 
 
 def fig7_column(col, published, path, label, gamma=100.0, n_phi_full=None, wall_share=None):
-    """Fig. 7 of the campaign: mu_i against mu_s, one panel per contact law, error bars
+    """Fig. 7 of the campaign: mu_i against mu_s, one panel per contact law (three a row), error bars
     +- 1 SE (propagated, runtable.column), beside the paper's Table 5 at `gamma` with its own
     likely noise (+- mu_i_se_paper of the same series, where known).  A series with fewer than
     n_phi_full filling fractions is drawn apart, grey and hollow: not Table 5's estimand.
@@ -248,8 +248,12 @@ def fig7_column(col, published, path, label, gamma=100.0, n_phi_full=None, wall_
     if col.empty:
         return None
     laws = sorted(col.contact_law.unique())
-    fig, axes = plt.subplots(1, len(laws), figsize=(5.0 * len(laws), 5.6), sharey=True, squeeze=False)
-    for ax, law in zip(axes[0], laws):
+    ncol = min(3, len(laws))                 # three panels a row at most: each stays readable
+    nrow = -(-len(laws) // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(5.0 * ncol, 7.0 * nrow), sharey=True, squeeze=False)
+    for ax in axes.flat[len(laws):]:
+        ax.set_visible(False)
+    for ax, law in zip(axes.flat, laws):
         g = col[col.contact_law == law]
         for k, (mu_r, s) in enumerate(g.groupby("mu_r")):
             c = "C%d" % int(round(mu_r * 10))
@@ -280,7 +284,8 @@ def fig7_column(col, published, path, label, gamma=100.0, n_phi_full=None, wall_
         ax.set_xlabel(r"sliding friction $\mu_s$")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14))    # below: the points stay clear
-    axes[0][0].set_ylabel(r"internal friction $\mu_i$ (-)")
+    for row in axes:
+        row[0].set_ylabel(r"internal friction $\mu_i$ (-)")
     return _save(fig, path, label + "  Error bars: +- 1 SE.")
 
 
