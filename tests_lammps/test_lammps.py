@@ -211,6 +211,31 @@ def test_rolling_spring_of_granshear_lsd_against_pair_granular_and_a_resort(tmp_
     assert bug[11] == pytest.approx(-t1[9], rel=1e-9) and bug[15] == pytest.approx(-t1[5], rel=1e-9)
 
 
+def test_tangential_stretch_of_granshear_lsd_through_a_resort(tmp_path):
+    """With sliding friction (mu_s 0.5: the tangential stretch sticks and grows with the spin,
+    0.02 m/s at the contact, its force far below the cap), the torques on the two spheres go
+    on bit for bit through a re-sort that swaps their order in the neighbour list, with and
+    without the rolling spring: each contact's stretch is written once, under the atom it is
+    listed with, and found from the other side after the swap, negated (u(a, b) = -u(b, a));
+    at mu_r 0 they are pair granular's (whose history hands -u over the same way) to 1e-12."""
+    import lammps_export as lx
+    kn = kt = 5e4
+    R, style = 0.2125e-3, "granshear/lsd truncate"
+    runs = {}
+    for mu_r in (0.0, 0.1):
+        coeff = lx.pair_coeff("paper", kn, kt, 0.0229, 0.5, mu_r, R, style=style)
+        for resort in (False, True):
+            runs[(mu_r, resort)] = np.array(resorted_rolling_probe(
+                tmp_path / ("lsd_%g_%d" % (mu_r, resort)), style, coeff, lx.GRANSHEAR_LMP, resort))
+        assert runs[(mu_r, True)].tolist() == runs[(mu_r, False)].tolist()
+        t1 = runs[(mu_r, False)][:, 1]
+        assert abs(t1[-1]) > 2 * abs(t1[1]) > 0            # the stretch (its memory) grows the torque
+    gran = np.array(resorted_rolling_probe(tmp_path / "granular", "granular",
+                                           lx.pair_coeff("paper", kn, kt, 0.0229, 0.5, 0.0, R), "lmp", True))
+    assert gran[:, 1:] == pytest.approx(runs[(0.0, True)][:, 1:], rel=1e-12, abs=0.0)
+    assert runs[(0.1, False)][-1, 1] != runs[(0.0, False)][-1, 1]     # the rolling spring adds its own
+
+
 @pytest.mark.parametrize("impl", ["granshear/lsd", "python"])
 @pytest.mark.parametrize("omega,limited", [(100.0, True), (1000.0, True), (100.0, False)])
 def test_own_spin_torque_on_two_spheres(tmp_path, omega, limited, impl):
@@ -429,7 +454,7 @@ def test_lammps_shear_scene(tmp_path):
     # mu_r > 0: granshear/lsd's rolling spring (k_roll = 8 kt, mu_roll = 2 mu_r), not pair granular's
     assert r["contact"]["pair_style"] == "granshear/lsd truncate" and r["derived"]["lammps_version"].startswith("LAMMPS")
     assert [float(x) for x in r["contact"]["pair_coeff"].split()[-2:]] == pytest.approx([8 * 5e4, 2 * r["params"]["mu_r"]])
-    assert r["contact"]["pair_version"] == 3 and "the same from either atom" in r["contact"]["deviation_from_paper"]
+    assert r["contact"]["pair_version"] == 4 and "the same from either atom" in r["contact"]["deviation_from_paper"]
     assert r["contact"]["rolling_law"] == "rolling_sds"
     s, y = r["series"], r["derived"]["yade_at_export"]
     assert len(s["strain"]) == 21 and s["strain"][-1] == pytest.approx(0.2, abs=1e-5)     # whole steps

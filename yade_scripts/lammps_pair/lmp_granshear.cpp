@@ -24,8 +24,8 @@
 // Torques: T_i = -(R_i - delta/2) n x Ft, T_j = -(R_j - delta/2) n x Ft.  Serial only; the
 // stretch of each contact is held by the two atoms' tags (a contact keeps it when the atoms
 // are sorted or re-neighboured, or cross the periodic boundary), as LAMMPS's neighbour history:
-// each atom's tag has the short list of its contacts' partners and stretches, rebuilt at
-// every compute from the contacts found (one that ended is gone).
+// each atom's tag has the short list of the contacts listed under it, their partners and
+// stretches, rebuilt at every compute from the contacts found (one that ended is gone).
 //
 // `k_roll mu_roll` in pair_coeff: pair granular's rolling sds (no rolling dashpot), with
 // Reff = R_i R_j / (R_i + R_j) and w = w_i - w_j:
@@ -98,7 +98,7 @@ struct Stretch {
 // a contact's history vector h (the tangential stretch, the rolling displacement) turned into the
 // tangent plane of n with its length kept, where its normal part matters against the cap
 // (|h . n| k > 1e-10 cap, pair granular's test), in pair granular's order of operations
-void into_tangent_plane(double *h, double nx, double ny, double nz, double k, double cap)
+inline __attribute__((always_inline)) void into_tangent_plane(double *h, double nx, double ny, double nz, double k, double cap)
 {
   const double hn = h[0] * nx + h[1] * ny + h[2] * nz;
   if (!(fabs(hn) * k > 1e-10 * cap)) return;
@@ -279,7 +279,7 @@ class PairGranshearLSD : public Pair {
             } else fr1 = fr2 = fr3 = 0.0;
           }
         }
-        store(tag[i], tag[j], u, j < nlocal);
+        store(tag[i], tag[j], u);
         const double tr1 = reff * (ny * fr3 - nz * fr2), tr2 = reff * (nz * fr1 - nx * fr3);
         const double tr3 = reff * (nx * fr2 - ny * fr1);
 
@@ -348,11 +348,13 @@ class PairGranshearLSD : public Pair {
       for (int k = 0; k < 3; k++) torque[i][k] -= factor * omega[i][k];
     }
   }
-  // the stretch of each contact as seen from the first atom, u(a, b) = -u(b, a) and
-  // xi(a, b) = xi(b, a), in the list of a's tag: a contact of two owned atoms is written both
-  // ways (it may be listed either way after the next re-neighbouring); one across the periodic
-  // boundary only from its owned atom, as it is computed from both sides.  `last` is the
-  // previous compute's, `now` this one's.
+  // the stretch of each contact as seen from the atom it is listed under, u(a, b) = -u(b, a)
+  // and xi(a, b) = xi(b, a), in the list of a's tag, written once: a contact listed the other
+  // way round at the next compute (an atom sort, a re-neighbouring) is found in its partner's
+  // list (stretch_of); one across the periodic boundary is computed, and written, from each
+  // side's owned atom.  `last` is the previous compute's, `now` this one's.  (Written both ways,
+  // as up to version 3, the same stretches cost 1.5 x the time: the second write goes to a
+  // random tag's list.)
   std::vector<std::vector<Stretch>> last, now;
   double scratch[6];
 
@@ -367,25 +369,33 @@ class PairGranshearLSD : public Pair {
     for (auto &l : now) l.clear();       // their capacity stays: no allocation after the first steps
   }
 
-  // the contact's u then xi (6 values, zero for a new contact)
-  double *stretch_of(tagint a, tagint b)
+  // the contact's u then xi (6 values, zero for a new contact): from a's list, else from b's
+  // (the contact listed the other way round last time: u(a, b) = -u(b, a), xi the same)
+  inline __attribute__((always_inline)) double *stretch_of(tagint a, tagint b)
   {
-    for (double &v : scratch) v = 0.0;
     for (const Stretch &s : last[a])
       if (s.partner == b) {
         for (int k = 0; k < 3; k++) {
           scratch[k] = s.u[k];
           scratch[3 + k] = s.xi[k];
         }
-        break;
+        return scratch;
       }
+    for (const Stretch &s : last[b])
+      if (s.partner == a) {
+        for (int k = 0; k < 3; k++) {
+          scratch[k] = -s.u[k];
+          scratch[3 + k] = s.xi[k];
+        }
+        return scratch;
+      }
+    for (double &v : scratch) v = 0.0;
     return scratch;
   }
 
-  void store(tagint a, tagint b, const double *ux, bool both_owned)
+  inline __attribute__((always_inline)) void store(tagint a, tagint b, const double *ux)
   {
     now[a].push_back(Stretch{b, {ux[0], ux[1], ux[2]}, {ux[3], ux[4], ux[5]}});
-    if (both_owned) now[b].push_back(Stretch{a, {-ux[0], -ux[1], -ux[2]}, {ux[3], ux[4], ux[5]}});
   }
 
   void allocate()
