@@ -161,7 +161,7 @@ def _signal(pids, sig):
 
 
 STOP_SIGNALS = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
-POLL_S = 10.0             # how often the driver looks for a drain request (and a draining batch's runs)
+POLL_S = 2.0              # how often the driver looks for a drain or time-limit request (and a draining batch's runs)
 
 
 class Stopped(BaseException):
