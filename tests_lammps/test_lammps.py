@@ -467,6 +467,23 @@ def test_lammps_shear_scene(tmp_path):
     assert st["sigma_Pa"]["mean"] > 0 and st["tau_Pa"]["mean"] > 0 and 0.05 < st["mu_app"]["mean"] < 1.5
 
 
+def test_lammps_shear_scales_its_rolling_spring_by_kr_scale(tmp_path):
+    """kr_scale (cause 3 of the attribution screen) reaches the reference scene's rolling
+    spring: k_roll = 4 ALPHA_KR kr_scale kt (0.8 kt at kr_scale 0.1), named in the run and in
+    its deviation from the paper (it was once left at 8 kt whatever kr_scale said)."""
+    p = subprocess.run(**scene_args(tmp_path, "N=200", "mu_r=0.1", "kr_scale=0.1", "strain_end=0.02",
+                                    "window_start=0.0", "window_end=0.02", "sample_strain=0.002"),
+                       capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
+    (res,) = [f for f in os.listdir(tmp_path) if f.endswith(".json")]
+    assert "_kr0.1" in res
+    with open(tmp_path / res) as f:
+        r = json.load(f)
+    kt = float(r["contact"]["pair_coeff"].split()[2])
+    assert float(r["contact"]["pair_coeff"].split()[-2]) == pytest.approx(0.8 * kt, rel=1e-12)
+    assert "k_roll = 0.8 kt" in r["contact"]["deviation_from_paper"]
+
+
 def test_lammps_shear_scene_with_the_tangential_spring_kept(tmp_path):
     """tangential_spring=keep in the reference scene: sheared by build/lmp_granshear's
     granshear/lsd keep, named and recorded so; with eq. 5 on the own spin, and with the rolling

@@ -83,9 +83,11 @@ class LammpsShear(LeesEdwardsShear):
                 " the spin and the tangential dashpot together make the spins chatter from step to step"
                 " above it (OWN_SPIN_MAX_DT_FRAC)" % (p["dt_frac"], p["rolling_law"], OWN_SPIN_MAX_DT_FRAC)))
         self.cn = P.damping_coefficient(dv["kn_target_N_m"], dv["mass_kg"] / 2.0)
-        # the own-spin torque replaces rolling sds: the pair has no rolling resistance then
+        # the own-spin torque replaces rolling sds: the pair has no rolling resistance then; the
+        # rolling spring is cohfrict's, kr = ALPHA_KR kr_scale R^2 kt
+        alpha_kr = species.ALPHA_KR * p["kr_scale"]
         self.coeff = lx.pair_coeff("paper", dv["kn_target_N_m"], dv["kt_target_N_m"], self.cn, p["mu_s"],
-                                   0.0 if self.own_spin else p["mu_r"], dv["R_m"], species.ALPHA_KR, style)
+                                   0.0 if self.own_spin else p["mu_r"], dv["R_m"], alpha_kr, style)
         self.style = style
         springs = ("LAMMPS pair_style %s: the paper's springs and dashpots (tangential dashpot = normal, total"
                    " normal force clipped at 0, the tangential spring %s); " % (
@@ -100,7 +102,7 @@ class LammpsShear(LeesEdwardsShear):
             rolling = ("rolling sds is an elastic-plastic rolling spring k_roll = %g kt on the relative rolling"
                        " displacement (granshear/lsd's: pair granular's, its displacement kept the same from either"
                        " atom), capped at the eq. 5 magnitude mu_r R abs(Fn), not eq. 5's constant torque"
-                       " along the spin" % (4 * species.ALPHA_KR))
+                       " along the spin" % (4 * alpha_kr))
         self.run.result["contact"] = {
             "engine": "lammps", "law": "lammps_paper", "packing_law": p["contact_law"], "pair_style": style,
             "pair_coeff": self.coeff, "tangential_spring": p["tangential_spring"],
