@@ -685,7 +685,7 @@ def _screen_section(screen, setting, setting_text, se_target, z_counts, not_run=
           "those that count%s." % (max(len(screen) - 1, 0), "" if not not_run else
                                    "; defined and not run yet (no row): " + "; ".join(
                                        "`%s` (cause %s, %s)" % (v, c, r) for v, c, r in not_run)
-                                   + " (`make attribution VARIANTS=<name>` runs one)"), "",
+                                   + " (`make attribution VARIANTS=<name>`, with SCENE=lammps for a `_lammps` one, runs it)"), "",
           "## The attribution table", "",
           "The screen: %s; mu_i is the slope over the three phi (seeds averaged first, each point's SE scaled "
           "by the variant's own seed scatter); every variant has the same seeds, one thing changed from the base "

@@ -36,15 +36,17 @@ from screen import (BASE, LAMMPS_RUN_TABLE, LAMMPS_VARIANTS, PHI, RUN_TABLE, SET
 
 LAMMPS_BASE = "mu_r0_lammps"     # the LAMMPS variants' comparisons: the paper's model at mu_r 0, tc/50
 LAMMPS_MU_R0_READINGS = ("keep_lammps",)     # readings of the paper at mu_r 0 (set beside Table 5's mu_r 0)
-LAMMPS_PAIRS = (("own_spin_lammps", "own_spin"), ("rolling_lammps", "base"))   # (LAMMPS reading, its YADE counterpart)
+LAMMPS_PAIRS = (("own_spin_lammps", "own_spin"), ("rolling_lammps", "base"), ("kr0.1_lammps", "kr0.1"),
+                ("R/2_lammps", "R/2"))     # (LAMMPS reading, its YADE counterpart)
 # the readings of eq. 5 at mu_r 0.1 among them: {reset, kept} tangential spring x {own spin, rolling spring}
 # (and cause 2's literal own-spin torque)
 LAMMPS_READINGS = ("own_spin_lammps", "keep_own_spin_lammps", "rolling_lammps", "keep_rolling_lammps",
-                   "own_spin_literal_lammps")
+                   "own_spin_literal_lammps", "kr0.1_lammps", "kr10_lammps", "R/2_lammps")
 # each reading's mu_r 0 in the same model and dt, its rolling effect's baseline ("mu_r0" otherwise)
 ROLLING_BASELINE = {"own_spin_lammps": "mu_r0_lammps", "keep_own_spin_lammps": "keep_lammps",
                     "own_spin_literal_lammps": "mu_r0_lammps",
-                    "rolling_lammps": "mu_r0_lammps", "keep_rolling_lammps": "keep_lammps"}
+                    "rolling_lammps": "mu_r0_lammps", "keep_rolling_lammps": "keep_lammps",
+                    "kr0.1_lammps": "mu_r0_lammps", "kr10_lammps": "mu_r0_lammps", "R/2_lammps": "mu_r0_lammps"}
 SE_TARGET = 0.01
 Z_COUNTS = 3.0
 DOC = os.path.join(ROOT, "docs", "PAPER_COMPARISON.md")

@@ -64,6 +64,14 @@ LAMMPS_VARIANTS = {
     "keep_rolling_lammps": ("1, 8", "the rolling spring on the relative rotation with the tangential spring kept on"
                             " sliding and the paper's dashpots (LAMMPS granshear/lsd, tc/50)",
                             dict(dt_frac=settings.LAMMPS_OWN_SPIN_DT_FRAC, tangential_spring="keep")),
+    # causes 3 and 4 on the default reading in the paper's model, beside YADE's kr0.1, kr10 and R/2
+    "kr0.1_lammps": ("3, 6", "the rolling spring kr x 0.1, the paper's dashpots (LAMMPS granshear/lsd, tc/50)",
+                     dict(dt_frac=settings.LAMMPS_OWN_SPIN_DT_FRAC, kr_scale=0.1)),
+    "kr10_lammps": ("3, 6", "the rolling spring kr x 10, the paper's dashpots (LAMMPS granshear/lsd, tc/50)",
+                    dict(dt_frac=settings.LAMMPS_OWN_SPIN_DT_FRAC, kr_scale=10.0)),
+    "R/2_lammps": ("4, 6", "the rolling spring capped with the effective radius R/2 in eq. 5 (mu_r 0.05 with R), the"
+                   " paper's dashpots (LAMMPS granshear/lsd, tc/50)",
+                   dict(dt_frac=settings.LAMMPS_OWN_SPIN_DT_FRAC, mu_r=0.05)),
 }
 RUN_TABLE = os.path.join(HERE, "reference", "attribution_runs.jsonl")
 LAMMPS_RUN_TABLE = os.path.join(HERE, "reference", "attribution_lammps_runs.jsonl")

@@ -403,12 +403,15 @@ def test_a_reading_in_lammps_beside_its_yade_counterpart(tmp_path):
     folder, path = str(tmp_path / "lmp"), str(tmp_path / "lmp.jsonl")
     os.makedirs(folder)
     design, slope = {}, {"own_spin_lammps": 0.40, "mu_r0_lammps": 0.33, "keep_lammps": 0.30, "keep_own_spin_lammps": 0.32,
-                         "rolling_lammps": 0.43, "keep_rolling_lammps": 0.39, "own_spin_literal_lammps": 0.35}
+                         "rolling_lammps": 0.43, "keep_rolling_lammps": 0.39, "own_spin_literal_lammps": 0.35,
+                         "kr0.1_lammps": 0.41, "kr10_lammps": 0.44, "R/2_lammps": 0.40}
     for k, (v, p) in enumerate(attribution.design((1, 2, 3), tuple(attribution.LAMMPS_VARIANTS))):
         assert p["dt_frac"] == pytest.approx(0.02)
         assert (p["rolling_law"], p["mu_r"]) == (("own_spin_literal", 0.1) if "literal" in v else ("own_spin", 0.1)
                                                  if "own_spin" in v else ("elastic_plastic", 0.1)
-                                                 if "rolling" in v else ("none", 0.0))
+                                                 if "rolling" in v or v.startswith("kr") else ("elastic_plastic", 0.05)
+                                                 if v.startswith("R/2") else ("none", 0.0))
+        assert p["kr_scale"] == {"kr0.1_lammps": 0.1, "kr10_lammps": 10.0}.get(v, 1.0)
         assert p["tangential_spring"] == ("keep" if v.startswith("keep") else "truncate")
         sigma = 1000.0 * math.exp(30 * (p["phi"] - 0.58))
         r = fake_result(dict(p, strain_end=8.0), tau=30 + slope[v] * sigma, sigma=sigma, seed=100 + k, n=801)
@@ -422,7 +425,8 @@ def test_a_reading_in_lammps_beside_its_yade_counterpart(tmp_path):
     lmp = attribution.analyse(attribution.rows_with_variant(path, attribution.lammps_design_index()),
                               attribution.LAMMPS_VARIANTS, attribution.LAMMPS_BASE)
     assert list(lmp.variant) == ["own_spin_lammps", "mu_r0_lammps", "own_spin_literal_lammps", "keep_lammps",
-                                 "keep_own_spin_lammps", "rolling_lammps", "keep_rolling_lammps"]
+                                 "keep_own_spin_lammps", "rolling_lammps", "keep_rolling_lammps", "kr0.1_lammps",
+                                 "kr10_lammps", "R/2_lammps"]
     k = lmp.set_index("variant")                 # against the paper's model at mu_r 0: 0.30 - 0.33
     assert k.d_mu_i["keep_lammps"] == pytest.approx(-0.03, abs=0.004)
     assert k.d_mu_i["own_spin_lammps"] == pytest.approx(k.mu_i["own_spin_lammps"] - k.mu_i["mu_r0_lammps"])
@@ -452,6 +456,8 @@ def test_a_reading_in_lammps_beside_its_yade_counterpart(tmp_path):
     assert kl.effect_from == "mu_r0_lammps" and kl.rolling_effect == pytest.approx(0.02, abs=0.004)
     kr = readings.set_index("variant").loc["keep_rolling_lammps"]      # the rolling spring within keep: 0.39 - 0.30
     assert kr.effect_from == "keep_lammps" and kr.rolling_effect == pytest.approx(0.09, abs=0.004)
+    k10 = readings.set_index("variant").loc["kr10_lammps"]             # cause 3 in LAMMPS: 0.44 - 0.33
+    assert k10.effect_from == "mu_r0_lammps" and k10.rolling_effect == pytest.approx(0.11, abs=0.004)
     pairs = attribution_report.reading_pairs(readings, attribution.LAMMPS_PAIRS, 3.0)
     r = readings.set_index("variant")
     p, q = pairs.itertuples()
