@@ -94,7 +94,7 @@ GRANSHEAR_LMP = os.path.join(REPO, "build", "lmp_granshear")
 # granshear/lsd's version, raised when its speed or its physics changes (a run's rows carry it,
 # and the committed throughput takes the latest version's): 4, each contact's stretch written
 # once, under the atom it is listed with (the same thermo output bit for bit as 3 over 20000
-# steps of N 2000, every reading; 1.5-1.65 x faster); 3, pair granular's rolling spring
+# steps of N 2000, every reading; 1.4-1.9 x faster a step); 3, pair granular's rolling spring
 # with its displacement the same from either atom (the scene's mu_r > 0 default); 2, the
 # stretches in per-tag lists and eq. 5 on the own spin in its C++ (1: a hash map of stretches,
 # the own-spin torque in LAMMPS's Python)

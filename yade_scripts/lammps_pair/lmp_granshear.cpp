@@ -98,7 +98,8 @@ struct Stretch {
 // a contact's history vector h (the tangential stretch, the rolling displacement) turned into the
 // tangent plane of n with its length kept, where its normal part matters against the cap
 // (|h . n| k > 1e-10 cap, pair granular's test), in pair granular's order of operations
-inline __attribute__((always_inline)) void into_tangent_plane(double *h, double nx, double ny, double nz, double k, double cap)
+inline __attribute__((always_inline)) void into_tangent_plane(double *h, double nx, double ny, double nz, double k,
+                                                              double cap)
 {
   const double hn = h[0] * nx + h[1] * ny + h[2] * nz;
   if (!(fabs(hn) * k > 1e-10 * cap)) return;
