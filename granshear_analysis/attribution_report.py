@@ -382,8 +382,8 @@ def phi_c_rolling(crit, table4, mu_r=0.1, outside_max=0.05):
         z_table4 = (phi_c - phi_c_table4) / sqrt(sd^2 + 0.0005^2 / 3).
 
     A series whose two lines meet outside the simulated phi in more than `outside_max` of the
-    bootstrap draws (phi_c_boot_outside: lines near parallel) has no phi_c in that range: its
-    phi_c, d_phi_c and z are left blank.  Table 4 is at 10 1/s: a check, as phi_c_readings.
+    bootstrap draws (phi_c_boot_outside; lines near parallel where most do) has no phi_c resolved
+    in that range: its phi_c, d_phi_c and z are left blank, its note gives the estimate.  Table 4 is at 10 1/s: a check, as phi_c_readings.
 
     Parameters
     ----------
@@ -413,8 +413,10 @@ def phi_c_rolling(crit, table4, mu_r=0.1, outside_max=0.05):
         b = base.get(("lebc:" + mu_r0_law(r.scene.split(":", 1)[1]), round(r.mu_s, 6)))
         b_ok = b is not None and np.isfinite(b.phi_c) and b.phi_c_boot_outside <= outside_max
         note = "" if seen else r.note if not np.isfinite(r.phi_c) else (
-            "the two lines are near parallel (tau/sigma steps between the split's phi rather than bends): they meet "
-            "outside the simulated phi in %.0f %% of the bootstrap draws" % (100 * r.phi_c_boot_outside))
+            "%sthe lines meet outside the simulated phi in %.0f %% of the bootstrap draws (phi_c %.3f +- %.3f)" % (
+                "the two lines are near parallel (tau/sigma steps between the split's phi rather than bends): "
+                if r.phi_c_boot_outside > 0.5 else "", 100 * r.phi_c_boot_outside, r.phi_c,
+                r.phi_c_boot_sd))
         out.append({"scene": r.scene, "mu_s": r.mu_s, "transition": seen,
                     "phi_c": r.phi_c if seen else math.nan, "phi_c_boot_sd": r.phi_c_boot_sd if seen else math.nan,
                     "phi_c_boot_outside": r.phi_c_boot_outside, "phi_c_table4": p4,
@@ -793,7 +795,7 @@ def _readings_section(readings, z_counts, paper_se_text, pairs=None, figure=None
                 r.phi_c, r.phi_c_boot_sd, r.phi_c_table4, r.z_table4,
                 ", %+.4f +- %.4f from its mu_r 0 (Table 4: %+.3f)" % (r.d_phi_c, r.d_phi_c_se, r.table4_d_phi_c)
                 if np.isfinite(r.d_phi_c) else "") if r.transition else
-            "no phi_c between the simulated phi, where Table 4 has one at %.3f: %s" % (r.phi_c_table4, r.note)))
+            "no phi_c resolved in the simulated phi (Table 4: %.3f); %s" % (r.phi_c_table4, r.note)))
             for r in phi_c.itertuples()] + [""]
     agree = readings[(readings.value == "agrees") & (readings.effect == "agrees")]
     differ = readings[(readings.value == "differs") | (readings.effect == "differs")]

@@ -496,10 +496,11 @@ def test_phi_c_rolling_against_hand_values():
     +- 0.0015): z = -0.002 / hypot(0.002, 0.0005/sqrt(3)), d_phi_c -0.003 +- 0.0025; one whose
     lines meet outside the range in 80 % of the draws has no phi_c, and says why; its mu_r 0 is
     the law without the reading (lammps_paper+own_spin -> lammps_paper)."""
-    crit = pd.DataFrame({"scene": ["lebc:lammps_paper", "lebc:lammps_paper", "lebc:lammps_paper+own_spin"],
-                         "mu_s": 0.5, "mu_r": [0.0, 0.1, 0.1], "phi_c": [0.586, 0.648, 0.583],
-                         "phi_c_boot_sd": [0.0015, 0.035, 0.002], "phi_c_boot_outside": [0.0, 0.8, 0.0],
-                         "note": ["", "the lines meet outside", ""]})
+    crit = pd.DataFrame({"scene": ["lebc:lammps_paper", "lebc:lammps_paper", "lebc:lammps_paper+own_spin",
+                                   "lebc:lammps_paper+keep"],
+                         "mu_s": 0.5, "mu_r": [0.0, 0.1, 0.1, 0.1], "phi_c": [0.586, 0.648, 0.583, 0.584],
+                         "phi_c_boot_sd": [0.0015, 0.035, 0.002, 0.011], "phi_c_boot_outside": [0.0, 0.8, 0.0, 0.1],
+                         "note": ["", "the lines meet outside", "", ""]})
     table4 = pd.DataFrame({"mu_s": [0.5, 0.5], "mu_r": [0.0, 0.1], "gamma_1_s": 10.0, "phi_c": [0.589, 0.585]})
     r = attribution_report.phi_c_rolling(crit, table4).set_index("scene")
     own, rel = r.loc["lebc:lammps_paper+own_spin"], r.loc["lebc:lammps_paper"]
@@ -507,11 +508,15 @@ def test_phi_c_rolling_against_hand_values():
     assert own.phi_c_mu_r0 == 0.586 and own.d_phi_c == pytest.approx(-0.003)
     assert own.d_phi_c_se == pytest.approx(0.0025) and own.table4_d_phi_c == pytest.approx(-0.004)
     assert not rel.transition and math.isnan(rel.phi_c) and math.isnan(rel.z_table4) and "80 %" in rel.note
+    assert rel.note.startswith("the two lines are near parallel")
+    broad = r.loc["lebc:lammps_paper+keep"]          # 10 % outside: an estimate, not resolved; no mu_r 0 of its own
+    assert not broad.transition and broad.note.startswith("the lines meet outside") and "(phi_c 0.584 +- 0.011)" in broad.note
+    assert math.isnan(broad.phi_c_mu_r0)
     text = "\n".join(attribution_report._readings_section(
         attribution_report.readings_rows(pd.DataFrame({"variant": ["base", "mu_r0"], "reading": ["d", "z"], "seeds": 2,
                                                        "mu_i": [0.44, 0.37], "mu_i_se": 0.005,
                                                        "meets_se_target": True}),
                                          (0.36, 0.34), (0.01, 0.002), 3.0), 3.0, "", phi_c=r.reset_index()))
     assert "lammps_paper+own_spin, mu_s 0.5: phi_c 0.5830 +- 0.0020 against Table 4's 0.585 (z -1.0)" in text
-    assert "lammps_paper, mu_s 0.5: no phi_c between the simulated phi, where Table 4 has one at 0.585" in text
+    assert "lammps_paper, mu_s 0.5: no phi_c resolved in the simulated phi (Table 4: 0.585); the two lines" in text
     assert attribution_report.phi_c_rolling(crit[crit.mu_r == 0], table4).empty
