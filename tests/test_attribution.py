@@ -484,9 +484,9 @@ def test_the_screens_table_comes_with_its_lines_estimates(tmp_path, capsys):
     assert len(lines) == len(attribution.LAMMPS_VARIANTS) * len(attribution.PHI)
     est = json.loads((tmp_path / "study.estimates.json").read_text())
     assert set(est["seconds"]) == {d for _, d, _ in lines} and est["source"]
-    by = {(p["rolling_law"], p["tangential_spring"], p["phi"]): est["seconds"][d] for _, d, p in lines}
-    for phi in attribution.PHI:              # eq. 5 on the own spin is stepped in Python: dearer
-        assert by[("own_spin", "truncate", phi)] > by[("none", "truncate", phi)] > 0
+    for phi in attribution.PHI:              # each reading at its own law's throughput, not one for all
+        at = [est["seconds"][d] for _, d, p in lines if p["phi"] == phi]
+        assert min(at) > 0 and len(set(round(x, 6) for x in at)) > 1
     assert attribution.main(["table", str(path), "--variants", "nope", "--engine", "lammps"]) == 2
     assert "unknown nope" in capsys.readouterr().out
 

@@ -163,7 +163,7 @@ def test_a_drain_file_lets_the_running_lines_finish_and_starts_no_new_one(tmp_pa
     import json
     import time
     t = tmp_path / "t.table"
-    t.write_text(COLS + "".join("short%d 150 0.58 1.5 0 1.5 0.01 0.5 0.4\n" % k for k in range(3)))
+    t.write_text(COLS + "".join("short%d 150 0.58 3 0 3 0.01 0.5 0.4\n" % k for k in range(3)))
     res = tmp_path / "res"
     res.mkdir()
     (res / "drain").touch()                                    # stale: from an earlier batch
