@@ -328,6 +328,9 @@ def stress_reading_gap(columns, paper, gamma=100.0, n_phi=7):
     return s[["reading"] + list(s.columns[:-1])], m[["reading"] + list(m.columns[:-1])]
 
 
+TABLE4_ROUNDING_SD = 0.0005 / math.sqrt(3.0)     # Table 4 gives phi_c to 3 decimals: a uniform error
+
+
 def phi_c_readings(crit, table4, wall_share, mu_r=0.0):
     """The critical filling fraction as a second measure of the friction's scale (phi_c falls
     as mu_s rises): each series' phi_c against Table 4 at its own mu_s and at mu_s / wall_share
@@ -361,7 +364,7 @@ def phi_c_readings(crit, table4, wall_share, mu_r=0.0):
     t = table4[np.isclose(table4.mu_r, mu_r) & table4.phi_c.notna()].sort_values("mu_s")
     if not len(c) or len(t) < 2:
         return pd.DataFrame(columns=cols)
-    se = np.hypot(c.phi_c_boot_sd, 0.0005 / math.sqrt(3.0))
+    se = np.hypot(c.phi_c_boot_sd, TABLE4_ROUNDING_SD)
     at = dict(zip(t.mu_s.round(6), t.phi_c))
     c["table4_gamma_1_s"] = float(t.gamma_1_s.iloc[0])
     c["phi_c_table4"] = [at.get(round(m, 6), math.nan) for m in c.mu_s]
@@ -420,7 +423,7 @@ def phi_c_rolling(crit, table4, mu_r=0.1, outside_max=0.05):
         out.append({"scene": r.scene, "mu_s": r.mu_s, "transition": seen,
                     "phi_c": r.phi_c if seen else math.nan, "phi_c_boot_sd": r.phi_c_boot_sd if seen else math.nan,
                     "phi_c_boot_outside": r.phi_c_boot_outside, "phi_c_table4": p4,
-                    "z_table4": (r.phi_c - p4) / math.hypot(r.phi_c_boot_sd, 0.0005 / math.sqrt(3.0)) if seen
+                    "z_table4": (r.phi_c - p4) / math.hypot(r.phi_c_boot_sd, TABLE4_ROUNDING_SD) if seen
                     else math.nan,
                     "phi_c_mu_r0": b.phi_c if b_ok else math.nan,
                     "d_phi_c": r.phi_c - b.phi_c if seen and b_ok else math.nan,
