@@ -677,7 +677,16 @@ def committed_throughput(rows, cpu_model, slowdown=None):
 
     f the phi_slowdown factor at each row's phi and mu_r (slowdown_at), as in local_throughput.  Where
     a law's rows name the version of their engine's code (pair_version: build/lmp_granshear's
-    pair, made faster at version 2), only the rows of its latest version count.
+    pair, made faster at version 2), only the rows of its latest version count.  A law with no
+    row on cpu_model takes its rate on each other model m that shares a law with this one,
+    scaled by this model's speed against m:
+
+        rate(law) = median over m of rate_m(law) x s_m,
+        s_m = median over the (law, phi) both have of rate(law, phi) / rate_m(law, phi)
+
+    (the rates' medians at one phi as they are: f's shape, fitted over every law and machine,
+    need not hold for a few rows; where they share no phi, the typical runs' ratio), so that a
+    machine whose first rows are of one law does not cost the others at the defaults.
 
     Parameters
     ----------
@@ -697,18 +706,34 @@ def committed_throughput(rows, cpu_model, slowdown=None):
     """
     if rows is None or not len(rows):
         return {}
-    r = rows[rows.cpu_model == cpu_model].dropna(subset=["particle_steps_per_s"])
-    if r.empty:
-        r = rows[rows.cpu_model == cpu_model.split(" (family")[0]].dropna(subset=["particle_steps_per_s"])
-    key = _cost_laws(r)
-    if "pair_version" in r:
-        latest = r.groupby(key).pair_version.transform("max")
-        keep = latest.isna() | (r.pair_version == latest)
-        r, key = r[keep], key[keep]
-    mu_r = r["mu_r"] if "mu_r" in r else pd.Series(0.0, index=r.index)
-    f = pd.Series([slowdown_at(slowdown, phi, m) for phi, m in zip(r.phi, mu_r)], index=r.index,
-                  dtype=float) if slowdown else 1.0
-    return {law: float(v) for law, v in (r.particle_steps_per_s * f).groupby(key).median().items()}
+    rows = rows.dropna(subset=["particle_steps_per_s"])
+    model = cpu_model if (rows.cpu_model == cpu_model).any() else cpu_model.split(" (family")[0]
+
+    def rates(r):
+        """({law: a typical run's rate}, {(law, phi): the median rate at phi as it is})"""
+        key = _cost_laws(r)
+        if "pair_version" in r:
+            latest = r.groupby(key).pair_version.transform("max")
+            keep = latest.isna() | (r.pair_version == latest)
+            r, key = r[keep], key[keep]
+        mu_r = r["mu_r"] if "mu_r" in r else pd.Series(0.0, index=r.index)
+        f = pd.Series([slowdown_at(slowdown, phi, m) for phi, m in zip(r.phi, mu_r)], index=r.index,
+                      dtype=float) if slowdown else 1.0
+        typical = (r.particle_steps_per_s * f).groupby(key).median()
+        at_phi = r.particle_steps_per_s.groupby([key, r.phi.round(4)]).median()
+        return {law: float(v) for law, v in typical.items()}, {k: float(v) for k, v in at_phi.items()}
+
+    here, here_at = rates(rows[rows.cpu_model == model])
+    scaled = {}
+    for _, r in rows[rows.cpu_model != model].groupby("cpu_model"):
+        theirs, theirs_at = rates(r)
+        pairs = [(here_at[k], theirs_at[k]) for k in here_at if k in theirs_at] or \
+                [(here[law], theirs[law]) for law in theirs if law in here]
+        if pairs:
+            speed = float(np.median([a / b for a, b in pairs]))
+            for law in set(theirs) - set(here):
+                scaled.setdefault(law, []).append(theirs[law] * speed)
+    return dict(here, **{law: float(np.median(v)) for law, v in scaled.items()})
 
 
 SLOWDOWN_CLASSES = ("mu_r 0", "mu_r > 0")

@@ -258,7 +258,8 @@ def throughput_here(results, slowdown=None, engine="yade"):
     """({law: particle-steps/s}, source): the shear throughput of this machine, from the best
     of (last wins): the defaults (profiles.throughput), its benchmark (results/bench.json), the
     committed rows of every engine made on this CPU model (runtable.committed_throughput, each
-    at its own table's slowdown: a new machine's results/ is empty, and the defaults measured
+    at its own table's slowdown, a law not run on it from other models' rows scaled by its speed
+    against them: a new machine's results/ is empty, and the defaults measured
     N 500 at one phi; the LAMMPS own-spin reading from the screen's N 500 rows until the
     campaign has its own, pessimistic at N 2000, where LAMMPS's share of a step is larger than
     the Python torque's), its complete runs in `results` (each scaled to a typical run by
@@ -279,7 +280,8 @@ def throughput_here(results, slowdown=None, engine="yade"):
         named_in_full = named_in_full or (rows is not None and bool((rows.cpu_model == cpu).any()))
     if committed:
         tp.update(committed)
-        source = "the committed rows made on this CPU model, %s (%s, a typical run's)" % (
+        source = "the committed rows made on this CPU model, %s (%s, a typical run's; a law with no row on it from" \
+                 " other models' rows x its speed against them)" % (
             cpu if named_in_full else "%s (rows naming the model only)" % cpu.split(" (family")[0],
             ", ".join("%s %.3g" % kv for kv in sorted(committed.items())))
     seen = runtable.local_throughput(results, slowdown)

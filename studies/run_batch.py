@@ -377,7 +377,8 @@ class BatchProgress:
     one long line has an ETA before it ends.  Until a line is done or MEASURED_SHARE of the
     work is, the ETA is the plan's (the estimates over the job slots): a run's first minutes
     are its packing, which its shear share does not count, and the measured ETA then reads
-    many times too long (19 h for a 3 h batch at 5 min)."""
+    many times too long (19 h for a 3 h batch at 5 min).  Once a drain is asked for (drain),
+    only the lines started by then count."""
     EVERY_S = 300.0
     MEASURED_SHARE = 0.1
 
@@ -394,7 +395,8 @@ class BatchProgress:
             if d in done or f0 >= 1:
                 return 1.0
             return max(0.0, partial_share(self.results, d) - f0) / (1 - f0)
-        w_done, w_all = sum(self.work[d] * share(d) for _, d, _ in self.todo), sum(self.work.values())
+        w_done = sum(self.work[d] * share(d) for _, d, _ in self.todo)
+        w_all = sum(self.work[d] for _, d, _ in self.todo)
         if done or w_done >= self.MEASURED_SHARE * w_all:
             return "batch: %d of %d lines done, %s elapsed, ETA %s" % (
                 len(done), len(self.todo), harness._hms(el), harness._hms(el * (w_all - w_done) / w_done))
@@ -402,6 +404,10 @@ class BatchProgress:
             " of the work or a line is done)" % (len(done), len(self.todo), harness._hms(el),
                                                   harness._hms((w_all - w_done) / self.jobs), self.jobs,
                                                   round(100 * self.MEASURED_SHARE))
+
+    def drain(self):
+        """From a drain on, the batch is the lines complete or running now (none starts after)."""
+        self.todo = [t for t in self.todo if line_status(self.results, t[1], t[2])[0] in ("complete", "running")]
 
 
 def plan(rows, results_dir, table, verb):
@@ -613,8 +619,11 @@ def main(argv=None):
                         break
                     if draining is None and take_drain(a.results):
                         draining = freeze_batch(proc)
+                        progress.drain()
                         print("granshear: drain asked (%s): no new line; the running ones finish" % DRAIN_FILE,
                               flush=True)
+                        print("granshear: " + progress.line(), flush=True)
+                        printed_s = time.time()
                     if draining is not None and not living(draining):
                         proc.kill()
                         proc.wait()

@@ -301,6 +301,10 @@ def test_batch_progress_line(tmp_path):
     (tmp_path / (P.run_name(ps[0]) + ".json")).write_text(json.dumps({"format": "granshear-result/1", "status": "complete", "params": ps[0]}))
     line = prog.line()
     assert "1 of 2 lines done" in line and "ETA ?" not in line
+    # a drain with no line running: the batch is the line done, nothing is left
+    prog.drain()
+    line = prog.line()
+    assert "1 of 1 lines done" in line and "ETA 0m00s" in line, line
 
 
 def test_planner_estimates_drive_the_cost_line_and_bad_ones_are_refused(tmp_path):

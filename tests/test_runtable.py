@@ -536,6 +536,20 @@ def test_a_new_machine_takes_its_cpu_models_committed_rows_for_its_speed(tmp_pat
                                                                          fv_rows.particle_steps_per_s), rows])
     got = rt.committed_throughput(faster, "here", slow)
     assert got["frictvisco"] == pytest.approx(6.0e5) and got["cohfrict"] == pytest.approx(1.0e5)
+    # a machine whose only rows are of frictvisco: cohfrict at its rate on the other models,
+    # scaled by this model's speed against each (frictvisco's ratio): 0.5 x elsewhere's here
+    new = pd.concat([rows[rows.cpu_model == "here"].assign(cpu_model="other"),
+                     rows[(rows.cpu_model == "here") & (rows.contact_law == "frictvisco")].assign(
+                         cpu_model="new", particle_steps_per_s=lambda r: r.particle_steps_per_s / 4)])
+    got = rt.committed_throughput(new, "new", slow)
+    assert got == pytest.approx({"frictvisco": 0.5e5, "cohfrict": 0.25e5})
+    # the speed from the rates at the phi both models ran, not through f, which need not fit a
+    # few rows (a slowdown that puts phi 0.60 at x10): 0.25 at phi 0.60, so cohfrict 0.25 x 2e5
+    odd = {"mu_r 0": {0.56: 1.0, 0.58: 1.0, 0.60: 10.0}}
+    at_060 = new[(new.cpu_model == "other") | (new.phi == 0.60)]
+    assert rt.committed_throughput(at_060, "new", odd) == pytest.approx({"frictvisco": 2.5e5, "cohfrict": 5.0e4})
+    # a model that shares no law with this one does not scale it ("elsewhere": cohfrict only)
+    assert rt.committed_throughput(pd.concat([new, rows[rows.cpu_model == "elsewhere"]]), "new", slow) == pytest.approx(got)
     tables, read = {e["table"] for e in campaign.ENGINES.values()}, rt.read
     monkeypatch.setattr(campaign.runtable, "read", lambda path: rows if path in tables else read(path))
     monkeypatch.setattr(campaign.harness, "cpu_model", lambda: "here")
