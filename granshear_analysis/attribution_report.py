@@ -44,20 +44,23 @@ def attribution_rows(screen, setting_text, base="base"):
     Returns
     -------
     DataFrame
-        COLUMNS: cause, reading, setting, the effects on tau/sigma and mu_i, SE, z, counts, cost.
+        COLUMNS: cause, reading, setting, the effects on tau/sigma and mu_i, SE, z, counts, cost;
+        a variant compared with another than the base (analyse's compared_with) names it in
+        its setting and cost.
     """
     out = []
     for r in screen.itertuples():
         if r.variant == base:
             continue
-        out.append({"cause": r.cause, "reading": r.reading, "setting": setting_text + ", %d seed%s" % (
-                        r.seeds, "s" if r.seeds > 1 else ""),
+        against = getattr(r, "compared_with", base)
+        out.append({"cause": r.cause, "reading": r.reading, "setting": setting_text + ", %d seed%s%s" % (
+                        r.seeds, "s" if r.seeds > 1 else "", ", against `%s`" % against if against != base else ""),
                     "effect on tau/sigma (phi 0.60)": "%s +- %s" % (_f(r.d_mu_app_060), _f(r.d_mu_app_060_se, "%.3f")),
                     "effect on mu_i": _f(r.d_mu_i), "SE": _f(r.d_mu_i_se, "%.3f"), "z": _f(r.z_mu_i, "%+.1f"),
                     "counts": "yes" if r.counts else ("no" if getattr(r, "rule_met", r.meets_se_target) else
                                                       "not yet: one seed (its SE a floor)" if r.seeds < 2 else
                                                       "not yet: SE above 0.01 (this variant's or the base's)"),
-                    "cost": "%.1f x the base per run" % r.cost_x_base})
+                    "cost": "%.1f x %s per run" % (r.cost_x_base, "the base" if against == base else "`%s`" % against)})
     return pd.DataFrame(out, columns=COLUMNS)
 
 
@@ -724,9 +727,10 @@ def _lammps_screen_section(lmp, base, setting_text):
     lmp_setting = "N %d, tc/%g" % (b.N, round(1 / b.dt_frac))       # the base's runs
     return ["### The screen in LAMMPS, against its own mu_r 0", "",
             "The same screen (%s), but at %s, in LAMMPS with the paper's springs and both dashpots, each variant against "
-            "`%s` (the paper's model at mu_r 0, the same seeds and dt); the rule as above. The own-spin reading's "
-            "row is its rolling effect in this model; the readings' section below sets its value beside Table 5."
-            % (setting_text, lmp_setting, base), "",
+            "`%s` (the paper's model at mu_r 0, the same seeds and dt) unless its setting names another (causes 3 "
+            "and 4 change the default reading, so they are set against it); the rule as above. The own-spin "
+            "reading's row is its rolling effect in this model; the readings' section below sets its value beside "
+            "Table 5." % (setting_text, lmp_setting, base), "",
             _md(attribution_rows(lmp, lmp_setting + " (LAMMPS)", base)), "",
             _md(lmp[[c for c in ("variant", "seeds", "runs", "mu_app_060", "mu_app_060_se", "mu_i", "mu_i_se",
                                  "scatter_from", "meets_se_target", "wall_s_per_run", "particle_steps_per_s",

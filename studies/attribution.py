@@ -35,6 +35,10 @@ from screen import (BASE, LAMMPS_RUN_TABLE, LAMMPS_VARIANTS, PHI, RUN_TABLE, SET
                     WINDOWS, design, design_index, lammps_design_index, rows_with_variant)
 
 LAMMPS_BASE = "mu_r0_lammps"     # the LAMMPS variants' comparisons: the paper's model at mu_r 0, tc/50
+# causes 3 and 4 change the default reading (the rolling spring kr = 2 R^2 kt, capped with R): each is
+# compared with that reading in the same model and dt, as YADE's kr0.1 and R/2 are with the base
+LAMMPS_COMPARED_WITH = {"kr0.1_lammps": "rolling_lammps", "kr10_lammps": "rolling_lammps",
+                        "R/2_lammps": "rolling_lammps"}
 LAMMPS_MU_R0_READINGS = ("keep_lammps",)     # readings of the paper at mu_r 0 (set beside Table 5's mu_r 0)
 LAMMPS_PAIRS = (("own_spin_lammps", "own_spin"), ("rolling_lammps", "base"), ("kr0.1_lammps", "kr0.1"),
                 ("R/2_lammps", "R/2"))     # (LAMMPS reading, its YADE counterpart)
@@ -52,11 +56,12 @@ Z_COUNTS = 3.0
 DOC = os.path.join(ROOT, "docs", "PAPER_COMPARISON.md")
 
 
-def analyse(rows, variants=VARIANTS, base="base"):
+def analyse(rows, variants=VARIANTS, base="base", compared_with=None):
     """Per variant: the three-point mu_i (runtable.column, seeds averaged first, point SEs
     scaled by the seed scatter of the variant itself) and tau/sigma at phi 0.60 (the mean
     over seeds, SE from the seed scatter where there are 2 or more seeds); then each variant
-    against the base: differences, SEs, z and whether the effect counts.
+    against the base (or the variant `compared_with` names for it, where that has rows):
+    differences, SEs, z and whether the effect counts.
 
     Parameters
     ----------
@@ -67,13 +72,16 @@ def analyse(rows, variants=VARIANTS, base="base"):
     base : str
         The variant the others are compared with ("base"; LAMMPS_BASE for LAMMPS_VARIANTS);
         without its rows, no comparison columns.
+    compared_with : dict or None
+        {variant: the variant it is compared with instead of the base} (LAMMPS_COMPARED_WITH).
 
     Returns
     -------
     DataFrame
         One row per variant: seeds, runs, N and dt_frac (the runs' median), mu_app_060 and its SE, mu_i and its SE,
-        meets_se_target, scatter_from, cost; against the base d_mu_app_060, d_mu_i with SEs,
-        z_mu_i, counts, rule_met, cost_x_base, and the paired effect.
+        meets_se_target, scatter_from, cost; compared_with (the base or the variant's own), and
+        against it d_mu_app_060, d_mu_i with SEs, z_mu_i, counts, rule_met, cost_x_base, and the
+        paired effect.
     """
     if not len(rows):
         return pd.DataFrame()
@@ -99,18 +107,20 @@ def analyse(rows, variants=VARIANTS, base="base"):
     t = pd.DataFrame(out)
     if t.empty or base not in set(t.variant):
         return t
-    b = t[t.variant == base].iloc[0]
+    own = dict(compared_with or {})
+    t["compared_with"] = [own[v] if own.get(v) in set(t.variant) else base for v in t.variant]
+    b = t.set_index("variant").loc[t.compared_with].reset_index(drop=True)     # each row's own base
     t["d_mu_app_060"] = t.mu_app_060 - b.mu_app_060
     t["d_mu_app_060_se"] = np.hypot(t.mu_app_060_se, b.mu_app_060_se)
     t["d_mu_i"] = t.mu_i - b.mu_i
     t["d_mu_i_se"] = np.hypot(t.mu_i_se, b.mu_i_se)
     t["z_mu_i"] = t.d_mu_i / t.d_mu_i_se
-    # the rule: both the variant and the base at SE(mu_i) <= SE_TARGET, and |z| >= Z_COUNTS
-    t["counts"] = (t.z_mu_i.abs() >= Z_COUNTS) & t.meets_se_target & bool(b.meets_se_target) & (t.variant != base)
-    t["rule_met"] = t.meets_se_target & bool(b.meets_se_target)
+    # the rule: both the variant and its base at SE(mu_i) <= SE_TARGET, and |z| >= Z_COUNTS
+    t["rule_met"] = t.meets_se_target & b.meets_se_target.astype(bool)
+    t["counts"] = (t.z_mu_i.abs() >= Z_COUNTS) & t.rule_met & (t.variant != base)
     t["cost_x_base"] = t.wall_s_per_run / b.wall_s_per_run
     t.loc[t.variant == base, ["d_mu_app_060_se", "d_mu_i_se", "z_mu_i"]] = np.nan
-    paired = pd.DataFrame([dict(variant=v, **paired_effect(rows, v, base)) for v in t.variant])
+    paired = pd.DataFrame([dict(variant=v, **paired_effect(rows, v, cw)) for v, cw in zip(t.variant, t.compared_with)])
     return t.merge(paired, on="variant", how="left")
 
 
@@ -278,7 +288,8 @@ def write_doc(out=DOC):
     p1, p0 = paper_mu_i(BASE["mu_r"]), paper_mu_i(0.0)
     screen = rows_with_variant()
     an = analyse(screen)
-    an_lmp = analyse(rows_with_variant(LAMMPS_RUN_TABLE, lammps_design_index()), LAMMPS_VARIANTS, LAMMPS_BASE)
+    an_lmp = analyse(rows_with_variant(LAMMPS_RUN_TABLE, lammps_design_index()), LAMMPS_VARIANTS, LAMMPS_BASE,
+                     LAMMPS_COMPARED_WITH)
     readings, readings_text = None, ""
     ref = col[(col.mu_s == SETTING["mu_s"]) & (col.mu_r == 0) & (col.contact_law == "frictvisco")] if len(col) else col
     if len(ref) and p1 is not None and p0 is not None and {0.0, BASE["mu_r"]} <= set(rel):

@@ -54,6 +54,25 @@ def test_effects_and_the_rule_on_synthetic_rows(tmp_path):
     assert "own_spin (eq. 5 on the particle's own spin" in text          # named in what remains
 
 
+def test_a_variant_is_compared_with_its_own_base_where_one_is_named(tmp_path):
+    """kr0.1 changes the base's rolling spring, own_spin is compared with mu_r0 as the LAMMPS
+    screen compares readings with its mu_r 0: each effect is against the variant named for it,
+    and the table says which; a named base without rows falls back to the base."""
+    rows = screen_rows(tmp_path, {"mu_r0": 0.36, "base": 0.43, "own_spin": 0.37, "kr0.1": 0.40})
+    t = attribution.analyse(rows, base="mu_r0", compared_with={"kr0.1": "base", "R/2": "base"}).set_index("variant")
+    assert t.loc["kr0.1", "compared_with"] == "base" and t.loc["own_spin", "compared_with"] == "mu_r0"
+    assert t.loc["kr0.1", "d_mu_i"] == pytest.approx(-0.03, abs=0.003)         # against base, not mu_r0 (+0.04)
+    assert t.loc["own_spin", "d_mu_i"] == pytest.approx(0.01, abs=0.003)
+    assert t.loc["kr0.1", "paired_d_mu_i"] == pytest.approx(-0.03, abs=0.003)
+    assert t.loc["kr0.1", "d_mu_i_se"] == pytest.approx(math.hypot(t.loc["kr0.1", "mu_i_se"], t.loc["base", "mu_i_se"]))
+    tab = attribution_report.attribution_rows(t.reset_index(), "N 500", "mu_r0").set_index("reading")
+    kr = tab.loc[attribution.VARIANTS["kr0.1"][1]]
+    assert "against `base`" in kr.setting and "x `base` per run" in kr.cost
+    assert "against" not in tab.loc[attribution.VARIANTS["own_spin"][1]].setting
+    alone = attribution.analyse(rows[rows.variant != "base"], base="mu_r0", compared_with={"kr0.1": "base"})
+    assert alone.set_index("variant").loc["kr0.1", "d_mu_i"] == pytest.approx(0.04, abs=0.003)
+
+
 def test_stress_readings_against_hand_values():
     """A run whose tensor is known: s_zz 1000, s_xx = s_yy 800 (p = 866.67), s_yz = -400,
     s_zy = -390, kinetic k_yz 10, k_zz 20: every reading by hand."""
