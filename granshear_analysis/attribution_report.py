@@ -331,6 +331,37 @@ def stress_reading_gap(columns, paper, gamma=100.0, n_phi=7):
     return s[["reading"] + list(s.columns[:-1])], m[["reading"] + list(m.columns[:-1])]
 
 
+def reading_agreement(series, z_counts=3.0):
+    """Where each law and reading of sigma meets Table 5's mu_r 0 column, series by series
+    (stress_reading_gap's series): the mu_s within the paper's noise (|z| < z_counts) and
+    those off it, the combinations with the most series within it first (then the smaller
+    sum of z^2).
+
+    Parameters
+    ----------
+    series : DataFrame
+        stress_reading_gap's series (reading, contact_law, mu_s, diff, z).
+    z_counts : float
+
+    Returns
+    -------
+    DataFrame
+        reading, contact_law, n_series, n_within, within (the mu_s), off (the mu_s off, each
+        with its diff and z), sum_z2.
+    """
+    cols = ["reading", "contact_law", "n_series", "n_within", "within", "off", "sum_z2"]
+    out = []
+    for (reading, law), g in series.dropna(subset=["z"]).groupby(["reading", "contact_law"], sort=False):
+        g = g.sort_values("mu_s")
+        ok = g.z.abs() < z_counts
+        out.append({"reading": reading, "contact_law": law, "n_series": len(g), "n_within": int(ok.sum()),
+                    "within": ", ".join("%g" % m for m in g.mu_s[ok]),
+                    "off": ", ".join("%g (%+.3f, z %+.1f)" % (r.mu_s, r.diff, r.z) for r in g[~ok].itertuples()),
+                    "sum_z2": float((g.z ** 2).sum())})
+    t = pd.DataFrame(out, columns=cols)
+    return t.sort_values(["n_within", "sum_z2"], ascending=[False, True], ignore_index=True)
+
+
 TABLE4_ROUNDING_SD = 0.0005 / math.sqrt(3.0)     # Table 4 gives phi_c to 3 decimals: a uniform error
 
 
@@ -531,6 +562,48 @@ def readings_rows(screen, paper, paper_se, z_differs, readings=READINGS, baselin
                     "mu_i_r0": r0.mu_i, "mu_i_r0_se": r0.mu_i_se, "table5_effect": p_effect, "z_effect": z_e,
                     "effect": verdict(z_e)})
     return pd.DataFrame(out, columns=cols)
+
+
+def readings_by_sigma(by_sigma, paper_r0, z_differs):
+    """Each reading of eq. 5 under each reading of sigma (cause 5 with causes 1-4 and 8), with
+    its own mu_r 0 against Table 5 too, so that one combination can be judged on three
+    numbers at the screen's mu_s: mu_i at mu_r 0, mu_i at mu_r 0.1 and the rolling effect,
+
+        z_r0 = (mu_i_r0 - mu_i_table5(mu_r 0)) / sqrt(mu_i_r0_se^2 + noise^2),
+
+    z_value and z_effect as readings_rows gives them; "differs" at |z| >= z_differs.
+
+    Parameters
+    ----------
+    by_sigma : dict
+        {reading of sigma: readings_rows under it}.
+    paper_r0 : (float, float)
+        Table 5's mu_i at mu_r 0 (the screen's mu_s and rate) and the paper's noise on it.
+    z_differs : float
+
+    Returns
+    -------
+    DataFrame
+        sigma, variant, effect_from, mu_i_r0, mu_i_r0_se, z_r0, r0, mu_i, mu_i_se, z_value, value,
+        rolling_effect, rolling_effect_se, z_effect, effect, n_agree (of the three), the most
+        agreeing first.
+    """
+    cols = ["sigma", "variant", "effect_from", "mu_i_r0", "mu_i_r0_se", "z_r0", "r0", "mu_i", "mu_i_se", "z_value",
+            "value", "rolling_effect", "rolling_effect_se", "z_effect", "effect", "n_agree"]
+    parts = []
+    for sigma, r in by_sigma.items():
+        if r is None or not len(r):
+            continue
+        r = r.assign(sigma=sigma)
+        r["z_r0"] = (r.mu_i_r0 - paper_r0[0]) / np.hypot(r.mu_i_r0_se, paper_r0[1])
+        r["r0"] = np.where(r.z_r0.abs() >= z_differs, "differs", "agrees")
+        r["n_agree"] = (r[["r0", "value", "effect"]] == "agrees").sum(axis=1)
+        parts.append(r[cols])
+    if not parts:
+        return pd.DataFrame(columns=cols)
+    t = pd.concat(parts, ignore_index=True)
+    t["_z2"] = t.z_r0 ** 2 + t.z_value ** 2 + t.z_effect ** 2
+    return t.sort_values(["n_agree", "_z2"], ascending=[False, True], ignore_index=True).drop(columns="_z2")
 
 
 def readings_figure_rows(readings, rolling, column, mu_s, yade_readings=READINGS):
@@ -831,6 +904,7 @@ def _stress_section(stress, stress_source, reading_gap=None, reading_source="", 
     if not len(series):
         return md
     names = list(dict.fromkeys(series.reading))          # the readings in the order given
+    agreement = reading_agreement(series)
     wide = series.pivot_table(index=["contact_law", "mu_s", "mu_i_paper"], columns="reading",
                               values=["mu_i", "mu_i_se", "z"], aggfunc="first")
     wide = wide[[(q, r) for r in names for q in ("mu_i", "mu_i_se", "z")]]
@@ -841,7 +915,13 @@ def _stress_section(stress, stress_source, reading_gap=None, reading_source="", 
            "against Table 5 counting the paper's noise:" % reading_source, "", _md(wide.reset_index()), "",
            ] + (["![Table 5's mu_r 0 column and each law under each reading of sigma](%s)" % figure, ""] if figure else []) + [
            "One offset per law and reading over mu_s (weighted mean of diff; chi2 of a constant on dof):", "",
-           _md(summary), ""]
+           _md(summary), "",
+           "Series by series, where each law and reading is within the paper's noise (|z| < 3) and where it is off "
+           "(the most series within first):", "", _md(agreement), ""]
+    if len(agreement) and agreement.n_within.iloc[0] > 0:
+        a = agreement.iloc[0]
+        md += ["Closest: %s with %s, within the paper's noise at mu_s %s of its %d series%s." % (
+            a.reading, a.contact_law, a.within, a.n_series, "; off at %s" % a.off if a.off else ""), ""]
     closes = _closing_readings(summary)
     md += ["%s. An offset that is one constant over mu_s (chi2 about its dof) but not zero is what a reading of "
            "the stress would make; LAMMPS rows carry no kinetic stress, which the YADE runs above put at %s "
@@ -851,6 +931,29 @@ def _stress_section(stress, stress_source, reading_gap=None, reading_source="", 
                    "%s with %s (%+.4f +- %.4f, chi2 %.1f on %d)" % (r.reading, r.contact_law, r.gap, r.gap_se,
                                                                     r.chi2, r.dof) for r in closes.itertuples()),
                _kinetic_text(stress)), ""]
+    return md
+
+
+def _readings_by_sigma_section(table, paper_r0):
+    """Causes 1-5 and 8 together: the screens' readings of eq. 5, each with its own mu_r 0,
+    under each reading of sigma, against Table 5 on three numbers (readings_by_sigma)."""
+    if table is None or not len(table):
+        return []
+    md = ["### The readings of eq. 5 under each reading of sigma", "",
+          "The screens' rows read again from their committed blocks with sigma = s_zz or p = tr(s)/3 (no new runs): "
+          "each reading of eq. 5 and its own mu_r 0 (`effect_from`) against Table 5 at mu_s 0.5 on three numbers: "
+          "mu_i at mu_r 0 (Table 5 %.3f +- %.4f), at mu_r 0.1 and the rolling effect, z as above; `n_agree` counts "
+          "the three within the paper's noise. One mu_s and N 500: a pointer for the full-size campaign, not a "
+          "result." % paper_r0, "",
+          _md(table), ""]
+    best = table[table.n_agree == 3]
+    md += [("Within the paper's noise on all three: %s (%d of the %d combinations tried; with that many, one "
+            "agreeing by chance is not ruled out: the campaign's full-size series test it)." % ("; ".join(
+                "%s under %s (mu_r 0 %.3f, mu_r 0.1 %.3f, rolling effect %+.3f)" % (
+                    r.variant, r.sigma, r.mu_i_r0, r.mu_i, r.rolling_effect) for r in best.itertuples()),
+                len(best), len(table)))
+           if len(best) else "No reading is within the paper's noise on all three (%d combinations tried)." % len(table),
+           ""]
     return md
 
 
@@ -986,8 +1089,9 @@ def _closing_readings(summary):
 
 
 def _unexplained_section(screen, counted, setting, z_counts, paper_mu_i, dashpot, loci, gap=None, rolling=None,
-                         phi_c=None, readings=None, lammps_mu_r0=(), reading_gap=None):
-    """What remains unexplained: the effects that count, the provisional ones, and the gap at mu_r 0 and 0.1."""
+                         phi_c=None, readings=None, lammps_mu_r0=(), reading_gap=None, readings_sigma=None):
+    """What remains unexplained: the effects that count, the provisional ones, the gap at mu_r 0
+    and 0.1, and the readings that together come closest (reading_agreement, readings_by_sigma)."""
     md = ["## What remains unexplained", ""]
     if len(counted):
         md += ["Effects that count under the rule: " + "; ".join(
@@ -1023,7 +1127,26 @@ def _unexplained_section(screen, counted, setting, z_counts, paper_mu_i, dashpot
         "cannot (cause 8); the tangential dashpot (cause 6) %s." % (size, _stress_reading_text(reading_gap), dash),
         ] + list(lammps_mu_r0) + _wall_reading_text(summary, phi_c) + [
         "- **mu_r 0.1:** at the screen's setting %s (the readings side by side, above); %s." % (
-            _readings_verdicts(readings), _rolling_gap_text(rolling)), ""]
+            _readings_verdicts(readings), _rolling_gap_text(rolling))] + _together_text(reading_gap, readings_sigma) + [""]
+
+
+def _together_text(reading_gap, readings_sigma):
+    """The readings that come closest together: of sigma with a law over the whole mu_r 0
+    column, and of eq. 5 with sigma on the screen's three numbers."""
+    out = []
+    agreement = reading_agreement(reading_gap[0]) if reading_gap is not None and len(reading_gap[0]) else None
+    if agreement is not None and len(agreement) and agreement.n_within.iloc[0] > 0:
+        a = agreement.iloc[0]
+        out.append("%s with %s is within the paper's noise at mu_s %s of Table 5's mu_r 0 column (full size)%s" % (
+            a.reading, a.contact_law, a.within, "; off at %s" % a.off if a.off else ""))
+    best = readings_sigma[readings_sigma.n_agree == 3] if readings_sigma is not None and len(readings_sigma) else ()
+    if len(best):
+        out.append("at the screen's mu_s, %s (%d of %d combinations) within it at mu_r 0, at mu_r 0.1 and in the "
+                   "rolling effect" % (", ".join("%s under %s" % (r.variant, r.sigma) for r in best.itertuples()),
+                                       len(best), len(readings_sigma)))
+    return ["- **Readings together** (causes 5 and 8, with eq. 5's): %s; stage 7 of the campaign (`make "
+            "reproduce-lammps STAGES=7`) measures the kept spring with the own-spin reading at full size." %
+            "; ".join(out)] if out else []
 
 
 def _lammps_mu_r0_text(lmp, names, base, paper_mu_r0, z_counts):
@@ -1086,7 +1209,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           campaign_col=None, paper_mu_i=None, order=None, rate_unit=None, readings=None, paper_se_text="",
           dashpot=None, dashpot_loci=None, gap=None, rolling=None, phi_c=None, pairs=None, lammps_screen=None,
           lammps_base="mu_r0_lammps", lammps_mu_r0=(), paper_mu_r0=None, reading_gap=None, reading_source="",
-          reading_figure=None, readings_figure=None, not_run=(), phi_c_rolling=None):
+          reading_figure=None, readings_figure=None, not_run=(), phi_c_rolling=None, readings_sigma=None):
     """docs/PAPER_COMPARISON.md from the committed rows, one section function each: the gap
     and its shape over mu_s, the rule and the attribution table, the readings of eq. 5, the stress readings (cause 5),
     the dashpot (cause 6), order (cause 7), other readings (cause 8), what remains unexplained.
@@ -1143,6 +1266,8 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
         Table 5's mu_i at the screen's mu_s and rate at mu_r 0, and its noise.
     phi_c_rolling : DataFrame or None
         phi_c_rolling: each whole mu_r 0.1 series' critical filling fraction.
+    readings_sigma : DataFrame or None
+        readings_by_sigma: the readings of eq. 5 under each reading of sigma (needs paper_mu_r0).
     not_run : sequence of (str, str, str)
         The variants defined and without a row yet: (name, cause, reading).
 
@@ -1161,11 +1286,13 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           + _lammps_screen_section(lammps_screen, lammps_base, setting_text)
           + _readings_section(readings, z_counts, paper_se_text, pairs, readings_figure, phi_c_rolling)
           + _stress_section(stress, stress_source, reading_gap, reading_source, reading_figure)
+          + (_readings_by_sigma_section(readings_sigma, paper_mu_r0) if paper_mu_r0 is not None else [])
           + _dashpot_section(law_rows, campaign_col, dashpot, dashpot_loci)
           + _order_section(order, bool(len(screen)) and "poly5" in set(screen.variant))
           + _other_readings_section(rate_unit)
           + _unexplained_section(screen, counted, setting, z_counts, paper_mu_i, dashpot, dashpot_loci, gap, rolling,
                                  phi_c, readings, _lammps_mu_r0_text(lammps_screen, lammps_mu_r0, lammps_base,
-                                                                     paper_mu_r0, z_counts), reading_gap))
+                                                                     paper_mu_r0, z_counts), reading_gap,
+                                 readings_sigma))
     write_atomic(out, "\n".join(md))
     return "wrote %s (%d variants screened, %d count)" % (out, max(len(screen) - 1, 0), len(counted))

@@ -124,6 +124,26 @@ def analyse(rows, variants=VARIANTS, base="base", compared_with=None):
     return t.merge(paired, on="variant", how="left")
 
 
+def screens_under(normal):
+    """The YADE screen's and the LAMMPS screen's analyse with sigma read as `normal` ("s_zz" or
+    "p"), every row's tau and sigma from its committed blocks over its main window
+    (runtable.reading_rows): no new runs.
+
+    Returns
+    -------
+    (DataFrame, DataFrame)
+    """
+    out = []
+    for table, index, variants, base, own in ((RUN_TABLE, design_index(), VARIANTS, "base", None),
+                                              (LAMMPS_RUN_TABLE, lammps_design_index(), LAMMPS_VARIANTS, LAMMPS_BASE,
+                                               LAMMPS_COMPARED_WITH)):
+        r = runtable.reading_rows(runtable.read_rows(table), normal)
+        if len(r):
+            r["variant"] = [index[k][0] for k in r.key]
+        out.append(analyse(r, variants, base, own))
+    return tuple(out)
+
+
 def paired_effect(rows, variant, base="base"):
     """The effect on mu_i seed by seed: for each seed that the variant and the base both have
     at every phi of the screen, the difference of their three-point slopes (plain OLS of tau
@@ -290,7 +310,7 @@ def write_doc(out=DOC):
     an = analyse(screen)
     an_lmp = analyse(rows_with_variant(LAMMPS_RUN_TABLE, lammps_design_index()), LAMMPS_VARIANTS, LAMMPS_BASE,
                      LAMMPS_COMPARED_WITH)
-    readings, readings_text = None, ""
+    readings, readings_text, readings_sigma = None, "", None
     ref = col[(col.mu_s == SETTING["mu_s"]) & (col.mu_r == 0) & (col.contact_law == "frictvisco")] if len(col) else col
     if len(ref) and p1 is not None and p0 is not None and {0.0, BASE["mu_r"]} <= set(rel):
         # the paper's noise: the campaign's propagation at mu_r 0 (one run per phi, each tau off by
@@ -301,6 +321,12 @@ def write_doc(out=DOC):
         readings = attribution_report.readings_rows(pd.concat([an, an_lmp], ignore_index=True), (p1, p0), (se1, se0),
                                                     Z_COUNTS, attribution_report.READINGS + LAMMPS_READINGS,
                                                     ROLLING_BASELINE)
+        an_p, an_lmp_p = screens_under("p")
+        readings_sigma = attribution_report.readings_by_sigma({
+            "tau/s_zz": readings,
+            "tau/p": attribution_report.readings_rows(pd.concat([an_p, an_lmp_p], ignore_index=True), (p1, p0),
+                                                      (se1, se0), Z_COUNTS, attribution_report.READINGS + LAMMPS_READINGS,
+                                                      ROLLING_BASELINE)}, (p0, se0), Z_COUNTS)
         r0 = an[an.variant == "mu_r0"]
         readings_text = (
             "The paper's noise on its mu_i: %.4f at mu_r 0 (the campaign's propagation: one run per phi, each tau "
@@ -352,6 +378,7 @@ def write_doc(out=DOC):
         paper_mu_r0=(p0, float(ref.mu_i_se_paper.iloc[0])) if p0 is not None and len(ref) else None,
         reading_gap=reading_gap, reading_figure=os.path.relpath(figure, os.path.dirname(out)) if figure else None,
         readings_figure=os.path.relpath(readings_figure, os.path.dirname(out)) if readings_figure else None,
+        readings_sigma=readings_sigma,
         not_run=[(v, c, r) for variants, done in ((VARIANTS, an), (LAMMPS_VARIANTS, an_lmp))
                  for v, (c, r, _) in variants.items() if v not in set(done.variant if len(done) else ())],
         reading_source="%s; the blocks' s_zz is the window's to %.1g at most, relative" % (

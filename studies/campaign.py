@@ -22,8 +22,11 @@ and dashpots; at mu_r > 0 LAMMPS's rolling sds, the default reading of eq. 5, ab
 cheaper here than YADE's cohfrict, then eq. 5 on the own spin at the paper's dt) into a table
 of its own, and a stage 5 of its own: mu_r 0
 at 0.6 x Table 5's mu_s, the test of a reading of the mu_r 0 gap with no free constant (the
-paper's particle-wall share of the friction taken for its particle-particle contacts), and a
-stage 6: stage 1's column with the tangential spring kept on sliding (tangential_spring=keep).
+paper's particle-wall share of the friction taken for its particle-particle contacts), a
+stage 6: stage 1's column with the tangential spring kept on sliding (tangential_spring=keep),
+and a stage 7: mu_r 0.1 with the spring kept and eq. 5 on the own spin, the one combination of
+readings the N 500 screens put within Table 5's noise at mu_r 0, at mu_r 0.1 and in the
+rolling effect together under sigma = p (docs/PAPER_COMPARISON.md).
 
 A complete run's row goes into the committed run table RUN_TABLE
 (granshear_analysis.runtable); a line that table holds is never run again.  `run` writes
@@ -105,11 +108,14 @@ LAMMPS_OWN_SPIN = dict(dt_frac=settings.LAMMPS_OWN_SPIN_DT_FRAC)
 # Table 5, so that a reading that moves mu_i there makes one: 0.9 first (an N 500 probe at
 # phi 0.60 moved tau/sigma by -0.027 there, -0.009 at 0.1), then 0.1, 0.3 (the largest gap), 0.7
 KEEP_MU_S = (0.5, 0.9, 0.1, 0.3, 0.7)
+# stage 7's order: the screen's mu_s, then Table 5's largest rolling effects (mu_s 0.3: +0.058, 0.1: +0.041)
+KEEP_ROLLING_MU_S = (0.5, 0.3, 0.1, 0.7, 0.9)
 LAMMPS_STAGES = {1: [(0.0, "frictvisco", MU_S, {})],
                  2: [(0.1, "cohfrict", MU_S, {}), (0.1, "cohfrict+own_spin", MU_S, LAMMPS_OWN_SPIN)],
                  4: [(0.2, "cohfrict", MU_S, {}), (0.2, "cohfrict+own_spin", MU_S, LAMMPS_OWN_SPIN)],
                  5: [(0.0, "frictvisco", WALL_MU_S, {})],
-                 6: [(0.0, "frictvisco", KEEP_MU_S, {"tangential_spring": "keep"})]}
+                 6: [(0.0, "frictvisco", KEEP_MU_S, {"tangential_spring": "keep"})],
+                 7: [(0.1, "cohfrict+own_spin", KEEP_ROLLING_MU_S, dict(LAMMPS_OWN_SPIN, tangential_spring="keep"))]}
 ALL_STAGES = sorted(set(YADE_STAGES) | set(LAMMPS_STAGES))
 ENGINES = {"yade": dict(table=RUN_TABLE, scene="lebc_shear.py", kind="lebc", results="reproduce", checkpoints=True),
            "lammps": dict(table=os.path.join(HERE, "reference", "table5_lammps_runs.jsonl"),

@@ -298,7 +298,15 @@ def test_stress_reading_gap_finds_the_reading_that_closes_the_column(tmp_path):
     assert z[("tau/s_zz", "lammps_paper+keep", 0.5)] == pytest.approx(-0.02 / 0.002)
     text = "\n".join(attribution_report._stress_section(None, "", (series, summary), "rows"))
     assert "Within 3 SE of zero with chi2 p > 0.01: tau/p with lammps_paper+keep" in text
-    assert text.count(" with lammps_paper") == 1 and text.index("mu_i (tau/s_zz)") < text.index("mu_i (tau/p)")
+    closing = [ln for ln in text.splitlines() if ln.startswith("Within 3 SE")][0]
+    assert closing.count(" with lammps_paper") == 1 and text.index("mu_i (tau/s_zz)") < text.index("mu_i (tau/p)")
+    # series by series: p with the law within the noise at all three mu_s, s_zz at none (z -10)
+    agree = attribution_report.reading_agreement(series).set_index(["reading", "contact_law"])
+    assert agree.loc[("tau/p", "lammps_paper+keep"), "within"] == "0.1, 0.5, 0.9"
+    assert agree.loc[("tau/s_zz", "lammps_paper+keep"), "n_within"] == 0
+    assert "0.5 (-0.020, z -10.0)" in agree.loc[("tau/s_zz", "lammps_paper+keep"), "off"]
+    assert agree.index[0] == ("tau/p", "lammps_paper+keep")
+    assert "Closest: tau/p with lammps_paper+keep, within the paper's noise at mu_s 0.1, 0.5, 0.9 of its 3 series." in text
     assert "No reading of sigma" in "\n".join(attribution_report._stress_section(
         None, "", attribution_report.stress_reading_gap({"tau/s_zz": columns["tau/s_zz"]}, paper), "rows"))
     empty_series, empty_summary = attribution_report.stress_reading_gap({}, paper)
@@ -539,3 +547,27 @@ def test_phi_c_rolling_against_hand_values():
     assert "lammps_paper+own_spin, mu_s 0.5: phi_c 0.5830 +- 0.0020 against Table 4's 0.585 (z -1.0)" in text
     assert "lammps_paper, mu_s 0.5: no phi_c resolved in the simulated phi (Table 4: 0.585); the two lines" in text
     assert attribution_report.phi_c_rolling(crit[crit.mu_r == 0], table4).empty
+
+
+def test_readings_by_sigma_judges_each_combination_on_three_numbers():
+    """Two readings of eq. 5 under two readings of sigma against Table 5 (0.340 +- 0.002 at
+    mu_r 0): z_r0 by hand, n_agree counts mu_r 0, mu_r 0.1 and the effect, the combination
+    agreeing on all three first, and the page names it; none: the page says so."""
+    def rows(mu_r0, value, effect):
+        return pd.DataFrame({"variant": ["a", "b"], "effect_from": ["a0", "b0"], "mu_i_r0": mu_r0,
+                             "mu_i_r0_se": [0.0015, 0.0015], "mu_i": [0.36, 0.42], "mu_i_se": [0.004, 0.004],
+                             "z_value": [0.1, 4.0], "value": value, "rolling_effect": [0.02, 0.08],
+                             "rolling_effect_se": [0.005, 0.005], "z_effect": [0.0, 3.5], "effect": effect})
+    t = attribution_report.readings_by_sigma({
+        "tau/s_zz": rows([0.366, 0.366], ["agrees", "differs"], ["agrees", "differs"]),
+        "tau/p": rows([0.341, 0.341], ["agrees", "differs"], ["agrees", "differs"])}, (0.340, 0.002), 3.0)
+    assert (t.sigma.iloc[0], t.variant.iloc[0], t.n_agree.iloc[0]) == ("tau/p", "a", 3)
+    z = t.set_index(["sigma", "variant"]).z_r0
+    assert z[("tau/s_zz", "a")] == pytest.approx(0.026 / 0.0025) and z[("tau/p", "b")] == pytest.approx(0.4)
+    assert t.set_index(["sigma", "variant"]).n_agree[("tau/s_zz", "a")] == 2
+    text = "\n".join(attribution_report._readings_by_sigma_section(t, (0.340, 0.002)))
+    assert "Within the paper's noise on all three: a under tau/p (mu_r 0 0.341, mu_r 0.1 0.360" in text
+    assert "(1 of the 4 combinations tried;" in text
+    text = "\n".join(attribution_report._readings_by_sigma_section(t[t.n_agree < 3], (0.340, 0.002)))
+    assert "No reading is within the paper's noise on all three (3 combinations tried)." in text
+    assert attribution_report.readings_by_sigma({}, (0.34, 0.002), 3.0).empty

@@ -357,6 +357,12 @@ def test_lammps_column_design_and_rows():
     assert sorted(P.run_name(dict(p, tangential_spring="truncate")) for p in keep) == sorted(P.run_name(p) for p in lines)
     assert [p["mu_s"] for p in keep[::9]] == list(campaign.KEEP_MU_S) == [0.5, 0.9, 0.1, 0.3, 0.7]
     assert {rt.series_law(p, "lammps_paper") for p in keep} == {"lammps_paper+keep"}
+    # stage 7: stage 2's own-spin lines with the spring kept, mu_s 0.5 then 0.3 first
+    keep_own = campaign.design([7], engine="lammps")
+    assert sorted(P.run_name(dict(p, tangential_spring="truncate")) for p in keep_own) == sorted(
+        P.run_name(p) for p in rolling if p["rolling_law"] == "own_spin")
+    assert [p["mu_s"] for p in keep_own[::9]] == [0.5, 0.3, 0.1, 0.7, 0.9]
+    assert {rt.series_law(p, "lammps_paper") for p in keep_own} == {"lammps_paper+own_spin+keep"}
     assert campaign.design([3], engine="lammps") == []
     both = campaign.design([2, 1], engine="lammps")
     assert both == lines + rolling                       # mu_r 0 first, whatever the order asked
