@@ -918,10 +918,6 @@ def _stress_section(stress, stress_source, reading_gap=None, reading_source="", 
            _md(summary), "",
            "Series by series, where each law and reading is within the paper's noise (|z| < 3) and where it is off "
            "(the most series within first):", "", _md(agreement), ""]
-    if len(agreement) and agreement.n_within.iloc[0] > 0:
-        a = agreement.iloc[0]
-        md += ["Closest: %s with %s, within the paper's noise at mu_s %s of its %d series%s." % (
-            a.reading, a.contact_law, a.within, a.n_series, "; off at %s" % a.off if a.off else ""), ""]
     closes = _closing_readings(summary)
     md += ["%s. An offset that is one constant over mu_s (chi2 about its dof) but not zero is what a reading of "
            "the stress would make; LAMMPS rows carry no kinetic stress, which the YADE runs above put at %s "
@@ -931,6 +927,10 @@ def _stress_section(stress, stress_source, reading_gap=None, reading_source="", 
                    "%s with %s (%+.4f +- %.4f, chi2 %.1f on %d)" % (r.reading, r.contact_law, r.gap, r.gap_se,
                                                                     r.chi2, r.dof) for r in closes.itertuples()),
                _kinetic_text(stress)), ""]
+    if len(agreement) and agreement.n_within.iloc[0] > 0:
+        a = agreement.iloc[0]
+        md += ["Closest series by series: %s with %s, within the paper's noise at mu_s %s of its %d series%s." % (
+            a.reading, a.contact_law, a.within, a.n_series, "; off at %s" % a.off if a.off else ""), ""]
     return md
 
 

@@ -306,7 +306,7 @@ def test_stress_reading_gap_finds_the_reading_that_closes_the_column(tmp_path):
     assert agree.loc[("tau/s_zz", "lammps_paper+keep"), "n_within"] == 0
     assert "0.5 (-0.020, z -10.0)" in agree.loc[("tau/s_zz", "lammps_paper+keep"), "off"]
     assert agree.index[0] == ("tau/p", "lammps_paper+keep")
-    assert "Closest: tau/p with lammps_paper+keep, within the paper's noise at mu_s 0.1, 0.5, 0.9 of its 3 series." in text
+    assert "Closest series by series: tau/p with lammps_paper+keep, within the paper's noise at mu_s 0.1, 0.5, 0.9 of its 3 series." in text
     assert "No reading of sigma" in "\n".join(attribution_report._stress_section(
         None, "", attribution_report.stress_reading_gap({"tau/s_zz": columns["tau/s_zz"]}, paper), "rows"))
     empty_series, empty_summary = attribution_report.stress_reading_gap({}, paper)
