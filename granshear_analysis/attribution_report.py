@@ -934,17 +934,17 @@ def _stress_section(stress, stress_source, reading_gap=None, reading_source="", 
     return md
 
 
-def _readings_by_sigma_section(table, paper_r0):
+def _readings_by_sigma_section(table, paper_r0, mu_s):
     """Causes 1-5 and 8 together: the screens' readings of eq. 5, each with its own mu_r 0,
     under each reading of sigma, against Table 5 on three numbers (readings_by_sigma)."""
     if table is None or not len(table):
         return []
     md = ["### The readings of eq. 5 under each reading of sigma", "",
           "The screens' rows read again from their committed blocks with sigma = s_zz or p = tr(s)/3 (no new runs): "
-          "each reading of eq. 5 and its own mu_r 0 (`effect_from`) against Table 5 at mu_s 0.5 on three numbers: "
+          "each reading of eq. 5 and its own mu_r 0 (`effect_from`) against Table 5 at mu_s %g on three numbers: "
           "mu_i at mu_r 0 (Table 5 %.3f +- %.4f), at mu_r 0.1 and the rolling effect, z as above; `n_agree` counts "
           "the three within the paper's noise. One mu_s and N 500: a pointer for the full-size campaign, not a "
-          "result." % paper_r0, "",
+          "result." % ((mu_s,) + tuple(paper_r0)), "",
           _md(table), ""]
     best = table[table.n_agree == 3]
     md += [("Within the paper's noise on all three: %s (%d of the %d combinations tried; with that many, one "
@@ -1286,7 +1286,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           + _lammps_screen_section(lammps_screen, lammps_base, setting_text)
           + _readings_section(readings, z_counts, paper_se_text, pairs, readings_figure, phi_c_rolling)
           + _stress_section(stress, stress_source, reading_gap, reading_source, reading_figure)
-          + (_readings_by_sigma_section(readings_sigma, paper_mu_r0) if paper_mu_r0 is not None else [])
+          + (_readings_by_sigma_section(readings_sigma, paper_mu_r0, setting["mu_s"]) if paper_mu_r0 is not None else [])
           + _dashpot_section(law_rows, campaign_col, dashpot, dashpot_loci)
           + _order_section(order, bool(len(screen)) and "poly5" in set(screen.variant))
           + _other_readings_section(rate_unit)

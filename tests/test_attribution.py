@@ -565,9 +565,9 @@ def test_readings_by_sigma_judges_each_combination_on_three_numbers():
     z = t.set_index(["sigma", "variant"]).z_r0
     assert z[("tau/s_zz", "a")] == pytest.approx(0.026 / 0.0025) and z[("tau/p", "b")] == pytest.approx(0.4)
     assert t.set_index(["sigma", "variant"]).n_agree[("tau/s_zz", "a")] == 2
-    text = "\n".join(attribution_report._readings_by_sigma_section(t, (0.340, 0.002)))
+    text = "\n".join(attribution_report._readings_by_sigma_section(t, (0.340, 0.002), 0.5))
     assert "Within the paper's noise on all three: a under tau/p (mu_r 0 0.341, mu_r 0.1 0.360" in text
     assert "(1 of the 4 combinations tried;" in text
-    text = "\n".join(attribution_report._readings_by_sigma_section(t[t.n_agree < 3], (0.340, 0.002)))
+    text = "\n".join(attribution_report._readings_by_sigma_section(t[t.n_agree < 3], (0.340, 0.002), 0.5))
     assert "No reading is within the paper's noise on all three (3 combinations tried)." in text
     assert attribution_report.readings_by_sigma({}, (0.34, 0.002), 3.0).empty
