@@ -365,10 +365,10 @@ def write_doc(out=DOC):
             phi: P.cell_side(2000, phi) for phi in campaign.PHI}) if len(camp) else None,
         readings=readings, paper_se_text=readings_text,
         pairs=attribution_report.reading_pairs(readings, LAMMPS_PAIRS, Z_COUNTS, {
-            v: "cohfrict's springs without dashpots at tc/%g (YADE)" % round(1 / SETTING["dt_frac"])
-            for v in ("own_spin", "base")} | {
-            v: "the paper's springs and dashpots at tc/%g (LAMMPS)" % round(1 / settings.LAMMPS_OWN_SPIN_DT_FRAC)
-            for v in ("own_spin_lammps", "rolling_lammps")}),
+            b: "cohfrict's springs without dashpots at tc/%g (YADE)" % round(1 / SETTING["dt_frac"])
+            for _, b in LAMMPS_PAIRS} | {
+            a: "the paper's springs and dashpots at tc/%g (LAMMPS)" % round(1 / settings.LAMMPS_OWN_SPIN_DT_FRAC)
+            for a, _ in LAMMPS_PAIRS}),
         dashpot=attribution_report.dashpot_rows(lmp, camp),
         dashpot_loci=attribution_report.dashpot_loci(series, len(campaign.PHI)),
         gap=attribution_report.gap_over_mu_s(series, paper, SETTING["gamma"], len(campaign.PHI),
