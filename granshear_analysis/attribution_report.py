@@ -927,11 +927,19 @@ def _stress_section(stress, stress_source, reading_gap=None, reading_source="", 
                    "%s with %s (%+.4f +- %.4f, chi2 %.1f on %d)" % (r.reading, r.contact_law, r.gap, r.gap_se,
                                                                     r.chi2, r.dof) for r in closes.itertuples()),
                _kinetic_text(stress)), ""]
-    if len(agreement) and agreement.n_within.iloc[0] > 0:
-        a = agreement.iloc[0]
-        md += ["Closest series by series: %s with %s, within the paper's noise at mu_s %s of its %d series%s." % (
-            a.reading, a.contact_law, a.within, a.n_series, "; off at %s" % a.off if a.off else ""), ""]
+    closest = _closest_reading(agreement)
+    if closest:
+        md += ["Closest series by series: %s." % closest, ""]
     return md
+
+
+def _closest_reading(agreement):
+    """reading_agreement's first law and reading in a phrase ("" where none is within the noise anywhere)."""
+    if agreement is None or not len(agreement) or agreement.n_within.iloc[0] == 0:
+        return ""
+    a = agreement.iloc[0]
+    return "%s with %s, within the paper's noise at mu_s %s of its %d series%s" % (
+        a.reading, a.contact_law, a.within, a.n_series, "; off at %s" % a.off if a.off else "")
 
 
 def _readings_by_sigma_section(table, paper_r0, mu_s):
@@ -1133,12 +1141,8 @@ def _unexplained_section(screen, counted, setting, z_counts, paper_mu_i, dashpot
 def _together_text(reading_gap, readings_sigma):
     """The readings that come closest together: of sigma with a law over the whole mu_r 0
     column, and of eq. 5 with sigma on the screen's three numbers."""
-    out = []
-    agreement = reading_agreement(reading_gap[0]) if reading_gap is not None and len(reading_gap[0]) else None
-    if agreement is not None and len(agreement) and agreement.n_within.iloc[0] > 0:
-        a = agreement.iloc[0]
-        out.append("%s with %s is within the paper's noise at mu_s %s of Table 5's mu_r 0 column (full size)%s" % (
-            a.reading, a.contact_law, a.within, "; off at %s" % a.off if a.off else ""))
+    closest = _closest_reading(reading_agreement(reading_gap[0])) if reading_gap is not None else ""
+    out = ["over Table 5's mu_r 0 column (full size), " + closest] if closest else []
     best = readings_sigma[readings_sigma.n_agree == 3] if readings_sigma is not None and len(readings_sigma) else ()
     if len(best):
         out.append("at the screen's mu_s, %s (%d of %d combinations) within it at mu_r 0, at mu_r 0.1 and in the "

@@ -318,15 +318,13 @@ def write_doc(out=DOC):
         # and by mu_i (SE_paper = r sqrt(sum w_i^2 tau_i^2), tau_i ~ mu_i sigma_i)
         se0 = float(ref.mu_i_se_paper.iloc[0])
         se1 = se0 * rel[BASE["mu_r"]] / rel[0.0] * p1 / p0
-        readings = attribution_report.readings_rows(pd.concat([an, an_lmp], ignore_index=True), (p1, p0), (se1, se0),
+        def readings_of(screens):          # the readings of eq. 5 from both screens' analyses
+            return attribution_report.readings_rows(pd.concat(screens, ignore_index=True), (p1, p0), (se1, se0),
                                                     Z_COUNTS, attribution_report.READINGS + LAMMPS_READINGS,
                                                     ROLLING_BASELINE)
-        an_p, an_lmp_p = screens_under("p")
-        readings_sigma = attribution_report.readings_by_sigma({
-            "tau/s_zz": readings,
-            "tau/p": attribution_report.readings_rows(pd.concat([an_p, an_lmp_p], ignore_index=True), (p1, p0),
-                                                      (se1, se0), Z_COUNTS, attribution_report.READINGS + LAMMPS_READINGS,
-                                                      ROLLING_BASELINE)}, (p0, se0), Z_COUNTS)
+        readings = readings_of([an, an_lmp])
+        readings_sigma = attribution_report.readings_by_sigma(
+            {"tau/s_zz": readings, "tau/p": readings_of(screens_under("p"))}, (p0, se0), Z_COUNTS)
         r0 = an[an.variant == "mu_r0"]
         readings_text = (
             "The paper's noise on its mu_i: %.4f at mu_r 0 (the campaign's propagation: one run per phi, each tau "
