@@ -397,7 +397,9 @@ class BatchProgress:
             return max(0.0, partial_share(self.results, d) - f0) / (1 - f0)
         w_done = sum(self.work[d] * share(d) for _, d, _ in self.todo)
         w_all = sum(self.work[d] for _, d, _ in self.todo)
-        if done or w_done >= self.MEASURED_SHARE * w_all:
+        if not self.todo:
+            return "batch: no line to run, %s elapsed" % harness._hms(el)
+        if w_done > 0 and (done or w_done >= self.MEASURED_SHARE * w_all):
             return "batch: %d of %d lines done, %s elapsed, ETA %s" % (
                 len(done), len(self.todo), harness._hms(el), harness._hms(el * (w_all - w_done) / w_done))
         return "batch: %d of %d lines done, %s elapsed, ETA %s (planned: the estimates over %d job slots, until %d %%" \
@@ -406,8 +408,17 @@ class BatchProgress:
                                                   round(100 * self.MEASURED_SHARE))
 
     def drain(self):
-        """From a drain on, the batch is the lines complete or running now (none starts after)."""
-        self.todo = [t for t in self.todo if line_status(self.results, t[1], t[2])[0] in ("complete", "running")]
+        """From a drain on, the batch is the lines complete or started now (none starts after):
+        running (a live lock) or with a log yade-batch opened since the batch began (a line in
+        its first second has not taken its lock yet)."""
+        def started(desc, params):
+            if line_status(self.results, desc, params)[0] in ("complete", "running"):
+                return True
+            try:
+                return os.path.getmtime(os.path.join(self.results, "logs", desc + ".log")) >= self.t0 - 1
+            except OSError:
+                return False
+        self.todo = [t for t in self.todo if started(t[1], t[2])]
 
 
 def plan(rows, results_dir, table, verb):

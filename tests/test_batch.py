@@ -163,21 +163,23 @@ def test_a_drain_file_lets_the_running_lines_finish_and_starts_no_new_one(tmp_pa
     import json
     import time
     t = tmp_path / "t.table"
-    t.write_text(COLS + "".join("short%d 150 0.58 3 0 3 0.01 0.5 0.4\n" % k for k in range(3)))
+    t.write_text(COLS + "".join("short%d 150 0.58 0.2 0 0.2 0.01 0 0.4\n" % k for k in range(3)))
     res = tmp_path / "res"
     res.mkdir()
     (res / "drain").touch()                                    # stale: from an earlier batch
     p = subprocess.Popen(["/usr/bin/python3", DRIVER, str(t), str(res), "--jobs", "2"],
                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, stdin=subprocess.DEVNULL)
     t0 = time.time()
-    while time.time() - t0 < 120 and not all((res / ("short%d.json" % k)).exists() for k in range(2)):
-        time.sleep(0.5)                      # both runs have begun their shear (a partial result file)
-    assert not (res / "drain").exists()
+    logs = [res / "logs" / ("short%d.log" % k) for k in range(2)]
+    while time.time() - t0 < 120 and not all(log.exists() for log in logs):
+        time.sleep(0.1)                      # yade-batch has started both lines (their logs are open)
+    assert not (res / "drain").exists() and not any((res / ("short%d.json" % k)).exists() for k in range(2))
     (res / "drain").touch()
     out = p.communicate(timeout=400)[0]
     assert p.returncode == 1, out
     assert "a stale %s was removed" % (res / "drain") in out
     assert "drain asked" in out and "drained: every running line finished" in out, out
+    assert "batch: 0 of 2 lines done" in out, out            # both started lines count, before their locks
     assert "batch summary (%s): 2 complete, 1 missing" % res in out
     for k in range(2):
         assert json.loads((res / ("short%d.json" % k)).read_text())["status"] == "complete"
@@ -305,6 +307,30 @@ def test_batch_progress_line(tmp_path):
     prog.drain()
     line = prog.line()
     assert "1 of 1 lines done" in line and "ETA 0m00s" in line, line
+
+
+def test_a_drain_counts_the_lines_yade_batch_started_before_their_lock(tmp_path):
+    """A drain in a line's first second (its log opened, no lock or result yet) keeps it in
+    the batch; a log left by an earlier batch does not; a drain before any line started
+    leaves no line, and the progress line says so (it divided by zero)."""
+    import os
+    import run_batch
+    import parameters as P
+    ps = [P.validate(dict(N=250, phi=phi, strain_end=1.0, window_start=0.5, window_end=1.0)) for phi in (0.56, 0.60)]
+    todo = [(k + 2, P.run_name(p), p) for k, p in enumerate(ps)]
+    given = ("test", {P.run_name(ps[0]): 100.0, P.run_name(ps[1]): 300.0})
+    (tmp_path / "logs").mkdir()
+    prog = run_batch.BatchProgress(todo, str(tmp_path), run_batch.line_estimates(todo, str(tmp_path), None, "lebc", given))
+    empty = run_batch.BatchProgress(todo, str(tmp_path), run_batch.line_estimates(todo, str(tmp_path), None, "lebc", given))
+    empty.drain()
+    assert empty.todo == [] and "no line to run" in empty.line()
+    old, new = (tmp_path / "logs" / (P.run_name(p) + ".log") for p in ps)
+    old.write_text("an earlier batch\n")
+    os.utime(old, (prog.t0 - 600, prog.t0 - 600))
+    new.write_text("")
+    prog.drain()
+    assert [d for _, d, _ in prog.todo] == [P.run_name(ps[1])]
+    assert "0 of 1 lines done" in prog.line() and "ETA 5m00s (planned" in prog.line()
 
 
 def test_planner_estimates_drive_the_cost_line_and_bad_ones_are_refused(tmp_path):
