@@ -7,6 +7,8 @@ campaign's run table, the contact-law comparison).
 * order_rows(rows)                 cause 7: the runs' Q6 against the crystal and disorder
 * dashpot_rows, dashpot_loci       cause 6: the LAMMPS column against frictvisco, by phi and over the seven
 * gap_over_mu_s(column, paper)     the mu_r 0 gap series by series: an offset in mu_i, or a shift in mu_s
+* rolling_by_sigma(columns, paper)  the whole mu_r 0.1 series under each reading of sigma, each with its
+                                   model's mu_r 0, against Table 5 on three numbers
 * readings_figure_rows(...)        the readings of eq. 5 and the mu_r 0 of each one's model, for their figure
 * write(screen, out, ...)          the page; returns a one-line summary
 """
@@ -606,6 +608,73 @@ def readings_by_sigma(by_sigma, paper_r0, z_differs):
     return t.sort_values(["n_agree", "_z2"], ascending=[False, True], ignore_index=True).drop(columns="_z2")
 
 
+def rolling_by_sigma(columns, paper, gamma=100.0, n_phi=7, mu_r=0.1, z_differs=3.0):
+    """The full-size counterpart of readings_by_sigma: each whole series at `mu_r` of each law
+    (each reading of eq. 5 the campaign ran) under each reading of sigma, with its model's own
+    whole mu_r 0 series at the same mu_s (runtable.mu_r0_law), judged against Table 5 on three
+    numbers,
+
+        z_r0     = (mu_i_r0 - mu_i_table5(0)) / sqrt(mu_i_r0_se^2 + noise_0^2),
+        z_value  = (mu_i - mu_i_table5(mu_r)) / sqrt(mu_i_se^2 + noise_r^2),
+        z_effect = ((mu_i - mu_i_r0) - (table5(mu_r) - table5(0)))
+                   / sqrt(mu_i_se^2 + mu_i_r0_se^2 + noise_r^2 + noise_0^2),
+
+    the noises each series' mu_i_se_paper (runtable.column); "differs" at |z| >= z_differs.  A
+    series whose mu_r 0 is not whole yet has its value judged only (n_judged 1).
+
+    Parameters
+    ----------
+    columns : dict
+        {reading of sigma: runtable.column of runtable.reading_rows under it}.
+    paper : DataFrame
+        Table 5 (data/paper).
+    gamma : float
+    n_phi : int
+        The phi of a whole series.
+    mu_r : float
+    z_differs : float
+
+    Returns
+    -------
+    DataFrame
+        sigma, contact_law, mu_s, effect_from (the mu_r 0 law), mu_i_r0, mu_i_r0_se, z_r0, mu_i,
+        mu_i_se, table5, z_value, rolling_effect, rolling_effect_se, table5_effect, z_effect,
+        n_judged, n_agree, the most agreeing first.
+    """
+    cols = ["sigma", "contact_law", "mu_s", "effect_from", "mu_i_r0", "mu_i_r0_se", "z_r0", "mu_i", "mu_i_se",
+            "table5", "z_value", "rolling_effect", "rolling_effect_se", "table5_effect", "z_effect", "n_judged",
+            "n_agree"]
+    out = []
+    for sigma, col in columns.items():
+        if col is None or not len(col):
+            continue
+        whole = [paper_column(col[np.isclose(col.mu_r, m)], paper, gamma, n_phi) for m in (mu_r, 0.0)]
+        top, r0s = (w[w.complete & w.mu_i_paper.notna()] if len(w) else w for w in whole)
+        for r in top.itertuples():
+            law0 = mu_r0_law(r.contact_law)
+            b = r0s[(r0s.contact_law == law0) & np.isclose(r0s.mu_s, r.mu_s)] if len(r0s) else r0s
+            rec = {"sigma": sigma, "contact_law": r.contact_law, "mu_s": r.mu_s, "effect_from": law0,
+                   "mu_i": r.mu_i, "mu_i_se": r.mu_i_se, "table5": r.mu_i_paper,
+                   "z_value": (r.mu_i - r.mu_i_paper) / math.hypot(r.mu_i_se, r.mu_i_se_paper)}
+            if len(b):
+                b = b.iloc[0]
+                eff, eff_se = r.mu_i - b.mu_i, math.hypot(r.mu_i_se, b.mu_i_se)
+                p_eff, p_eff_se = r.mu_i_paper - b.mu_i_paper, math.hypot(r.mu_i_se_paper, b.mu_i_se_paper)
+                rec.update(mu_i_r0=b.mu_i, mu_i_r0_se=b.mu_i_se,
+                           z_r0=(b.mu_i - b.mu_i_paper) / math.hypot(b.mu_i_se, b.mu_i_se_paper),
+                           rolling_effect=eff, rolling_effect_se=eff_se, table5_effect=p_eff,
+                           z_effect=(eff - p_eff) / math.hypot(eff_se, p_eff_se))
+            zs = [rec[k] for k in ("z_r0", "z_value", "z_effect") if k in rec]
+            rec.update(n_judged=len(zs), n_agree=sum(abs(z) < z_differs for z in zs))
+            out.append(rec)
+    if not out:
+        return pd.DataFrame(columns=cols)
+    t = pd.DataFrame(out).reindex(columns=cols)
+    t["_z2"] = t[["z_r0", "z_value", "z_effect"]].pow(2).sum(axis=1)
+    return t.sort_values(["n_agree", "n_judged", "_z2"], ascending=[False, False, True],
+                         ignore_index=True).drop(columns="_z2")
+
+
 def readings_figure_rows(readings, rolling, column, mu_s, yade_readings=READINGS):
     """The rows of the readings' figure (plots.readings_side_by_side): each screened reading of
     eq. 5 and each whole mu_r 0.1 series at the screen's mu_s, with the mu_r 0 of its own model
@@ -965,6 +1034,42 @@ def _readings_by_sigma_section(table, paper_r0, mu_s):
     return md
 
 
+def _full_size_verdict(table):
+    """rolling_by_sigma's verdict in a phrase: the combinations within the paper's noise on all
+    three numbers, else the closest ("" before any whole series at mu_r 0.1)."""
+    if table is None or not len(table):
+        return ""
+    judged = table[table.n_judged == 3]
+    best = judged[judged.n_agree == 3]
+    if len(best):
+        return "within the paper's noise on all three: %s (%d of %d combinations judged on all three)" % ("; ".join(
+            "%s at mu_s %g under %s (mu_r 0 %.3f, mu_r 0.1 %.3f, rolling effect %+.3f)" % (
+                r.contact_law, r.mu_s, r.sigma, r.mu_i_r0, r.mu_i, r.rolling_effect) for r in best.itertuples()),
+            len(best), len(judged))
+    if not len(judged):
+        return "no whole mu_r 0.1 series has its model's whole mu_r 0 series yet"
+    c = judged.iloc[0]
+    return ("none within the paper's noise on all three (%d combination%s judged on all three); the closest, %s at "
+            "mu_s %g under %s, %d of 3 (z %+.1f at mu_r 0, %+.1f at mu_r 0.1, %+.1f in the rolling effect)" % (
+                len(judged), "s" if len(judged) > 1 else "", c.contact_law, c.mu_s, c.sigma, c.n_agree, c.z_r0, c.z_value, c.z_effect))
+
+
+def _rolling_by_sigma_section(table):
+    """The screens' pointer tested at full size: the whole mu_r 0.1 series under each reading of
+    sigma, each with its model's mu_r 0, on three numbers (rolling_by_sigma)."""
+    if table is None or not len(table):
+        return []
+    return ["### The whole mu_r 0.1 series under each reading of sigma", "",
+            "The campaign's whole mu_r 0.1 series (N 2000, seven phi, seeds averaged first), each with its model's "
+            "whole mu_r 0 series at the same mu_s (`effect_from`; a law named without a reference reading of eq. 5 "
+            "runs its default rolling spring at mu_r 0.1), read with sigma = s_zz or p = tr(s)/3 from the committed "
+            "blocks, against Table 5 on the same three numbers, each z counting the paper's noise; `n_judged` counts "
+            "the numbers whose series are whole. The own-spin series run at tc/50 and their mu_r 0 at tc/15, which "
+            "the frontier puts within 0.003 of tc/50 in tau/sigma (docs/ACCURACY.md). This is the test of the "
+            "pointer above.", "",
+            _md(table), "", "At full size, %s." % _full_size_verdict(table), ""]
+
+
 def _kinetic_text(stress):
     """The kinetic stress's shift of tau/s_zz in the per-run readings (stress_readings)."""
     if stress is None or not len(stress):
@@ -1097,7 +1202,8 @@ def _closing_readings(summary):
 
 
 def _unexplained_section(screen, counted, setting, z_counts, paper_mu_i, dashpot, loci, gap=None, rolling=None,
-                         phi_c=None, readings=None, lammps_mu_r0=(), reading_gap=None, readings_sigma=None):
+                         phi_c=None, readings=None, lammps_mu_r0=(), reading_gap=None, readings_sigma=None,
+                         rolling_sigma=None):
     """What remains unexplained: the effects that count, the provisional ones, the gap at mu_r 0
     and 0.1, and the readings that together come closest (reading_agreement, readings_by_sigma)."""
     md = ["## What remains unexplained", ""]
@@ -1135,12 +1241,12 @@ def _unexplained_section(screen, counted, setting, z_counts, paper_mu_i, dashpot
         "cannot (cause 8); the tangential dashpot (cause 6) %s." % (size, _stress_reading_text(reading_gap), dash),
         ] + list(lammps_mu_r0) + _wall_reading_text(summary, phi_c) + [
         "- **mu_r 0.1:** at the screen's setting %s (the readings side by side, above); %s." % (
-            _readings_verdicts(readings), _rolling_gap_text(rolling))] + _together_text(reading_gap, readings_sigma) + [""]
+            _readings_verdicts(readings), _rolling_gap_text(rolling))] + _together_text(reading_gap, readings_sigma, rolling_sigma) + [""]
 
 
-def _together_text(reading_gap, readings_sigma):
+def _together_text(reading_gap, readings_sigma, rolling_sigma=None):
     """The readings that come closest together: of sigma with a law over the whole mu_r 0
-    column, and of eq. 5 with sigma on the screen's three numbers."""
+    column, of eq. 5 with sigma on the screen's three numbers, and the same at full size."""
     closest = _closest_reading(reading_agreement(reading_gap[0])) if reading_gap is not None else ""
     out = ["over Table 5's mu_r 0 column (full size), " + closest] if closest else []
     best = readings_sigma[readings_sigma.n_agree == 3] if readings_sigma is not None and len(readings_sigma) else ()
@@ -1148,6 +1254,9 @@ def _together_text(reading_gap, readings_sigma):
         out.append("at the screen's mu_s, %s (%d of %d combinations) within it at mu_r 0, at mu_r 0.1 and in the "
                    "rolling effect" % (", ".join("%s under %s" % (r.variant, r.sigma) for r in best.itertuples()),
                                        len(best), len(readings_sigma)))
+    full = _full_size_verdict(rolling_sigma)
+    if full:
+        out.append("over the whole mu_r 0.1 series at full size, " + full)
     return ["- **Readings together** (causes 5 and 8, with eq. 5's): %s; stage 7 of the campaign (`make "
             "reproduce-lammps STAGES=7`) measures the kept spring with the own-spin reading at full size." %
             "; ".join(out)] if out else []
@@ -1213,7 +1322,8 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           campaign_col=None, paper_mu_i=None, order=None, rate_unit=None, readings=None, paper_se_text="",
           dashpot=None, dashpot_loci=None, gap=None, rolling=None, phi_c=None, pairs=None, lammps_screen=None,
           lammps_base="mu_r0_lammps", lammps_mu_r0=(), paper_mu_r0=None, reading_gap=None, reading_source="",
-          reading_figure=None, readings_figure=None, not_run=(), phi_c_rolling=None, readings_sigma=None):
+          reading_figure=None, readings_figure=None, not_run=(), phi_c_rolling=None, readings_sigma=None,
+          rolling_sigma=None):
     """docs/PAPER_COMPARISON.md from the committed rows, one section function each: the gap
     and its shape over mu_s, the rule and the attribution table, the readings of eq. 5, the stress readings (cause 5),
     the dashpot (cause 6), order (cause 7), other readings (cause 8), what remains unexplained.
@@ -1272,6 +1382,8 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
         phi_c_rolling: each whole mu_r 0.1 series' critical filling fraction.
     readings_sigma : DataFrame or None
         readings_by_sigma: the readings of eq. 5 under each reading of sigma (needs paper_mu_r0).
+    rolling_sigma : DataFrame or None
+        rolling_by_sigma: the same test over the campaign's whole mu_r 0.1 series.
     not_run : sequence of (str, str, str)
         The variants defined and without a row yet: (name, cause, reading).
 
@@ -1291,12 +1403,13 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           + _readings_section(readings, z_counts, paper_se_text, pairs, readings_figure, phi_c_rolling)
           + _stress_section(stress, stress_source, reading_gap, reading_source, reading_figure)
           + (_readings_by_sigma_section(readings_sigma, paper_mu_r0, setting["mu_s"]) if paper_mu_r0 is not None else [])
+          + _rolling_by_sigma_section(rolling_sigma)
           + _dashpot_section(law_rows, campaign_col, dashpot, dashpot_loci)
           + _order_section(order, bool(len(screen)) and "poly5" in set(screen.variant))
           + _other_readings_section(rate_unit)
           + _unexplained_section(screen, counted, setting, z_counts, paper_mu_i, dashpot, dashpot_loci, gap, rolling,
                                  phi_c, readings, _lammps_mu_r0_text(lammps_screen, lammps_mu_r0, lammps_base,
                                                                      paper_mu_r0, z_counts), reading_gap,
-                                 readings_sigma))
+                                 readings_sigma, rolling_sigma))
     write_atomic(out, "\n".join(md))
     return "wrote %s (%d variants screened, %d count)" % (out, max(len(screen) - 1, 0), len(counted))

@@ -333,8 +333,10 @@ def write_doc(out=DOC):
             "is N 500 and three phi, not Table 5's estimand (N 2000, seven phi); at mu_r 0 the two give %s and %.3f."
             % (se0, rel[0.0], se1, rel[BASE["mu_r"]], "%.3f" % r0.mu_i.iloc[0] if len(r0) else "(no screen row)",
                float(ref.mu_i.iloc[0])))
-    reading_gap = attribution_report.stress_reading_gap(
-        {"tau/" + n: runtable.column(r, rel) for n, r in by_reading.items()}, paper, SETTING["gamma"], len(campaign.PHI))
+    sigma_columns = {"tau/" + n: runtable.column(r, rel) for n, r in by_reading.items()}
+    reading_gap = attribution_report.stress_reading_gap(sigma_columns, paper, SETTING["gamma"], len(campaign.PHI))
+    rolling_sigma = attribution_report.rolling_by_sigma(sigma_columns, paper, SETTING["gamma"], len(campaign.PHI),
+                                                        BASE["mu_r"], Z_COUNTS)
     rolling = rolling_series(series, paper)
     phi_c = phi_c_beside_table4(every)
     readings_figure = plots.readings_side_by_side(
@@ -376,7 +378,7 @@ def write_doc(out=DOC):
         paper_mu_r0=(p0, float(ref.mu_i_se_paper.iloc[0])) if p0 is not None and len(ref) else None,
         reading_gap=reading_gap, reading_figure=os.path.relpath(figure, os.path.dirname(out)) if figure else None,
         readings_figure=os.path.relpath(readings_figure, os.path.dirname(out)) if readings_figure else None,
-        readings_sigma=readings_sigma,
+        readings_sigma=readings_sigma, rolling_sigma=rolling_sigma,
         not_run=[(v, c, r) for variants, done in ((VARIANTS, an), (LAMMPS_VARIANTS, an_lmp))
                  for v, (c, r, _) in variants.items() if v not in set(done.variant if len(done) else ())],
         reading_source="%s; the blocks' s_zz is the window's to %.1g at most, relative" % (

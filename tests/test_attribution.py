@@ -571,3 +571,37 @@ def test_readings_by_sigma_judges_each_combination_on_three_numbers():
     text = "\n".join(attribution_report._readings_by_sigma_section(t[t.n_agree < 3], (0.340, 0.002), 0.5))
     assert "No reading is within the paper's noise on all three (3 combinations tried)." in text
     assert attribution_report.readings_by_sigma({}, (0.34, 0.002), 3.0).empty
+
+
+def test_rolling_by_sigma_tests_the_pointer_on_whole_series():
+    """Whole series at mu_s 0.5 against Table 5 (0.340 at mu_r 0, 0.362 at mu_r 0.1): the kept
+    spring's mu_r 0 0.343 and own-spin 0.366 under p (each SE 0.003, the paper's noise 0.004)
+    give z 0.6, 0.8 and (0.023 - 0.022) / sqrt(2 x 0.003^2 + 2 x 0.004^2) in the effect: all
+    three agree; under s_zz z -4 at mu_r 0; a series whose model has no mu_r 0 is judged on
+    its value only; one short of seven phi is left out; the page names the combination."""
+    paper = paper_tables.table5()
+
+    def col(r0, r1):
+        return pd.DataFrame({"mu_s": [0.5, 0.5, 0.5, 0.3], "mu_r": [0.0, 0.1, 0.1, 0.1],
+                             "contact_law": ["L+keep", "L+own_spin+keep", "L+own_spin", "L+own_spin+keep"],
+                             "n_phi": [7, 7, 7, 5], "mu_i": [r0, r1, 0.37, 0.35], "mu_i_se": [0.003] * 4,
+                             "mu_i_se_paper": [0.004] * 4})
+    t = attribution_report.rolling_by_sigma({"tau/s_zz": col(0.32, 0.33), "tau/p": col(0.343, 0.366)}, paper)
+    assert len(t) == 4 and 0.3 not in set(t.mu_s)
+    first = t.iloc[0]
+    assert (first.sigma, first.contact_law, first.effect_from, first.n_judged, first.n_agree) == (
+        "tau/p", "L+own_spin+keep", "L+keep", 3, 3)
+    assert first.z_r0 == pytest.approx(0.6) and first.z_value == pytest.approx(0.8)
+    assert first.rolling_effect == pytest.approx(0.023) and first.table5_effect == pytest.approx(0.022)
+    assert first.z_effect == pytest.approx(0.001 / math.sqrt(2 * 0.003 ** 2 + 2 * 0.004 ** 2))
+    t_i = t.set_index(["sigma", "contact_law"])
+    assert t_i.loc[("tau/s_zz", "L+own_spin+keep"), "z_r0"] == pytest.approx(-4.0)
+    assert t_i.loc[("tau/s_zz", "L+own_spin+keep"), "n_agree"] == 1
+    assert t_i.loc[("tau/p", "L+own_spin"), "n_judged"] == 1 and math.isnan(t_i.loc[("tau/p", "L+own_spin"), "z_r0"])
+    text = "\n".join(attribution_report._rolling_by_sigma_section(t))
+    assert ("At full size, within the paper's noise on all three: L+own_spin+keep at mu_s 0.5 under tau/p (mu_r 0 "
+            "0.343, mu_r 0.1 0.366, rolling effect +0.023) (1 of 2 combinations judged on all three).") in text
+    assert "none within the paper's noise on all three (1 combination judged on all three); the closest, " \
+           "L+own_spin+keep at mu_s 0.5 under tau/s_zz, 1 of 3 (z -4.0 at mu_r 0" in \
+           attribution_report._full_size_verdict(t[t.sigma == "tau/s_zz"])
+    assert attribution_report.rolling_by_sigma({}, paper).empty and attribution_report._rolling_by_sigma_section(None) == []
