@@ -518,7 +518,7 @@ def flatten(row):
         out[k] = row.get(k)
     out.update({"wall_s": row["cost"]["wall_s"], "particle_steps": row["cost"]["particle_steps"],
                 "particle_steps_per_s": row["cost"]["shear_particle_steps_per_s"],
-                "cpu_model": row["cost"]["cpu_model"]})
+                "cpu_model": row["cost"]["cpu_model"], "segments": row["cost"].get("segments", 1)})
     out.update(row["provenance"])
     out["law_deviation"] = row["contact"].get("deviation_from_paper")
     out["pair_version"] = row["contact"].get("pair_version")
@@ -667,6 +667,40 @@ def local_throughput(folder, slowdown=None):
             f = slowdown_at(slowdown, r["params"]["phi"], r["params"].get("mu_r")) if slowdown else 1.0
             seen.setdefault(law, []).append(rate * f)
     return {law: float(np.median(v)) for law, v in seen.items()}
+
+
+def wall_overhead(rows):
+    """How much longer a whole run takes than its steps at its shear throughput, by cost law:
+    the packing and the set-up, which the shear rate does not count,
+
+        overhead(law) = median over the law's one-segment rows of wall_s x rate / particle_steps
+
+    (rate the shear particle-steps/s).  The LAMMPS scene packs in YADE with the packing law and,
+    for the own-spin reading, its torque stepped in Python: its tc/50 lines take 1.15-1.27 x
+    their steps at the shear rate, its tc/15 lines about 1.05 x, YADE's about 1.0 x.  A resumed
+    run (more than one segment) is left out: its wall_s is not one run's.
+
+    Parameters
+    ----------
+    rows : DataFrame
+        read()'s table (contact_law, mu_r, rolling_law, wall_s, particle_steps,
+        particle_steps_per_s, segments).
+
+    Returns
+    -------
+    dict
+        {cost law: overhead >= 1}; empty without rows.
+    """
+    if rows is None or not len(rows) or "wall_s" not in rows:
+        return {}
+    r = rows.dropna(subset=["wall_s", "particle_steps", "particle_steps_per_s"])
+    if "segments" in r:
+        r = r[r.segments.fillna(1) == 1]
+    r = r[(r.particle_steps > 0) & (r.particle_steps_per_s > 0)]
+    if not len(r):
+        return {}
+    ratio = r.wall_s * r.particle_steps_per_s / r.particle_steps
+    return {law: max(1.0, float(v)) for law, v in ratio.groupby(_cost_laws(r)).median().items()}
 
 
 def committed_throughput(rows, cpu_model, slowdown=None):

@@ -80,13 +80,14 @@ SE_TARGET = {0.0: 0.004, 0.1: 0.01, 0.2: 0.01}
 # Its runs to 12, and the others made before, stay: each run's row is its own main window,
 # 3 to its end (runtable.windows_for), and a row from a longer run holds its line (check_row).
 ROLLING_SHORT = dict(strain_end=8.0, window_end=8.0)
-START_FACTOR = 1.3                        # start a run only if the time left is 1.3 x its estimate
+START_FACTOR = run_batch.START_FACTOR     # start a run only if the time left is 1.3 x its estimate
 PARTIAL_MIN_S = 900.0                     # ... or, one per slot, to checkpoint: less is mostly packing
 RUN_TABLE = os.path.join(HERE, "reference", "table5_runs.jsonl")
 # The engines a line can run in: YADE's scene, and the LAMMPS reference scene (packed in YADE,
 # sheared in LAMMPS with hooke + linear_history and both dashpots: the paper's model at
 # mu_r = 0), into a table of its own.  LAMMPS's shear keeps no checkpoint: a line cut by the
-# time limit starts again, so none is started that does not fit.
+# time limit starts again, so none is planned that does not fit, and the driver starts none
+# that no longer fits at the pace its batch runs (run_batch.BatchProgress.late_start).
 # LAMMPS's series per stage as (mu_r, model: the YADE law its cell is packed with, joined by the
 # rolling law of a reference reading, mu_s, the setting's changes from SETTING), run in that
 # order, each series whole before the next.  At mu_r > 0 the pair adds pair granular's rolling
@@ -117,9 +118,11 @@ LAMMPS_STAGES = {1: [(0.0, "frictvisco", MU_S, {})],
                  6: [(0.0, "frictvisco", KEEP_MU_S, {"tangential_spring": "keep"})],
                  7: [(0.1, "cohfrict+own_spin", KEEP_ROLLING_MU_S, dict(LAMMPS_OWN_SPIN, tangential_spring="keep"))]}
 ALL_STAGES = sorted(set(YADE_STAGES) | set(LAMMPS_STAGES))
-ENGINES = {"yade": dict(table=RUN_TABLE, scene="lebc_shear.py", kind="lebc", results="reproduce", checkpoints=True),
+ENGINES = {"yade": dict(table=RUN_TABLE, scene="lebc_shear.py", kind="lebc", results="reproduce",
+                        checkpoints=run_batch.KEEPS_CHECKPOINTS["lebc"]),
            "lammps": dict(table=os.path.join(HERE, "reference", "table5_lammps_runs.jsonl"),
-                          scene="lammps_shear.py", kind="lammps", results="reproduce_lammps", checkpoints=False)}
+                          scene="lammps_shear.py", kind="lammps", results="reproduce_lammps",
+                          checkpoints=run_batch.KEEPS_CHECKPOINTS["lammps"])}
 
 
 def line(mu_s, mu_r, law, phi, seed, setting=None):
@@ -211,10 +214,12 @@ def missing(lines, held):
     return [p for p in lines if P.run_name(p) not in held]
 
 
-def estimate_s(p, throughput, done=0.0, engine="yade", slowdown=None):
+def estimate_s(p, throughput, done=0.0, engine="yade", slowdown=None, overhead=None):
     """Estimated wall seconds of one run at this machine's throughput (particle-steps/s of
     its law, or LAMMPS's), what is left of it if a checkpoint holds `done` of its shear,
-    times the committed rows' slowdown at its phi and mu_r (runtable.phi_slowdown; 1 where none).
+    times the committed rows' slowdown at its phi and mu_r (runtable.phi_slowdown; 1 where none),
+    and a whole run times its law's measured overhead (runtable.wall_overhead: the packing and
+    set-up; 1 where none, and for a resumed run, which does not pack).
 
     Returns
     -------
@@ -223,7 +228,7 @@ def estimate_s(p, throughput, done=0.0, engine="yade", slowdown=None):
     """
     steps = profiles.steps(p) if not done else P.shear_schedule(p, P.contact_values(p)["dt_s"])[0] * (1 - done)
     law = runtable.cost_law(p, "lammps_paper" if engine == "lammps" else None)
-    factor = runtable.slowdown_at(slowdown, p["phi"], p["mu_r"])
+    factor = runtable.slowdown_at(slowdown, p["phi"], p["mu_r"]) * (1.0 if done else (overhead or {}).get(law, 1.0))
     return steps * p["N"] / model_rate(throughput, law) * factor
 
 
@@ -418,10 +423,19 @@ def line_seconds_here(lines, results, engine="yade", slowdown_rows=None, done=No
     -------
     (list of float, str)
     """
-    slow = engine_slowdown(runtable.read(ENGINES[engine]["table"]),
-                           runtable.phi_slowdown(slowdown_rows) if slowdown_rows is not None else None)
+    table = runtable.read(ENGINES[engine]["table"])
+    slow = engine_slowdown(table, runtable.phi_slowdown(slowdown_rows) if slowdown_rows is not None else None)
     tp, source = throughput_here(results, slow, engine)
-    return [estimate_s(p, tp, f, engine, slow) for p, f in zip(lines, done or [0.0] * len(lines))], source
+    over = runtable.wall_overhead(table)
+    return [estimate_s(p, tp, f, engine, slow, over) for p, f in zip(lines, done or [0.0] * len(lines))], \
+        source + overhead_text(over)
+
+
+def overhead_text(overhead):
+    """The source's clause for runtable.wall_overhead's factors ("" where every one is 1)."""
+    big = {k: v for k, v in overhead.items() if v > 1.005}
+    return "; a whole run x its law's packing and set-up overhead (%s)" % ", ".join(
+        "%s %.2f" % kv for kv in sorted(big.items())) if big else ""
 
 
 def collect(results, engine="yade"):
@@ -458,13 +472,15 @@ def cost_lines(stages, results, jobs):
     out = []
     held = {e: runtable.held_keys(t) for e, t in tables.items()}
     slow = {e: engine_slowdown(t, yade_slow) for e, t in tables.items()}
+    over = {e: runtable.wall_overhead(t) for e, t in tables.items()}
     for engine, st in [("yade", s) for s in sorted(stages) if s in YADE_STAGES] + \
             [("lammps", s) for s in sorted(stages) if s in LAMMPS_STAGES]:
         lines = design([st], rows if len(rows) else None, engine)
         todo = missing(lines, held[engine])
-        secs = [estimate_s(p, tp, 0.0, engine, slow[engine]) for p in todo]
+        secs = [estimate_s(p, tp, 0.0, engine, slow[engine], over[engine]) for p in todo]
         here = sum(secs) / 3600.0
-        dflt = sum(estimate_s(p, profiles.DEFAULT_THROUGHPUT, 0.0, engine, slow[engine]) for p in todo) / 3600.0
+        dflt = sum(estimate_s(p, profiles.DEFAULT_THROUGHPUT, 0.0, engine, slow[engine], over[engine])
+                   for p in todo) / 3600.0
         longest = ""
         if secs:
             longest = "; its longest line %.1f h here" % (max(secs) / 3600.0)
@@ -475,6 +491,8 @@ def cost_lines(stages, results, jobs):
                        st, " (LAMMPS, --engine lammps)" if engine == "lammps" else "", len(lines),
                        len(lines) - len(todo), len(todo), here, here / jobs, jobs, dflt, longest))
     out.append("throughput: " + source)
+    out += ["%s overhead: %s" % (e, overhead_text(o).split("(", 1)[1].rstrip(")")) for e, o in sorted(over.items())
+            if overhead_text(o)]
     if yade_slow:
         out.append("slowdown by phi (committed rows, every law of a class, runtable.phi_slowdown): " + "; ".join(
             "%s: %s" % (k, ", ".join("%.2f x%.2f" % kv for kv in sorted(shape.items())))

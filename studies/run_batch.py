@@ -38,6 +38,7 @@ import math
 import os
 import re
 import signal
+import statistics
 import subprocess
 import sys
 import time
@@ -162,6 +163,8 @@ def _signal(pids, sig):
 
 STOP_SIGNALS = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
 POLL_S = 2.0              # how often the driver looks for a drain or time-limit request (and a draining batch's runs)
+START_FACTOR = 1.3        # a line that keeps no checkpoint starts only if the time left is 1.3 x its estimate
+KEEPS_CHECKPOINTS = {"lebc": True, "sbc": True, "lammps": False}   # by scene kind: a LAMMPS line cut is lost
 
 
 class Stopped(BaseException):
@@ -385,6 +388,7 @@ class BatchProgress:
     def __init__(self, todo, results, estimates, jobs=1):
         self.todo, self.results, self.t0, self.jobs = todo, results, time.time(), max(int(jobs), 1)
         self.start, self.work, _ = estimates
+        self._paces, self._seen = {}, {}       # pace(): the completed lines' wall / estimate; the files read
 
     def line(self):
         done = [d for _, d, p in self.todo if line_status(self.results, d, p)[0] == "complete"]
@@ -407,18 +411,63 @@ class BatchProgress:
                                                   harness._hms((w_all - w_done) / self.jobs), self.jobs,
                                                   round(100 * self.MEASURED_SHARE))
 
+    def _log_opened(self, desc):
+        """Whether yade-batch opened the line's log since the batch began (it started the line)."""
+        try:
+            return os.path.getmtime(os.path.join(self.results, "logs", desc + ".log")) >= self.t0 - 1
+        except OSError:
+            return False
+
     def drain(self):
         """From a drain on, the batch is the lines complete or started now (none starts after):
         running (a live lock) or with a log yade-batch opened since the batch began (a line in
         its first second has not taken its lock yet)."""
-        def started(desc, params):
-            if line_status(self.results, desc, params)[0] in ("complete", "running"):
-                return True
-            try:
-                return os.path.getmtime(os.path.join(self.results, "logs", desc + ".log")) >= self.t0 - 1
-            except OSError:
-                return False
-        self.todo = [t for t in self.todo if started(t[1], t[2])]
+        self.todo = [t for t in self.todo if self._log_opened(t[1])
+                     or line_status(self.results, t[1], t[2])[0] in ("complete", "running")]
+
+    def next_line(self):
+        """The line yade-batch starts next (the first whose log it has not opened; it starts
+        them in order), or None."""
+        return next((d for _, d, _ in self.todo if not self._log_opened(d)), None)
+
+    def pace(self):
+        """Wall seconds over the estimate of the lines this batch completed, the median; 1
+        before any (a machine busier or slower than its rows said runs above 1).
+
+        Returns
+        -------
+        float
+        """
+        for _, d, p in self.todo:
+            if d not in self._paces and self._log_opened(d):
+                path = os.path.join(self.results, d + ".json")
+                try:
+                    stamp = os.path.getmtime(path)
+                except OSError:
+                    continue
+                if self._seen.get(d) == stamp:
+                    continue
+                self._seen[d] = stamp
+                status, r, _ = results.read(path)
+                wall = (r or {}).get("cost", {}).get("wall_s")
+                if status == "complete" and wall and self.work.get(d):
+                    self._paces[d] = wall / self.work[d]
+        return float(statistics.median(self._paces.values())) if self._paces else 1.0
+
+    def late_start(self, left_s):
+        """The next line and its expected seconds (its estimate x pace) where START_FACTOR x
+        that exceeds the time left, else None: a line that keeps no checkpoint and would be cut
+        at the time limit is lost, so it should not start.
+
+        Returns
+        -------
+        (str, float) or None
+        """
+        d = self.next_line()
+        if d is None:
+            return None
+        expect = self.work.get(d, 0.0) * self.pace()
+        return (d, expect) if START_FACTOR * expect > left_s else None
 
 
 def plan(rows, results_dir, table, verb):
@@ -628,11 +677,17 @@ def main(argv=None):
                         print("granshear: time limit %s reached" % limit_text, flush=True)
                         stop_batch(proc, a.grace)
                         break
-                    if draining is None and take_drain(a.results):
+                    late = progress.late_start(left) if draining is None and left is not None and \
+                        not KEEPS_CHECKPOINTS[a.scene_kind] else None
+                    if draining is None and (late or take_drain(a.results)):
                         draining = freeze_batch(proc)
                         progress.drain()
-                        print("granshear: drain asked (%s): no new line; the running ones finish" % DRAIN_FILE,
-                              flush=True)
+                        print("granshear: " + (
+                            "drain asked (%s): no new line; the running ones finish" % DRAIN_FILE if not late else
+                            "the next line, %s, would not end inside the time limit (%s expected: its estimate x this"
+                            " batch's pace %.2f; %s left, %.1f x it needed) and keeps no checkpoint: no new line;"
+                            " the running ones finish" % (late[0], harness._hms(late[1]), progress.pace(),
+                                                          harness._hms(left), START_FACTOR)), flush=True)
                         print("granshear: " + progress.line(), flush=True)
                         printed_s = time.time()
                     if draining is not None and not living(draining):

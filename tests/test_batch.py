@@ -4,6 +4,8 @@ import os
 import re
 import subprocess
 
+import pytest
+
 from conftest import ROOT
 
 DRIVER = os.path.join(ROOT, "studies", "run_batch.py")
@@ -398,3 +400,30 @@ def test_pinned_worktrees_no_process_uses_are_pruned(tmp_path):
     assert run_batch.prune_pinned(str(folder)) == [str(trees[1])]
     listed = subprocess.run(["git", "-C", ROOT, "worktree", "list"], capture_output=True, text=True).stdout
     assert str(folder) not in listed
+
+
+def test_a_line_that_keeps_no_checkpoint_starts_only_if_it_ends_in_time(tmp_path):
+    """late_start: the next line is the first whose log yade-batch has not opened; it is late
+    where 1.3 x its estimate x the batch's pace (the completed lines' wall over estimate, 1
+    before any) exceeds the time left; the guard is the LAMMPS scene's only."""
+    import json
+    import run_batch
+    import parameters as P
+    ps = [P.validate(dict(N=250, phi=phi, strain_end=1.0, window_start=0.5, window_end=1.0)) for phi in (0.56, 0.60)]
+    todo = [(k + 2, P.run_name(p), p) for k, p in enumerate(ps)]
+    given = ("test", {P.run_name(ps[0]): 100.0, P.run_name(ps[1]): 300.0})
+    (tmp_path / "logs").mkdir()
+    prog = run_batch.BatchProgress(todo, str(tmp_path), run_batch.line_estimates(todo, str(tmp_path), None, "lebc", given))
+    assert prog.next_line() == P.run_name(ps[0]) and prog.pace() == 1.0
+    (tmp_path / "logs" / (P.run_name(ps[0]) + ".log")).write_text("")
+    assert prog.next_line() == P.run_name(ps[1])
+    assert prog.late_start(400.0) is None                                  # 1.3 x 300 = 390 s fit in 400
+    assert prog.late_start(350.0) == (P.run_name(ps[1]), pytest.approx(300.0))
+    (tmp_path / (P.run_name(ps[0]) + ".json")).write_text(json.dumps({
+        "format": "granshear-result/1", "status": "complete", "params": ps[0], "cost": {"wall_s": 150.0}}))
+    assert prog.pace() == pytest.approx(1.5)                               # 150 s for an estimate of 100
+    assert prog.late_start(500.0) == (P.run_name(ps[1]), pytest.approx(450.0))   # 1.3 x 450 > 500
+    assert prog.late_start(600.0) is None
+    (tmp_path / "logs" / (P.run_name(ps[1]) + ".log")).write_text("")
+    assert prog.next_line() is None and prog.late_start(1.0) is None
+    assert run_batch.KEEPS_CHECKPOINTS == {"lebc": True, "sbc": True, "lammps": False}

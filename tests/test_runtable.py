@@ -828,3 +828,29 @@ def test_reading_rows_fit_the_locus_under_each_normal_stress():
     assert rt.column(by["p"]).mu_i.iloc[0] == pytest.approx(0.4 / 0.9, abs=0.002)
     with pytest.raises(ValueError, match="normal"):
         rt.reading_rows(rows, "s_xx")
+
+
+def test_a_whole_run_costs_its_packing_beside_its_shear():
+    """wall_overhead: wall_s x shear rate / particle_steps, the median by cost law (a law at
+    mu_r > 0 on the rolling spring its own), one-segment rows only; never below 1.  The
+    campaign's estimate of a whole run takes it, a resumed one (no packing) does not."""
+    import pandas as pd
+    rows = pd.DataFrame([
+        dict(contact_law="lammps_paper", mu_r=0.0, rolling_law="none", wall_s=w, particle_steps=1e9,
+             particle_steps_per_s=1e6, segments=1) for w in (1100.0, 1200.0, 1300.0)] + [
+        dict(contact_law="lammps_paper", mu_r=0.0, rolling_law="none", wall_s=5000.0, particle_steps=1e9,
+             particle_steps_per_s=1e6, segments=2),                        # resumed: not one run's wall
+        dict(contact_law="lammps_paper", mu_r=0.1, rolling_law="elastic_plastic", wall_s=900.0, particle_steps=1e9,
+             particle_steps_per_s=1e6, segments=1),                        # faster than its steps: 1
+        dict(contact_law="lammps_paper+own_spin+keep", mu_r=0.1, rolling_law="own_spin", wall_s=1260.0,
+             particle_steps=2e9, particle_steps_per_s=2e6, segments=1)])
+    over = rt.wall_overhead(rows)
+    assert over == pytest.approx({"lammps_paper": 1.2, "lammps_paper+rolling": 1.0, "lammps_paper+own_spin+keep": 1.26})
+    assert rt.wall_overhead(rows.iloc[0:0]) == {} and rt.wall_overhead(None) == {}
+    p = P.validate({"N": 500, "mu_r": 0.1, "rolling_law": "own_spin", "tangential_spring": "keep", "dt_frac": 0.02,
+                    "strain_end": 4.0, "window_start": 2.0, "window_end": 4.0})
+    tp = {"lammps_paper+own_spin+keep": 2e6}
+    bare = campaign.estimate_s(p, tp, 0.0, "lammps")
+    assert campaign.estimate_s(p, tp, 0.0, "lammps", None, over) == pytest.approx(1.26 * bare)
+    assert campaign.estimate_s(p, tp, 0.5, "lammps", None, over) == pytest.approx(campaign.estimate_s(p, tp, 0.5, "lammps"))
+    assert "lammps_paper 1.20" in campaign.overhead_text(over) and "rolling" not in campaign.overhead_text(over)
