@@ -1054,11 +1054,31 @@ def _full_size_verdict(table):
                 len(judged), "s" if len(judged) > 1 else "", c.contact_law, c.mu_s, c.sigma, c.n_agree, c.z_r0, c.z_value, c.z_effect))
 
 
-def _rolling_by_sigma_section(table):
+def _prediction_text(table, readings_sigma, screen_laws):
+    """How the screen's combinations within the noise on all three (readings_by_sigma) fare in
+    rolling_by_sigma's whole series: each named before its series ran, so a combination met
+    is a prediction met, not one picked from many ("" where the screen named none or no
+    series of its law is judged)."""
+    if readings_sigma is None or not len(readings_sigma) or table is None or not len(table):
+        return ""
+    out = []
+    for r in readings_sigma[readings_sigma.n_agree == 3].itertuples():
+        law = (screen_laws or {}).get(r.variant)
+        full = table[(table.contact_law == law) & (table.sigma == r.sigma) & (table.n_judged == 3)]
+        for f in full.itertuples():
+            out.append("%s under %s, which the N 500 screen named before the series ran, %s at mu_s %g" % (
+                r.variant, r.sigma, "meets all three" if f.n_agree == 3 else "meets %d of 3" % f.n_agree, f.mu_s))
+    return ("The screen's pointer: %s (a prediction tested, not a combination picked from those judged)."
+            % "; ".join(out)) if out else ""
+
+
+def _rolling_by_sigma_section(table, readings_sigma=None, screen_laws=None):
     """The screens' pointer tested at full size: the whole mu_r 0.1 series under each reading of
-    sigma, each with its model's mu_r 0, on three numbers (rolling_by_sigma)."""
+    sigma, each with its model's mu_r 0, on three numbers (rolling_by_sigma), and how the
+    screen's own pick fares (screen_laws: {screen variant: its series law})."""
     if table is None or not len(table):
         return []
+    pred = _prediction_text(table, readings_sigma, screen_laws)
     return ["### The whole mu_r 0.1 series under each reading of sigma", "",
             "The campaign's whole mu_r 0.1 series (N 2000, seven phi, seeds averaged first), each with its model's "
             "whole mu_r 0 series at the same mu_s (`effect_from`; a law named without a reference reading of eq. 5 "
@@ -1067,7 +1087,7 @@ def _rolling_by_sigma_section(table):
             "the numbers whose series are whole. The own-spin series run at tc/50 and their mu_r 0 at tc/15, which "
             "the frontier puts within 0.003 of tc/50 in tau/sigma (docs/ACCURACY.md). This is the test of the "
             "pointer above.", "",
-            _md(table), "", "At full size, %s." % _full_size_verdict(table), ""]
+            _md(table), "", "At full size, %s." % _full_size_verdict(table), ""] + ([pred, ""] if pred else [])
 
 
 def _kinetic_text(stress):
@@ -1323,7 +1343,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           dashpot=None, dashpot_loci=None, gap=None, rolling=None, phi_c=None, pairs=None, lammps_screen=None,
           lammps_base="mu_r0_lammps", lammps_mu_r0=(), paper_mu_r0=None, reading_gap=None, reading_source="",
           reading_figure=None, readings_figure=None, not_run=(), phi_c_rolling=None, readings_sigma=None,
-          rolling_sigma=None):
+          rolling_sigma=None, screen_laws=None):
     """docs/PAPER_COMPARISON.md from the committed rows, one section function each: the gap
     and its shape over mu_s, the rule and the attribution table, the readings of eq. 5, the stress readings (cause 5),
     the dashpot (cause 6), order (cause 7), other readings (cause 8), what remains unexplained.
@@ -1384,6 +1404,8 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
         readings_by_sigma: the readings of eq. 5 under each reading of sigma (needs paper_mu_r0).
     rolling_sigma : DataFrame or None
         rolling_by_sigma: the same test over the campaign's whole mu_r 0.1 series.
+    screen_laws : dict or None
+        {screen variant: the series law its full-size runs have (runtable.series_law)}.
     not_run : sequence of (str, str, str)
         The variants defined and without a row yet: (name, cause, reading).
 
@@ -1403,7 +1425,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           + _readings_section(readings, z_counts, paper_se_text, pairs, readings_figure, phi_c_rolling)
           + _stress_section(stress, stress_source, reading_gap, reading_source, reading_figure)
           + (_readings_by_sigma_section(readings_sigma, paper_mu_r0, setting["mu_s"]) if paper_mu_r0 is not None else [])
-          + _rolling_by_sigma_section(rolling_sigma)
+          + _rolling_by_sigma_section(rolling_sigma, readings_sigma, screen_laws)
           + _dashpot_section(law_rows, campaign_col, dashpot, dashpot_loci)
           + _order_section(order, bool(len(screen)) and "poly5" in set(screen.variant))
           + _other_readings_section(rate_unit)

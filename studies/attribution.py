@@ -379,6 +379,8 @@ def write_doc(out=DOC):
         reading_gap=reading_gap, reading_figure=os.path.relpath(figure, os.path.dirname(out)) if figure else None,
         readings_figure=os.path.relpath(readings_figure, os.path.dirname(out)) if readings_figure else None,
         readings_sigma=readings_sigma, rolling_sigma=rolling_sigma,
+        screen_laws={v: runtable.series_law(dict(BASE, **params), "lammps_paper")
+                     for v, (_, _, params) in LAMMPS_VARIANTS.items()},
         not_run=[(v, c, r) for variants, done in ((VARIANTS, an), (LAMMPS_VARIANTS, an_lmp))
                  for v, (c, r, _) in variants.items() if v not in set(done.variant if len(done) else ())],
         reading_source="%s; the blocks' s_zz is the window's to %.1g at most, relative" % (

@@ -605,3 +605,11 @@ def test_rolling_by_sigma_tests_the_pointer_on_whole_series():
            "L+own_spin+keep at mu_s 0.5 under tau/s_zz, 1 of 3 (z -4.0 at mu_r 0" in \
            attribution_report._full_size_verdict(t[t.sigma == "tau/s_zz"])
     assert attribution_report.rolling_by_sigma({}, paper).empty and attribution_report._rolling_by_sigma_section(None) == []
+    # the screen's own picks (all three within the noise at N 500), each found by its series law
+    screen = pd.DataFrame({"variant": ["k", "k", "o"], "sigma": ["tau/p", "tau/s_zz", "tau/p"], "n_agree": [3, 3, 2]})
+    laws = {"k": "L+own_spin+keep", "o": "L+own_spin"}
+    text = "\n".join(attribution_report._rolling_by_sigma_section(t, screen, laws))
+    assert ("The screen's pointer: k under tau/p, which the N 500 screen named before the series ran, meets all three "
+            "at mu_s 0.5; k under tau/s_zz, which the N 500 screen named before the series ran, meets 1 of 3 at mu_s "
+            "0.5 (a prediction tested") in text
+    assert "The screen's pointer" not in "\n".join(attribution_report._rolling_by_sigma_section(t, screen, {}))
