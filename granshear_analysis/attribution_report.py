@@ -1051,7 +1051,8 @@ def _full_size_verdict(table):
     c = judged.iloc[0]
     return ("none within the paper's noise on all three (%d combination%s judged on all three); the closest, %s at "
             "mu_s %g under %s, %d of 3 (z %+.1f at mu_r 0, %+.1f at mu_r 0.1, %+.1f in the rolling effect)" % (
-                len(judged), "s" if len(judged) > 1 else "", c.contact_law, c.mu_s, c.sigma, c.n_agree, c.z_r0, c.z_value, c.z_effect))
+                len(judged), "s" if len(judged) > 1 else "", c.contact_law, c.mu_s, c.sigma, c.n_agree, c.z_r0,
+                c.z_value, c.z_effect))
 
 
 def _prediction_text(table, readings_sigma, screen_laws):
@@ -1261,7 +1262,8 @@ def _unexplained_section(screen, counted, setting, z_counts, paper_mu_i, dashpot
         "cannot (cause 8); the tangential dashpot (cause 6) %s." % (size, _stress_reading_text(reading_gap), dash),
         ] + list(lammps_mu_r0) + _wall_reading_text(summary, phi_c) + [
         "- **mu_r 0.1:** at the screen's setting %s (the readings side by side, above); %s." % (
-            _readings_verdicts(readings), _rolling_gap_text(rolling))] + _together_text(reading_gap, readings_sigma, rolling_sigma) + [""]
+            _readings_verdicts(readings), _rolling_gap_text(rolling))] \
+        + _together_text(reading_gap, readings_sigma, rolling_sigma) + [""]
 
 
 def _together_text(reading_gap, readings_sigma, rolling_sigma=None):
