@@ -431,11 +431,15 @@ def line_seconds_here(lines, results, engine="yade", slowdown_rows=None, done=No
         source + overhead_text(over)
 
 
+def overhead_factors(overhead):
+    """runtable.wall_overhead's factors above 1 as "law 1.06, ..." ("" where every one is 1)."""
+    return ", ".join("%s %.2f" % kv for kv in sorted(overhead.items()) if kv[1] > 1.005)
+
+
 def overhead_text(overhead):
-    """The source's clause for runtable.wall_overhead's factors ("" where every one is 1)."""
-    big = {k: v for k, v in overhead.items() if v > 1.005}
-    return "; a whole run x its law's packing and set-up overhead (%s)" % ", ".join(
-        "%s %.2f" % kv for kv in sorted(big.items())) if big else ""
+    """The estimates' source clause for runtable.wall_overhead's factors ("" where every one is 1)."""
+    factors = overhead_factors(overhead)
+    return "; a whole run x its law's packing and set-up overhead (%s)" % factors if factors else ""
 
 
 def collect(results, engine="yade"):
@@ -491,8 +495,7 @@ def cost_lines(stages, results, jobs):
                        st, " (LAMMPS, --engine lammps)" if engine == "lammps" else "", len(lines),
                        len(lines) - len(todo), len(todo), here, here / jobs, jobs, dflt, longest))
     out.append("throughput: " + source)
-    out += ["%s overhead: %s" % (e, overhead_text(o).split("(", 1)[1].rstrip(")")) for e, o in sorted(over.items())
-            if overhead_text(o)]
+    out += ["%s overhead: %s" % (e, overhead_factors(o)) for e, o in sorted(over.items()) if overhead_factors(o)]
     if yade_slow:
         out.append("slowdown by phi (committed rows, every law of a class, runtable.phi_slowdown): " + "; ".join(
             "%s: %s" % (k, ", ".join("%.2f x%.2f" % kv for kv in sorted(shape.items())))

@@ -311,19 +311,27 @@ def test_batch_progress_line(tmp_path):
     assert "1 of 1 lines done" in line and "ETA 0m00s" in line, line
 
 
-def test_a_drain_counts_the_lines_yade_batch_started_before_their_lock(tmp_path):
-    """A drain in a line's first second (its log opened, no lock or result yet) keeps it in
-    the batch; a log left by an earlier batch does not; a drain before any line started
-    leaves no line, and the progress line says so (it divided by zero)."""
-    import os
+def two_line_progress(tmp_path):
+    """Two lines (phi 0.56 and 0.60, estimated 100 and 300 s) and a BatchProgress over them in
+    tmp_path, with its logs folder."""
     import run_batch
     import parameters as P
     ps = [P.validate(dict(N=250, phi=phi, strain_end=1.0, window_start=0.5, window_end=1.0)) for phi in (0.56, 0.60)]
     todo = [(k + 2, P.run_name(p), p) for k, p in enumerate(ps)]
     given = ("test", {P.run_name(ps[0]): 100.0, P.run_name(ps[1]): 300.0})
-    (tmp_path / "logs").mkdir()
-    prog = run_batch.BatchProgress(todo, str(tmp_path), run_batch.line_estimates(todo, str(tmp_path), None, "lebc", given))
-    empty = run_batch.BatchProgress(todo, str(tmp_path), run_batch.line_estimates(todo, str(tmp_path), None, "lebc", given))
+    (tmp_path / "logs").mkdir(exist_ok=True)
+    return ps, run_batch.BatchProgress(todo, str(tmp_path), run_batch.line_estimates(todo, str(tmp_path), None, "lebc",
+                                                                                   given))
+
+
+def test_a_drain_counts_the_lines_yade_batch_started_before_their_lock(tmp_path):
+    """A drain in a line's first second (its log opened, no lock or result yet) keeps it in
+    the batch; a log left by an earlier batch does not; a drain before any line started
+    leaves no line, and the progress line says so (it divided by zero)."""
+    import os
+    import parameters as P
+    ps, prog = two_line_progress(tmp_path)
+    _, empty = two_line_progress(tmp_path)
     empty.drain()
     assert empty.todo == [] and "no line to run" in empty.line()
     old, new = (tmp_path / "logs" / (P.run_name(p) + ".log") for p in ps)
@@ -409,11 +417,7 @@ def test_a_line_that_keeps_no_checkpoint_starts_only_if_it_ends_in_time(tmp_path
     import json
     import run_batch
     import parameters as P
-    ps = [P.validate(dict(N=250, phi=phi, strain_end=1.0, window_start=0.5, window_end=1.0)) for phi in (0.56, 0.60)]
-    todo = [(k + 2, P.run_name(p), p) for k, p in enumerate(ps)]
-    given = ("test", {P.run_name(ps[0]): 100.0, P.run_name(ps[1]): 300.0})
-    (tmp_path / "logs").mkdir()
-    prog = run_batch.BatchProgress(todo, str(tmp_path), run_batch.line_estimates(todo, str(tmp_path), None, "lebc", given))
+    ps, prog = two_line_progress(tmp_path)
     assert prog.next_line() == P.run_name(ps[0]) and prog.pace() == 1.0
     (tmp_path / "logs" / (P.run_name(ps[0]) + ".log")).write_text("")
     assert prog.next_line() == P.run_name(ps[1])
