@@ -388,7 +388,7 @@ class BatchProgress:
     def __init__(self, todo, results, estimates, jobs=1):
         self.todo, self.results, self.t0, self.jobs = todo, results, time.time(), max(int(jobs), 1)
         self.start, self.work, _ = estimates
-        self._paces, self._seen = {}, {}       # pace(): the completed lines' wall / estimate; the files read
+        self._paces, self._seen = {}, {}       # pace(): the completed lines' (time, wall / estimate); the files read
 
     def line(self):
         done = [d for _, d, p in self.todo if line_status(self.results, d, p)[0] == "complete"]
@@ -431,8 +431,10 @@ class BatchProgress:
         return next((d for _, d, _ in self.todo if not self._log_opened(d)), None)
 
     def pace(self):
-        """Wall seconds over the estimate of the lines this batch completed, the median; 1
-        before any (a machine busier or slower than its rows said runs above 1).
+        """Wall seconds over the estimate of the lines this batch completed last, the median of
+        one per job slot (the machine's load now: lines run beside a test suite took 1.58 x
+        their estimate and about 1.0 once it ended); 1 before any (a machine busier or slower
+        than its rows said runs above 1).
 
         Returns
         -------
@@ -451,8 +453,9 @@ class BatchProgress:
                 status, r, _ = results.read(path)
                 wall = (r or {}).get("cost", {}).get("wall_s")
                 if status == "complete" and wall and self.work.get(d):
-                    self._paces[d] = wall / self.work[d]
-        return float(statistics.median(self._paces.values())) if self._paces else 1.0
+                    self._paces[d] = (stamp, wall / self.work[d])
+        last = sorted(self._paces.values())[-self.jobs:]
+        return float(statistics.median(r for _, r in last)) if last else 1.0
 
     def late_start(self, left_s):
         """The next line and its expected seconds (its estimate x pace) where START_FACTOR x

@@ -412,9 +412,11 @@ def test_pinned_worktrees_no_process_uses_are_pruned(tmp_path):
 
 def test_a_line_that_keeps_no_checkpoint_starts_only_if_it_ends_in_time(tmp_path):
     """late_start: the next line is the first whose log yade-batch has not opened; it is late
-    where 1.3 x its estimate x the batch's pace (the completed lines' wall over estimate, 1
-    before any) exceeds the time left; the guard is the LAMMPS scene's only."""
+    where 1.3 x its estimate x the batch's pace (the wall over estimate of the lines completed
+    last, one per job slot; 1 before any) exceeds the time left; the guard is the LAMMPS
+    scene's only."""
     import json
+    import os
     import run_batch
     import parameters as P
     ps, prog = two_line_progress(tmp_path)
@@ -430,4 +432,13 @@ def test_a_line_that_keeps_no_checkpoint_starts_only_if_it_ends_in_time(tmp_path
     assert prog.late_start(600.0) is None
     (tmp_path / "logs" / (P.run_name(ps[1]) + ".log")).write_text("")
     assert prog.next_line() is None and prog.late_start(1.0) is None
+    # the pace is the last completed line's on one slot (the load now), not every line's median
+    done = tmp_path / (P.run_name(ps[1]) + ".json")
+    done.write_text(json.dumps({"format": "granshear-result/1", "status": "complete", "params": ps[1],
+                                "cost": {"wall_s": 300.0}}))
+    t = os.path.getmtime(tmp_path / (P.run_name(ps[0]) + ".json")) + 60
+    os.utime(done, (t, t))
+    assert prog.pace() == pytest.approx(1.0)
+    prog.jobs = 2                                                          # one per slot: both lines
+    assert prog.pace() == pytest.approx(1.25)
     assert run_batch.KEEPS_CHECKPOINTS == {"lebc": True, "sbc": True, "lammps": False}
