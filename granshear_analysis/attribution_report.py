@@ -1073,10 +1073,10 @@ def _prediction_text(table, readings_sigma, screen_laws):
             % "; ".join(out)) if out else ""
 
 
-def _rolling_by_sigma_section(table, readings_sigma=None, screen_laws=None):
+def _rolling_by_sigma_section(table, readings_sigma=None, screen_laws=None, figure=None):
     """The screens' pointer tested at full size: the whole mu_r 0.1 series under each reading of
-    sigma, each with its model's mu_r 0, on three numbers (rolling_by_sigma), and how the
-    screen's own pick fares (screen_laws: {screen variant: its series law})."""
+    sigma, each with its model's mu_r 0, on three numbers (rolling_by_sigma), its figure, and
+    how the screen's own pick fares (screen_laws: {screen variant: its series law})."""
     if table is None or not len(table):
         return []
     pred = _prediction_text(table, readings_sigma, screen_laws)
@@ -1088,7 +1088,9 @@ def _rolling_by_sigma_section(table, readings_sigma=None, screen_laws=None):
             "the numbers whose series are whole. The own-spin series run at tc/50 and their mu_r 0 at tc/15, which "
             "the frontier puts within 0.003 of tc/50 in tau/sigma (docs/ACCURACY.md). This is the test of the "
             "pointer above.", "",
-            _md(table), "", "At full size, %s." % _full_size_verdict(table), ""] + ([pred, ""] if pred else [])
+            _md(table), "", "At full size, %s." % _full_size_verdict(table), ""] + ([pred, ""] if pred else []) + (
+        ["![Table 5's mu_r 0 and 0.1 columns and each whole mu_r 0.1 series with its mu_r 0, under each reading of"
+         " sigma](%s)" % figure, ""] if figure else [])
 
 
 def _kinetic_text(stress):
@@ -1345,7 +1347,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           dashpot=None, dashpot_loci=None, gap=None, rolling=None, phi_c=None, pairs=None, lammps_screen=None,
           lammps_base="mu_r0_lammps", lammps_mu_r0=(), paper_mu_r0=None, reading_gap=None, reading_source="",
           reading_figure=None, readings_figure=None, not_run=(), phi_c_rolling=None, readings_sigma=None,
-          rolling_sigma=None, screen_laws=None):
+          rolling_sigma=None, screen_laws=None, rolling_figure=None):
     """docs/PAPER_COMPARISON.md from the committed rows, one section function each: the gap
     and its shape over mu_s, the rule and the attribution table, the readings of eq. 5, the stress readings (cause 5),
     the dashpot (cause 6), order (cause 7), other readings (cause 8), what remains unexplained.
@@ -1408,6 +1410,8 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
         rolling_by_sigma: the same test over the campaign's whole mu_r 0.1 series.
     screen_laws : dict or None
         {screen variant: the series law its full-size runs have (runtable.series_law)}.
+    rolling_figure : str or None
+        rolling_sigma's figure, relative to the page (plots.rolling_by_sigma_column).
     not_run : sequence of (str, str, str)
         The variants defined and without a row yet: (name, cause, reading).
 
@@ -1427,7 +1431,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           + _readings_section(readings, z_counts, paper_se_text, pairs, readings_figure, phi_c_rolling)
           + _stress_section(stress, stress_source, reading_gap, reading_source, reading_figure)
           + (_readings_by_sigma_section(readings_sigma, paper_mu_r0, setting["mu_s"]) if paper_mu_r0 is not None else [])
-          + _rolling_by_sigma_section(rolling_sigma, readings_sigma, screen_laws)
+          + _rolling_by_sigma_section(rolling_sigma, readings_sigma, screen_laws, rolling_figure)
           + _dashpot_section(law_rows, campaign_col, dashpot, dashpot_loci)
           + _order_section(order, bool(len(screen)) and "poly5" in set(screen.variant))
           + _other_readings_section(rate_unit)

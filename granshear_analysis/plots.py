@@ -627,6 +627,44 @@ def readings_side_by_side(rows, paper, path, label):
                  "own model, to be set beside the distance between Table 5's two lines.")
 
 
+def rolling_by_sigma_column(rows, published, path, label, gamma=100.0, mu_r=0.1):
+    """Table 5's mu_r 0 and mu_r columns against mu_s beside each law's whole series at mu_r
+    (attribution_report.rolling_by_sigma), one panel a reading of sigma: filled, the series at
+    mu_r; hollow, its model's mu_r 0 (effect_from), joined by the rolling effect; one colour a
+    law; error bars +- 1 SE; Table 5 in black (solid: mu_r, dashed: mu_r 0).
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
+    if rows is None or not len(rows):
+        return None
+    readings = sorted(dict.fromkeys(rows.sigma), key=lambda n: n != "tau/s_zz")    # the project's first
+    laws = sorted(set(rows.contact_law))
+    fig, axes = plt.subplots(1, len(readings), figsize=(5.2 * len(readings), 5.0), sharey=True, squeeze=False)
+    p = published[np.isclose(published.gamma_1_s, gamma)]
+    for ax, name in zip(axes[0], readings):
+        for m, ls, text in ((mu_r, "-", r"$\mu_r$ = %g" % mu_r), (0.0, "--", r"$\mu_r$ = 0")):
+            t = p[np.isclose(p.mu_r, m)].sort_values("mu_s")
+            ax.plot(t.mu_s, t.mu_i, "k" + ls, marker="D", ms=4, lw=1.6, label="paper Table 5, %s" % text)
+        for c, law in enumerate(laws):
+            g = rows[(rows.sigma == name) & (rows.contact_law == law)].sort_values("mu_s")
+            x = g.mu_s + 0.012 * (c - (len(laws) - 1) / 2.0)
+            ax.errorbar(x, g.mu_i, yerr=g.mu_i_se, color="C%d" % c, marker="o", ls="none", capsize=2,
+                        label="%s, %s" % (law, r"$\mu_r$ = %g" % mu_r))
+            ax.errorbar(x, g.mu_i_r0, yerr=g.mu_i_r0_se, color="C%d" % c, marker="o", mfc="none", ls="none",
+                        capsize=2, label="its mu_r 0 (%s)" % ", ".join(sorted(set(g.effect_from.dropna()))))
+            ax.vlines(x, g.mu_i_r0, g.mu_i, color="C%d" % c, lw=0.8, alpha=0.6)
+        ax.set_xlim(0.0, 1.0)
+        ax.set_xlabel(r"sliding friction $\mu_s$")
+        ax.set_title(r"$\sigma$ read as %s" % name.split("/", 1)[-1])
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel(r"internal friction $\mu_i$ (-)")
+    axes[0][0].legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.16), ncol=2, handlelength=3)
+    return _save(fig, path, label + "  Error bars: +- 1 SE (propagated from the seed-scaled points).")
+
+
 def stress_readings_column(series, published, path, label, gamma=100.0):
     """Table 5's mu_r 0 column against mu_s beside each law's whole series under each reading
     of sigma (attribution_report.stress_reading_gap's series): one colour a law, the readings

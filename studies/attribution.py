@@ -350,6 +350,11 @@ def write_doc(out=DOC):
         reading_gap[0], paper, os.path.join(os.path.dirname(out), "figures", "mu_r0_stress_readings.png"),
         "Whole mu_r 0 series of the campaign's run tables (N 2000, tc/15, window 3-12, 100 1/s), each reading of sigma "
         "from the committed blocks.", SETTING["gamma"])
+    rolling_figure = plots.rolling_by_sigma_column(
+        rolling_sigma, paper, os.path.join(os.path.dirname(out), "figures", "rolling_by_sigma.png"),
+        "Whole mu_r %g series of the campaign's run tables (N 2000, seven phi, 100 1/s), each with its model's whole"
+        " mu_r 0 series, each reading of sigma from the committed blocks." % BASE["mu_r"], SETTING["gamma"],
+        BASE["mu_r"])
     cols_camp = ["mu_s", "mu_r", "contact_law", "n_phi", "n_runs", "mu_i", "mu_i_se"]
     cols = ["label", "N", "phi", "Z", "q6", "q6_drift"]
     parts = [t.assign(label=label(t))[cols] for t, label in ((screen, lambda t: t.variant),
@@ -379,6 +384,7 @@ def write_doc(out=DOC):
         reading_gap=reading_gap, reading_figure=os.path.relpath(figure, os.path.dirname(out)) if figure else None,
         readings_figure=os.path.relpath(readings_figure, os.path.dirname(out)) if readings_figure else None,
         readings_sigma=readings_sigma, rolling_sigma=rolling_sigma,
+        rolling_figure=os.path.relpath(rolling_figure, os.path.dirname(out)) if rolling_figure else None,
         screen_laws={v: runtable.series_law(dict(BASE, **params), "lammps_paper")
                      for v, (_, _, params) in LAMMPS_VARIANTS.items()},
         not_run=[(v, c, r) for variants, done in ((VARIANTS, an), (LAMMPS_VARIANTS, an_lmp))

@@ -10,7 +10,7 @@ import pytest
 
 import attribution
 import parameters as P
-from granshear_analysis import attribution_report, paper as paper_tables, runtable as rt
+from granshear_analysis import attribution_report, paper as paper_tables, plots, runtable as rt
 from test_runtable import fake_result
 
 
@@ -187,7 +187,6 @@ def test_the_readings_figure_rows_take_each_readings_own_mu_r_0(tmp_path):
     assert f.mu_i_r0["lammps_paper (rolling spring)"] == 0.366 and f.mu_i_r0["lammps_paper+own_spin, SE a floor"] == 0.366
     assert math.isnan(f.mu_i_r0["lammps_paper+keep (rolling spring)"])
     assert f.paper_se["base (4 seeds)"] == 0.01 and f.paper_se["lammps_paper+own_spin, SE a floor"] == 0.016
-    from granshear_analysis import plots
     figure = plots.readings_side_by_side(f.reset_index(), (0.36, 0.34), str(tmp_path / "r.png"), "c")
     assert figure and os.path.getsize(figure) > 10000
     assert plots.readings_side_by_side(f.iloc[:0], (0.36, 0.34), str(tmp_path / "s.png"), "c") is None
@@ -311,7 +310,6 @@ def test_stress_reading_gap_finds_the_reading_that_closes_the_column(tmp_path):
         None, "", attribution_report.stress_reading_gap({"tau/s_zz": columns["tau/s_zz"]}, paper), "rows"))
     empty_series, empty_summary = attribution_report.stress_reading_gap({}, paper)
     assert empty_series.empty and empty_summary.empty
-    from granshear_analysis import plots
     figure = plots.stress_readings_column(series, paper, str(tmp_path / "f.png"), "caption")
     assert figure and os.path.getsize(figure) > 10000
     assert plots.stress_readings_column(empty_series, paper, str(tmp_path / "g.png"), "caption") is None
@@ -613,3 +611,21 @@ def test_rolling_by_sigma_tests_the_pointer_on_whole_series():
             "at mu_s 0.5; k under tau/s_zz, which the N 500 screen named before the series ran, meets 1 of 3 at mu_s "
             "0.5 (a prediction tested") in text
     assert "The screen's pointer" not in "\n".join(attribution_report._rolling_by_sigma_section(t, screen, {}))
+
+
+def test_rolling_by_sigma_figure_draws_each_reading_of_sigma(tmp_path):
+    """The whole series' figure: one panel a reading of sigma, the project's s_zz first, each
+    series at mu_r 0.1 and its mu_r 0; nothing drawn without rows; the section links it."""
+    import matplotlib.image as mpimg
+    paper = paper_tables.table5()
+    col = pd.DataFrame({"mu_s": [0.5, 0.5], "mu_r": [0.0, 0.1], "contact_law": ["L+keep", "L+own_spin+keep"],
+                        "n_phi": [7, 7], "mu_i": [0.343, 0.366], "mu_i_se": [0.003] * 2, "mu_i_se_paper": [0.004] * 2})
+    t = attribution_report.rolling_by_sigma({"tau/p": col, "tau/s_zz": col.assign(mu_i=[0.32, 0.33])}, paper)
+    assert list(t.sigma) == ["tau/p", "tau/s_zz"]               # the most agreeing first in the table
+    path = plots.rolling_by_sigma_column(t, paper, str(tmp_path / "r.png"), "caption")
+    img = mpimg.imread(path)
+    assert img.shape[1] > 1.8 * img.shape[0]                    # two panels side by side
+    assert plots.rolling_by_sigma_column(t.iloc[:0], paper, str(tmp_path / "s.png"), "c") is None
+    assert not (tmp_path / "s.png").exists()
+    text = "\n".join(attribution_report._rolling_by_sigma_section(t, figure="figures/r.png"))
+    assert "](figures/r.png)" in text
