@@ -14,6 +14,7 @@ import numpy as np  # noqa: E402
 
 from . import yieldlocus as yl  # noqa: E402
 from .files import save_figure  # noqa: E402
+from .runtable import mu_r0_law  # noqa: E402
 from .simulation import REGIME_BOUNDARY_MU_I  # noqa: E402
 
 COLORS = {0.1: "#1b9e77", 0.3: "#d95f02", 0.5: "#7570b3", 0.7: "#e7298a", 0.9: "#66a61e"}
@@ -238,7 +239,9 @@ def fig7_column(col, published, path, label, gamma=100.0, n_phi_full=None, wall_
     likely noise (+- mu_i_se_paper of the same series, where known).  A series with fewer than
     n_phi_full filling fractions is drawn apart, grey and hollow: not Table 5's estimand.
     With wall_share, Table 5's mu_r 0 curve is drawn again at wall_share x its mu_s (the
-    paper's particle-wall share taken for every contact), dashed.
+    paper's particle-wall share taken for every contact), dashed.  A panel of a reference
+    reading of eq. 5, which has no mu_r 0 series of its own, has its model's whole mu_r 0
+    series in grey (runtable.mu_r0_law): its rolling effect in view.
 
     Returns
     -------
@@ -274,6 +277,12 @@ def fig7_column(col, published, path, label, gamma=100.0, n_phi_full=None, wall_
                 ax.errorbar(p.mu_s + 0.01, p.mu_i, yerr=None if err is None else err.to_numpy(), marker="o",
                             mfc="none", ls=":", color=c, capsize=2,
                             label=r"paper Table 5, $\mu_r$ = %g (bars: its likely noise)" % mu_r)
+        base = mu_r0_law(law)                # a reference reading of eq. 5: its model's mu_r 0 in its panel too
+        b = col[(col.contact_law == base) & (col.mu_r == 0)].sort_values("mu_s") if base != law else col.iloc[:0]
+        b = b[b.n_phi >= n_phi_full] if n_phi_full and len(b) else b
+        if len(b) and not (g.mu_r == 0).any():
+            ax.errorbar(b.mu_s - 0.01, b.mu_i, yerr=b.mu_i_se, marker="o", mfc="none", color="0.45", capsize=3,
+                        lw=0.8, label=r"its model's $\mu_r$ = 0 (%s)" % base)
         p0 = published[np.isclose(published.gamma_1_s, gamma) & np.isclose(published.mu_r, 0.0)].sort_values("mu_s")
         if wall_share and len(p0) and (g.mu_r == 0).any():
             ax.plot(wall_share * p0.mu_s, p0.mu_i, ls="--", color="k", lw=1.0, marker="x",

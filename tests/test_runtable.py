@@ -650,6 +650,27 @@ def test_fig7_draws_a_series_short_of_its_phi_apart(tmp_path, monkeypatch):
     assert seen["line"] == [(pytest.approx((0.18, 0.3)), (0.307, 0.340))]
 
 
+def test_fig7_shows_a_reference_reading_beside_its_models_mu_r0(tmp_path, monkeypatch):
+    """A panel of eq. 5 on the own spin (no mu_r 0 series of its own) has its model's whole
+    mu_r 0 series in grey (L+keep's, not L's, and not L+keep's short one); a law with its own
+    mu_r 0 gets none."""
+    from granshear_analysis import plots
+    col = pd.DataFrame({"mu_s": [0.5, 0.3, 0.5, 0.5], "mu_r": [0.0, 0.0, 0.0, 0.1],
+                        "contact_law": ["L+keep", "L+keep", "L", "L+own_spin+keep"], "n_phi": [7, 3, 7, 7],
+                        "mu_i": [0.32, 0.29, 0.37, 0.34], "mu_i_se": [0.002] * 4, "mu_i_se_paper": [0.004] * 4})
+    paper = pd.DataFrame({"mu_s": [0.5, 0.5], "mu_r": [0.0, 0.1], "gamma_1_s": [100.0] * 2, "mu_i": [0.340, 0.362]})
+    seen = {}
+    def drawn(ax):                 # each legend entry's label and its points' y
+        return [(name, tuple(getattr(h, "lines", [h])[0].get_ydata())) for h, name in zip(
+            *ax.get_legend_handles_labels())]
+    monkeypatch.setattr(plots, "_save", lambda fig, path, label: seen.update(
+        {ax.get_title(): drawn(ax) for ax in fig.axes if ax.get_visible()}) or path)
+    assert plots.fig7_column(col, paper, str(tmp_path / "f.png"), "t", n_phi_full=7)
+    grey = [y for name, y in seen["L+own_spin+keep, 100 1/s"] if "its model's" in name]
+    assert grey == [(0.32,)]
+    assert not any("its model's" in name for name, _ in seen["L+keep, 100 1/s"] + seen["L, 100 1/s"])
+
+
 def test_rolling_stages_run_the_own_spin_reading_as_a_series_of_its_own(tmp_path, monkeypatch):
     """Stage 2 is the default law and the own-spin reading, per mu_s one after the other; an
     own-spin run's row is the series cohfrict+own_spin, apart from cohfrict's in the column;
