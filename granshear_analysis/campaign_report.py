@@ -27,6 +27,8 @@ LABEL_LAW = {"frictvisco": "frictvisco (normal dashpot, no tangential dashpot)",
              "lammps_paper+keep": "the LAMMPS reference with the tangential spring kept on sliding, the force capped"
                                   " only (granshear/lsd keep: the other reading of eqs. 3-4)",
              "lammps_paper+own_spin": "the LAMMPS reference with eq. 5 on each particle's own spin (limited), at tc/50",
+             "lammps_paper+own_spin+keep": "the LAMMPS reference with eq. 5 on each particle's own spin (limited) and"
+                                           " the tangential spring kept on sliding, at tc/50",
              "cohfrict+own_spin": "cohfrict with eq. 5 on each particle's own spin (limited) instead of its rolling spring"}
 
 
@@ -79,14 +81,44 @@ def _pair(a, b, what, setting, pa=None, pb=None, sea_p=None, seb_p=None):
     return rec
 
 
+def effect_pairs(laws):
+    """The pairs of series effects() sets against each other: ((mu_r, law), (mu_r, law), name).
+    Per law with rolling friction, its rolling effect from its model's mu_r 0
+    (runtable.mu_r0_law: a reference reading of eq. 5 is its contact law at mu_r 0, where it
+    has no torque), mu_r 0.1 -> 0.2 within it, and a reading against its model's default at
+    mu_r 0.1; then the pairs across laws: the default laws (frictvisco at mu_r 0, cohfrict
+    above), cohfrict - frictvisco at mu_r 0, the paper's model at mu_r 0 against frictvisco
+    (the tangential dashpot, and the engine), and its dashpots at mu_r 0.1 against cohfrict.
+
+    Parameters
+    ----------
+    laws : iterable of str
+        The series laws with a series at mu_r > 0.
+
+    Returns
+    -------
+    list of ((float, str), (float, str), str)
+    """
+    out = []
+    for law in sorted(set(laws)):
+        base = rt.mu_r0_law(law)
+        out += [((0.0, base), (0.1, law), "mu_r 0 -> 0.1 (%s%s)" % (law, "" if base == law else ", from " + base)),
+                ((0.1, law), (0.2, law), "mu_r 0.1 -> 0.2 (%s)" % law)]
+        if base != law:
+            out.append(((0.1, base), (0.1, law), "reading at mu_r 0.1: %s - %s" % (law, base)))
+    return out + [((0.0, "frictvisco"), (0.1, "cohfrict"), "mu_r 0 -> 0.1 (default laws)"),
+                  ((0.0, "frictvisco"), (0.0, "cohfrict"), "law at mu_r 0: cohfrict - frictvisco"),
+                  ((0.0, "frictvisco"), (0.0, "lammps_paper"),
+                   "paper's model at mu_r 0: lammps_paper - frictvisco (tangential dashpot, engine)"),
+                  ((0.1, "cohfrict"), (0.1, "lammps_paper"), "dashpots at mu_r 0.1: lammps_paper - cohfrict")]
+
+
 def effects(col, paper, gamma=100.0):
-    """The paper's effects, ours beside its own, each with an SE and a z-score: mu_r 0 -> 0.1
-    and 0.1 -> 0.2 at each mu_s within cohfrict (one law: the rolling effect alone), the same
-    from frictvisco at mu_r 0 (the default law's column), the law at mu_r 0 (cohfrict -
-    frictvisco), the paper's model at mu_r 0 (the LAMMPS column - frictvisco: the tangential
-    dashpot, and the engine), the same rolling effects within the LAMMPS column and its
-    dashpots at mu_r 0.1 (against cohfrict), the own-spin reading's, and the mu_s trend at each (mu_r, law):
-    the weighted least-squares slope d mu_i / d mu_s over the series (weights 1 / SE^2).
+    """The paper's effects, ours beside its own, each with an SE and a z-score: the pairs of
+    effect_pairs (each law's rolling effects within its model, the readings of eq. 5 against
+    the default, the laws and the dashpots against each other) at each mu_s, and the mu_s
+    trend at each (mu_r, law): the weighted least-squares slope d mu_i / d mu_s over the
+    series (weights 1 / SE^2).
 
     Parameters
     ----------
@@ -103,29 +135,11 @@ def effects(col, paper, gamma=100.0):
         return pd.DataFrame()
     pub = {(r.mu_s, r.mu_r): r.mu_i for r in paper[np.isclose(paper.gamma_1_s, gamma)].itertuples()}
     by = {(r.mu_s, r.mu_r, r.contact_law): r for r in col.itertuples()}
+    pairs = effect_pairs(col.contact_law[col.mu_r > 0])
     out = []
     for mu_s in sorted(col.mu_s.unique()):
-        def get(mu_r, law):
-            return by.get((mu_s, mu_r, law))
-        for (ra, la), (rb, lb), what in (((0.0, "cohfrict"), (0.1, "cohfrict"), "mu_r 0 -> 0.1 (cohfrict both)"),
-                                         ((0.1, "cohfrict"), (0.2, "cohfrict"), "mu_r 0.1 -> 0.2 (cohfrict)"),
-                                         ((0.0, "frictvisco"), (0.1, "cohfrict"), "mu_r 0 -> 0.1 (default laws)"),
-                                         ((0.0, "frictvisco"), (0.0, "cohfrict"), "law at mu_r 0: cohfrict - frictvisco"),
-                                         # LAMMPS's series is the paper's model: frictvisco plus the tangential dashpot
-                                         ((0.0, "frictvisco"), (0.0, "lammps_paper"),
-                                          "paper's model at mu_r 0: lammps_paper - frictvisco (tangential dashpot, engine)"),
-                                         # and at mu_r > 0 with rolling sds (the default reading, both dashpots)
-                                         ((0.0, "lammps_paper"), (0.1, "lammps_paper"), "mu_r 0 -> 0.1 (lammps_paper)"),
-                                         ((0.1, "lammps_paper"), (0.2, "lammps_paper"), "mu_r 0.1 -> 0.2 (lammps_paper)"),
-                                         ((0.1, "cohfrict"), (0.1, "lammps_paper"),
-                                          "dashpots at mu_r 0.1: lammps_paper - cohfrict"),
-                                         # at mu_r 0 the own-spin reading is cohfrict itself: no torque
-                                         ((0.0, "cohfrict"), (0.1, "cohfrict+own_spin"), "mu_r 0 -> 0.1 (own-spin reading)"),
-                                         ((0.1, "cohfrict+own_spin"), (0.2, "cohfrict+own_spin"),
-                                          "mu_r 0.1 -> 0.2 (own-spin reading)"),
-                                         ((0.1, "cohfrict"), (0.1, "cohfrict+own_spin"),
-                                          "reading at mu_r 0.1: own-spin - default")):
-            a, b = get(ra, la), get(rb, lb)
+        for (ra, la), (rb, lb), what in pairs:
+            a, b = by.get((mu_s, ra, la)), by.get((mu_s, rb, lb))
             if a is None or b is None:
                 continue
             paper_pair = (pub.get((mu_s, ra)), pub.get((mu_s, rb))) if ra != rb else (None, None)

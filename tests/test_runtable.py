@@ -303,7 +303,7 @@ def test_report_column_and_effects_on_synthetic_rows(tmp_path):
     assert fv.mu_i_paper == 0.340 and fv["diff"] == pytest.approx(0.03, abs=0.003)
     assert fv.z == pytest.approx(fv["diff"] / math.hypot(fv.mu_i_se, fv.mu_i_se_paper))
     eff = cr.effects(col, paper).set_index("effect")
-    roll = eff.loc["mu_r 0 -> 0.1 (cohfrict both)"]
+    roll = eff.loc["mu_r 0 -> 0.1 (cohfrict)"]
     assert roll.ours == pytest.approx(0.10, abs=0.005) and roll.z > 3
     assert roll.paper == pytest.approx(0.362 - 0.340)
     assert eff.loc["law at mu_r 0: cohfrict - frictvisco"].ours == pytest.approx(-0.02, abs=0.005)
@@ -332,7 +332,7 @@ def test_report_column_and_effects_on_synthetic_rows(tmp_path):
     assert pc.loc[(0.0, "frictvisco"), "complete"] and math.isfinite(pc.loc[(0.0, "frictvisco"), "z"])
     cr.write(cut, out, paper, 0.04, "synthetic", [], "runs.jsonl", campaign.SE_TARGET)
     eff = pd.read_csv(os.path.join(out, "effects.csv"))
-    assert not eff.effect.str.contains("cohfrict both|cohfrict - frictvisco").any()
+    assert not eff.effect.str.contains(r"0 -> 0.1 \(cohfrict\)|cohfrict - frictvisco").any()
 
 
 def test_lammps_column_design_and_rows():
@@ -739,9 +739,15 @@ def test_effects_of_the_own_spin_reading_on_synthetic_series(tmp_path):
     assert set(rows.contact_law) == {"cohfrict", "cohfrict+own_spin"} and len(rows) == 27
     paper = paper_tables.table5()
     eff = cr.effects(rt.column(rows), paper).set_index("effect")
-    assert eff.loc["mu_r 0 -> 0.1 (own-spin reading)"].ours == pytest.approx(0.01, abs=0.004)
-    assert eff.loc["mu_r 0 -> 0.1 (own-spin reading)"].paper == pytest.approx(0.362 - 0.340)
-    assert eff.loc["reading at mu_r 0.1: own-spin - default"].ours == pytest.approx(-0.09, abs=0.004)
+    assert eff.loc["mu_r 0 -> 0.1 (cohfrict+own_spin, from cohfrict)"].ours == pytest.approx(0.01, abs=0.004)
+    assert eff.loc["mu_r 0 -> 0.1 (cohfrict+own_spin, from cohfrict)"].paper == pytest.approx(0.362 - 0.340)
+    assert eff.loc["reading at mu_r 0.1: cohfrict+own_spin - cohfrict"].ours == pytest.approx(-0.09, abs=0.004)
+    # a reading with the kept spring takes its rolling effect from the kept spring's mu_r 0
+    pairs = {name: (a, b) for a, b, name in cr.effect_pairs(["lammps_paper+own_spin+keep", "lammps_paper"])}
+    assert pairs["mu_r 0 -> 0.1 (lammps_paper+own_spin+keep, from lammps_paper+keep)"] == (
+        (0.0, "lammps_paper+keep"), (0.1, "lammps_paper+own_spin+keep"))
+    assert pairs["mu_r 0 -> 0.1 (lammps_paper)"] == ((0.0, "lammps_paper"), (0.1, "lammps_paper"))
+    assert "reading at mu_r 0.1: lammps_paper - lammps_paper" not in pairs
 
 
 def test_commit_rows_commits_only_the_table_that_gained_rows_naming_its_keys(tmp_path, monkeypatch):
