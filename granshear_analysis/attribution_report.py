@@ -824,6 +824,21 @@ def _gap_shape_section(gap, phi_c=None):
     return md + [""] + _phi_c_text(phi_c)
 
 
+def _to_target_text(t):
+    """The variants short of the SE target and what their measured scatter says they need
+    (analyse's seeds_to_target, core_h_to_target), or "" when none is short."""
+    if t is None or not len(t) or "seeds_to_target" not in t:
+        return ""
+    short = t[t.seeds_to_target > t.seeds]
+    if not len(short):
+        return ""
+    return ("Short of the SE target, at SE ~ 1/sqrt(seeds) from each one's measured scatter (itself uncertain at "
+            "2-3 seeds): %s; %.1f core-hours in all at the rows' wall time." % (
+                ", ".join("%s %d -> %d seeds (+%.1f core-h)" % (r.variant, r.seeds, r.seeds_to_target,
+                                                              r.core_h_to_target) for r in short.itertuples()),
+                short.core_h_to_target.sum()))
+
+
 def _screen_section(screen, setting, setting_text, se_target, z_counts, not_run=None):
     """The rule fixed before the screen, the variants defined and not run yet, and the
     attribution table: per variant and seed by seed."""
@@ -845,8 +860,9 @@ def _screen_section(screen, setting, setting_text, se_target, z_counts, not_run=
     md += [_md(attribution_rows(screen, "N %d, tc/%g" % (setting["N"], 1 / setting["dt_frac"]))), "",
            "Per variant (the measured values):", "",
            _md(screen[[c for c in ("variant", "seeds", "runs", "mu_app_060", "mu_app_060_se", "mu_i", "mu_i_se",
-                                   "scatter_from", "meets_se_target", "wall_s_per_run", "particle_steps_per_s")
-                       if c in screen]]), "",
+                                   "scatter_from", "meets_se_target", "seeds_to_target", "core_h_to_target",
+                                   "wall_s_per_run", "particle_steps_per_s") if c in screen]]), "",
+           _to_target_text(screen), "",
            "`scatter_from` none: one seed per phi, so each point's SE is its run's own (block or autocorrelation) "
            "SE, which understates the seed scatter by about 1.3x at this length: provisional until the seeds "
            "come in.", ""]
@@ -875,8 +891,9 @@ def _lammps_screen_section(lmp, base, setting_text):
             "Table 5." % (setting_text, lmp_setting, base), "",
             _md(attribution_rows(lmp, lmp_setting + " (LAMMPS)", base)), "",
             _md(lmp[[c for c in ("variant", "seeds", "runs", "mu_app_060", "mu_app_060_se", "mu_i", "mu_i_se",
-                                 "scatter_from", "meets_se_target", "wall_s_per_run", "particle_steps_per_s",
-                                 "paired_seeds", "paired_d_mu_i", "paired_d_mu_i_se", "paired_z") if c in lmp]]), ""]
+                                 "scatter_from", "meets_se_target", "seeds_to_target", "core_h_to_target",
+                                 "wall_s_per_run", "particle_steps_per_s", "paired_seeds", "paired_d_mu_i",
+                                 "paired_d_mu_i_se", "paired_z") if c in lmp]]), "", _to_target_text(lmp), ""]
 
 
 def reading_pairs(readings, pairs, z_differs, models=None):

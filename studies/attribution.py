@@ -79,7 +79,8 @@ def analyse(rows, variants=VARIANTS, base="base", compared_with=None):
     -------
     DataFrame
         One row per variant: seeds, runs, N and dt_frac (the runs' median), mu_app_060 and its SE, mu_i and its SE,
-        meets_se_target, scatter_from, cost; compared_with (the base or the variant's own), and
+        meets_se_target, scatter_from, cost, seeds_to_target (n x (SE / SE_TARGET)^2 from a measured
+        scatter, rounded up) and core_h_to_target (the runs those add at the rows' median wall time); compared_with (the base or the variant's own), and
         against it d_mu_app_060, d_mu_i with SEs, z_mu_i, counts, rule_met, cost_x_base, and the
         paired effect.
     """
@@ -104,6 +105,11 @@ def analyse(rows, variants=VARIANTS, base="base", compared_with=None):
                     "scatter_from": c.scatter_from,
                     "wall_s_per_run": float(g.wall_s.median()),
                     "particle_steps_per_s": float(g.particle_steps_per_s.median())})
+        # the seeds its measured scatter needs for the target, SE ~ 1/sqrt(seeds), and their cost
+        n = out[-1]["seeds"]
+        need = n if c.mu_i_se <= SE_TARGET or c.scatter_from == "none" else math.ceil(n * (c.mu_i_se / SE_TARGET) ** 2)
+        out[-1].update(seeds_to_target=int(need),
+                       core_h_to_target=(need - n) * len(g) / n * out[-1]["wall_s_per_run"] / 3600.0)
     t = pd.DataFrame(out)
     if t.empty or base not in set(t.variant):
         return t

@@ -101,6 +101,16 @@ def test_paired_effect_seed_by_seed(tmp_path):
     one = attribution.paired_effect(rows[rows.seed == 1], "own_spin")
     assert one["paired_seeds"] == 1 and math.isnan(one["paired_d_mu_i_se"])
     assert attribution.paired_effect(rows, "base")["paired_seeds"] == 0
+    # the shift puts both variants' SE above the target: the seeds their scatter asks for, and the cost
+    t = attribution.analyse(rows).set_index("variant")
+    for v in ("base", "own_spin"):
+        r = t.loc[v]
+        assert r.mu_i_se > attribution.SE_TARGET and not r.meets_se_target
+        assert r.seeds_to_target == math.ceil(3 * (r.mu_i_se / attribution.SE_TARGET) ** 2) > 3
+        assert r.core_h_to_target == pytest.approx((r.seeds_to_target - 3) * 3 * r.wall_s_per_run / 3600.0)
+    text = attribution_report._to_target_text(t.reset_index())
+    assert text.startswith("Short of the SE target") and "own_spin 3 -> %d seeds" % t.loc["own_spin", "seeds_to_target"] in text
+    assert attribution_report._to_target_text(t.reset_index().assign(seeds_to_target=3)) == ""
 
 
 def test_one_seed_never_meets_the_target(tmp_path):
