@@ -278,11 +278,11 @@ def fig7_column(col, published, path, label, gamma=100.0, n_phi_full=None, wall_
                             mfc="none", ls=":", color=c, capsize=2,
                             label=r"paper Table 5, $\mu_r$ = %g (bars: its likely noise)" % mu_r)
         base = mu_r0_law(law)                # a reference reading of eq. 5: its model's mu_r 0 in its panel too
-        b = col[(col.contact_law == base) & (col.mu_r == 0)].sort_values("mu_s") if base != law else col.iloc[:0]
-        b = b[b.n_phi >= n_phi_full] if n_phi_full and len(b) else b
-        if len(b) and not (g.mu_r == 0).any():
-            ax.errorbar(b.mu_s - 0.01, b.mu_i, yerr=b.mu_i_se, marker="o", mfc="none", color="0.45", capsize=3,
-                        lw=0.8, label=r"its model's $\mu_r$ = 0 (%s)" % base)
+        if base != law and not (g.mu_r == 0).any():
+            b = col[(col.contact_law == base) & (col.mu_r == 0) & (col.n_phi >= (n_phi_full or 0))].sort_values("mu_s")
+            if len(b):
+                ax.errorbar(b.mu_s - 0.01, b.mu_i, yerr=b.mu_i_se, marker="o", mfc="none", color="0.45", capsize=3,
+                            lw=0.8, label=r"its model's $\mu_r$ = 0 (%s)" % base)
         p0 = published[np.isclose(published.gamma_1_s, gamma) & np.isclose(published.mu_r, 0.0)].sort_values("mu_s")
         if wall_share and len(p0) and (g.mu_r == 0).any():
             ax.plot(wall_share * p0.mu_s, p0.mu_i, ls="--", color="k", lw=1.0, marker="x",
