@@ -310,6 +310,47 @@ def figures(points, col, crit, paper, out, label, n_phi_full=7, wall_share=None)
     return {k: v for k, v in made.items() if v}
 
 
+def progress(pc, paper, gamma=100.0, begun=()):
+    """How much of Table 5's column each law has: per (contact_law, mu_r), the mu_s of Table 5
+    at `gamma` whose series is whole and meets its target (paper_column with meets_target),
+    whole but short of it, begun (fitted, or in `begun` with too few phi to fit), and not begun.
+
+    Parameters
+    ----------
+    pc : DataFrame or None
+        paper_column's rows with meets_target.
+    paper : DataFrame
+        Table 5.
+    gamma : float
+    begun : iterable of (str, float, float)
+        (contact_law, mu_r, mu_s) of every series with a run, fitted or not.
+
+    Returns
+    -------
+    DataFrame
+        contact_law, mu_r, of (Table 5's mu_s at that mu_r), at_target, whole_short, begun,
+        not_begun (the last four as lists of mu_s, joined by "/").
+    """
+    pc = pc if pc is not None and len(pc) else pd.DataFrame(columns=["contact_law", "mu_r", "mu_s"])
+    pub = paper[np.isclose(paper.gamma_1_s, gamma)]
+    started = {(law, round(mu_r, 6), round(mu_s, 6)) for law, mu_r, mu_s in begun}
+    out = []
+    for law, mu_r in sorted({(law, m) for law, m, _ in started} | set(zip(pc.contact_law, pc.mu_r.astype(float).round(6)))):
+        want = sorted(pub.mu_s[np.isclose(pub.mu_r, mu_r)])
+        if not want:
+            continue
+        g = pc[(pc.contact_law == law) & np.isclose(pc.mu_r.astype(float), mu_r)]
+        have = {round(r.mu_s, 6): r for r in g.itertuples()}
+        kind = {"at_target": [], "whole_short": [], "begun": [], "not_begun": []}
+        for m in want:
+            r = have.get(round(m, 6))
+            kind["at_target" if r is not None and r.meets_target else "whole_short" if r is not None and r.complete
+                 else "begun" if r is not None or (law, round(mu_r, 6), round(m, 6)) in started
+                 else "not_begun"].append("%g" % m)
+        out.append(dict(contact_law=law, mu_r=mu_r, of=len(want), **{k: "/".join(v) for k, v in kind.items()}))
+    return pd.DataFrame(out)
+
+
 def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), source="", targets=None,
           n_phi_full=7, table4=None, wall_share=None):
     """The campaign's page (index.md), its tables (CSV) and figures, in `out`.  Returns a
@@ -356,6 +397,11 @@ def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), so
         show = pc[[c for c in ("mu_s", "mu_r", "contact_law", "n_phi", "complete", "n_runs", "mu_i", "mu_i_se", "mu_i_se_resid",
                                "mu_i_paper", "mu_i_se_paper", "diff", "z", "target", "meets_target", "chi2",
                                "scatter_from") if c in pc]]
+        done = progress(pc, paper, begun=rows[["contact_law", "mu_r", "mu_s"]].drop_duplicates().itertuples(
+            index=False)) if "meets_target" in pc else pd.DataFrame()
+        if len(done):
+            md += ["## Progress", "", "Table 5's mu_s at each (law, mu_r): whole series (%d phi) at their SE target, "
+                   "whole but short of it, begun, not begun." % n_phi_full, "", _md(done), ""]
         md += ["## The column", "", _md(show), ""]
         missing = rows.groupby(rt.SERIES).phi.nunique()
         short = missing[missing < 3]

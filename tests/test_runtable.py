@@ -627,6 +627,23 @@ def test_reading_cost_ratio_is_the_median_over_phi_of_the_rate_ratios():
     assert campaign.reading_cost_ratio(pd.DataFrame()) is None
 
 
+def test_progress_sorts_table5s_mu_s_by_how_far_each_series_is():
+    """Per (law, mu_r): a whole series at its target, a whole one short of it, one fitted on
+    3 phi, one with runs at 2 phi (not fitted: only in `begun`), and the rest of Table 5's
+    five mu_s not begun; a law with runs but no fitted series is listed too."""
+    from granshear_analysis import campaign_report as cr
+    paper = paper_tables.table5()
+    pc = pd.DataFrame({"contact_law": ["L"] * 3, "mu_r": [0.1] * 3, "mu_s": [0.1, 0.3, 0.5],
+                       "complete": [True, True, False], "meets_target": [True, False, False]})
+    begun = [("L", 0.1, 0.1), ("L", 0.1, 0.3), ("L", 0.1, 0.5), ("L", 0.1, 0.7), ("M", 0.0, 0.9)]
+    t = cr.progress(pc, paper, begun=begun).set_index(["contact_law", "mu_r"])
+    assert t.loc[("L", 0.1)].to_dict() == {"of": 5, "at_target": "0.1", "whole_short": "0.3", "begun": "0.5/0.7",
+                                           "not_begun": "0.9"}
+    assert t.loc[("M", 0.0)].to_dict() == {"of": 5, "at_target": "", "whole_short": "", "begun": "0.9",
+                                           "not_begun": "0.1/0.3/0.5/0.7"}
+    assert cr.progress(None, paper).empty
+
+
 def test_fig7_draws_a_series_short_of_its_phi_apart(tmp_path, monkeypatch):
     """A whole series (7 phi) is 'this study'; one with 3 phi is grey, hollow and labelled
     as not the estimand; the paper's point is drawn beside both."""
