@@ -464,13 +464,15 @@ class BatchProgress:
 
         Returns
         -------
-        (str, float) or None
+        (str, float, float) or None
+            The line, its expected seconds and the pace they were reckoned at.
         """
         d = self.next_line()
         if d is None:
             return None
-        expect = self.work.get(d, 0.0) * self.pace()
-        return (d, expect) if START_FACTOR * expect > left_s else None
+        pace = self.pace()
+        expect = self.work.get(d, 0.0) * pace
+        return (d, expect, pace) if START_FACTOR * expect > left_s else None
 
 
 def plan(rows, results_dir, table, verb):
@@ -689,7 +691,7 @@ def main(argv=None):
                             "drain asked (%s): no new line; the running ones finish" % DRAIN_FILE if not late else
                             "the next line, %s, would not end inside the time limit (%s expected: its estimate x this"
                             " batch's pace %.2f; %s left, %.1f x it needed) and keeps no checkpoint: no new line;"
-                            " the running ones finish" % (late[0], harness._hms(late[1]), progress.pace(),
+                            " the running ones finish" % (late[0], harness._hms(late[1]), late[2],
                                                           harness._hms(left), START_FACTOR)), flush=True)
                         print("granshear: " + progress.line(), flush=True)
                         printed_s = time.time()

@@ -424,11 +424,11 @@ def test_a_line_that_keeps_no_checkpoint_starts_only_if_it_ends_in_time(tmp_path
     (tmp_path / "logs" / (P.run_name(ps[0]) + ".log")).write_text("")
     assert prog.next_line() == P.run_name(ps[1])
     assert prog.late_start(400.0) is None                                  # 1.3 x 300 = 390 s fit in 400
-    assert prog.late_start(350.0) == (P.run_name(ps[1]), pytest.approx(300.0))
+    assert prog.late_start(350.0) == (P.run_name(ps[1]), pytest.approx(300.0), 1.0)
     (tmp_path / (P.run_name(ps[0]) + ".json")).write_text(json.dumps({
         "format": "granshear-result/1", "status": "complete", "params": ps[0], "cost": {"wall_s": 150.0}}))
     assert prog.pace() == pytest.approx(1.5)                               # 150 s for an estimate of 100
-    assert prog.late_start(500.0) == (P.run_name(ps[1]), pytest.approx(450.0))   # 1.3 x 450 > 500
+    assert prog.late_start(500.0) == (P.run_name(ps[1]), pytest.approx(450.0), pytest.approx(1.5))   # 1.3 x 450 > 500
     assert prog.late_start(600.0) is None
     (tmp_path / "logs" / (P.run_name(ps[1]) + ".log")).write_text("")
     assert prog.next_line() is None and prog.late_start(1.0) is None
