@@ -1079,13 +1079,18 @@ def _prediction_text(table, readings_sigma, screen_laws):
     series of its law is judged)."""
     if readings_sigma is None or not len(readings_sigma) or table is None or not len(table):
         return ""
+    def mu_s_text(values):
+        v = ["%g" % m for m in sorted(values)]
+        return "mu_s " + (v[0] if len(v) == 1 else ", ".join(v[:-1]) + " and " + v[-1])
     out = []
     for r in readings_sigma[readings_sigma.n_agree == 3].itertuples():
         law = (screen_laws or {}).get(r.variant)
         full = table[(table.contact_law == law) & (table.sigma == r.sigma) & (table.n_judged == 3)]
-        for f in full.itertuples():
-            out.append("%s under %s, which the N 500 screen named before the series ran, %s at mu_s %g" % (
-                r.variant, r.sigma, "meets all three" if f.n_agree == 3 else "meets %d of 3" % f.n_agree, f.mu_s))
+        if len(full):
+            met = [("all three" if k == 3 else "%d of 3" % k) + " at " + mu_s_text(g.mu_s)
+                   for k, g in sorted(full.groupby("n_agree"), key=lambda kg: -kg[0])]
+            out.append("%s under %s, which the N 500 screen named before the series ran, meets %s" % (
+                r.variant, r.sigma, ", ".join(met)))
     return ("The screen's pointer: %s (a prediction tested, not a combination picked from those judged)."
             % "; ".join(out)) if out else ""
 

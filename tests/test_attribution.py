@@ -620,6 +620,11 @@ def test_rolling_by_sigma_tests_the_pointer_on_whole_series():
     assert ("The screen's pointer: k under tau/p, which the N 500 screen named before the series ran, meets all three "
             "at mu_s 0.5; k under tau/s_zz, which the N 500 screen named before the series ran, meets 1 of 3 at mu_s "
             "0.5 (a prediction tested") in text
+    # a second whole series of the same law: one clause, its mu_s grouped by how many numbers agree
+    two = pd.concat([t, t[t.mu_s == 0.5].assign(mu_s=0.3), t[t.mu_s == 0.5].assign(mu_s=0.7, n_agree=2)],
+                    ignore_index=True)
+    assert ("k under tau/p, which the N 500 screen named before the series ran, meets all three at mu_s 0.3 and 0.5, "
+            "2 of 3 at mu_s 0.7;") in attribution_report._prediction_text(two, screen, laws)
     assert "The screen's pointer" not in "\n".join(attribution_report._rolling_by_sigma_section(t, screen, {}))
 
 
