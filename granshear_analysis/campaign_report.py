@@ -331,23 +331,25 @@ def progress(pc, paper, gamma=100.0, begun=()):
         contact_law, mu_r, of (Table 5's mu_s at that mu_r), at_target, whole_short, begun,
         not_begun (the last four as lists of mu_s, joined by "/").
     """
-    pc = pc if pc is not None and len(pc) else pd.DataFrame(columns=["contact_law", "mu_r", "mu_s"])
+    def key(law, mu_r, mu_s):
+        return law, round(float(mu_r), 6), round(float(mu_s), 6)
+    fitted = {key(r.contact_law, r.mu_r, r.mu_s): r for r in pc.itertuples()} if pc is not None and len(pc) else {}
+    started = {key(*b) for b in begun} | set(fitted)
+
+    def state(k):
+        r = fitted.get(k)
+        if r is not None:
+            return "at_target" if r.meets_target else "whole_short" if r.complete else "begun"
+        return "begun" if k in started else "not_begun"
     pub = paper[np.isclose(paper.gamma_1_s, gamma)]
-    started = {(law, round(mu_r, 6), round(mu_s, 6)) for law, mu_r, mu_s in begun}
     out = []
-    for law, mu_r in sorted({(law, m) for law, m, _ in started} | set(zip(pc.contact_law, pc.mu_r.astype(float).round(6)))):
+    for law, mu_r in sorted({k[:2] for k in started}):
         want = sorted(pub.mu_s[np.isclose(pub.mu_r, mu_r)])
-        if not want:
-            continue
-        g = pc[(pc.contact_law == law) & np.isclose(pc.mu_r.astype(float), mu_r)]
-        have = {round(r.mu_s, 6): r for r in g.itertuples()}
-        kind = {"at_target": [], "whole_short": [], "begun": [], "not_begun": []}
-        for m in want:
-            r = have.get(round(m, 6))
-            kind["at_target" if r is not None and r.meets_target else "whole_short" if r is not None and r.complete
-                 else "begun" if r is not None or (law, round(mu_r, 6), round(m, 6)) in started
-                 else "not_begun"].append("%g" % m)
-        out.append(dict(contact_law=law, mu_r=mu_r, of=len(want), **{k: "/".join(v) for k, v in kind.items()}))
+        if want:
+            kind = {"at_target": [], "whole_short": [], "begun": [], "not_begun": []}
+            for m in want:
+                kind[state(key(law, mu_r, m))].append("%g" % m)
+            out.append(dict(contact_law=law, mu_r=mu_r, of=len(want), **{k: "/".join(v) for k, v in kind.items()}))
     return pd.DataFrame(out)
 
 

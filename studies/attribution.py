@@ -80,8 +80,8 @@ def analyse(rows, variants=VARIANTS, base="base", compared_with=None):
     DataFrame
         One row per variant: seeds, runs, N and dt_frac (the runs' median), mu_app_060 and its SE, mu_i and its SE,
         meets_se_target, scatter_from, cost, seeds_to_target (n x (SE / SE_TARGET)^2 from a measured
-        scatter, rounded up) and core_h_to_target (the runs those add at the rows' median wall time); compared_with (the base or the variant's own), and
-        against it d_mu_app_060, d_mu_i with SEs, z_mu_i, counts, rule_met, cost_x_base, and the
+        scatter, rounded up) and core_h_to_target (the runs those add at the rows' median wall time);
+        compared_with (the base or the variant's own), and against it d_mu_app_060, d_mu_i with SEs, z_mu_i, counts, rule_met, cost_x_base, and the
         paired effect.
     """
     if not len(rows):
