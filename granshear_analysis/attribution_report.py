@@ -832,8 +832,8 @@ def _to_target_text(t):
     short = t[t.seeds_to_target > t.seeds]
     if not len(short):
         return ""
-    return ("Short of the SE target, at SE ~ 1/sqrt(seeds) from each one's measured scatter (itself uncertain at "
-            "2-3 seeds): %s; %.1f core-hours in all at the rows' wall time." % (
+    return ("Short of the SE target, at SE ~ 1/sqrt(seeds) from each one's measured scatter (itself uncertain with "
+            "so few seeds): %s; %.1f core-hours in all at the rows' wall time." % (
                 ", ".join("%s %d -> %d seeds (+%.1f core-h)" % (r.variant, r.seeds, r.seeds_to_target,
                                                               r.core_h_to_target) for r in short.itertuples()),
                 short.core_h_to_target.sum()))
