@@ -81,8 +81,8 @@ def analyse(rows, variants=VARIANTS, base="base", compared_with=None):
         One row per variant: seeds, runs, N and dt_frac (the runs' median), mu_app_060 and its SE, mu_i and its SE,
         meets_se_target, scatter_from, cost, seeds_to_target (n x (SE / SE_TARGET)^2 from a measured
         scatter, rounded up) and core_h_to_target (the runs those add at the rows' median wall time);
-        compared_with (the base or the variant's own), and against it d_mu_app_060, d_mu_i with SEs, z_mu_i, counts, rule_met, cost_x_base, and the
-        paired effect.
+        compared_with (the base or the variant's own), and against it d_mu_app_060, d_mu_i with
+        SEs, z_mu_i, counts, rule_met, cost_x_base, and the paired effect.
     """
     if not len(rows):
         return pd.DataFrame()
@@ -97,19 +97,18 @@ def analyse(rows, variants=VARIANTS, base="base", compared_with=None):
         se_mid = (mid.mu_app.std(ddof=1) / math.sqrt(len(mid)) if len(mid) > 1
                   else np.maximum(mid.mu_app_se, mid.mu_app_se_iat).iloc[0])
         c = col.loc[v]
-        out.append({"variant": v, "cause": cause, "reading": reading, "seeds": int(g.seed.nunique()),
+        n, wall = int(g.seed.nunique()), float(g.wall_s.median())
+        # the seeds its measured scatter needs for the target, SE ~ 1/sqrt(seeds), and their cost
+        need = n if c.mu_i_se <= SE_TARGET or c.scatter_from == "none" else math.ceil(n * (c.mu_i_se / SE_TARGET) ** 2)
+        out.append({"variant": v, "cause": cause, "reading": reading, "seeds": n,
                     "runs": len(g), "N": int(g.N.median()), "dt_frac": float(g.dt_frac.median()), "mu_app_060": float(mid.mu_app.mean()), "mu_app_060_se": float(se_mid),
                     # a one-seed SE is the runs' own, a floor: the target is met only by a measured scatter
                     "mu_i": c.mu_i, "mu_i_se": c.mu_i_se,
                     "meets_se_target": bool(c.mu_i_se <= SE_TARGET and c.scatter_from != "none"),
                     "scatter_from": c.scatter_from,
-                    "wall_s_per_run": float(g.wall_s.median()),
+                    "seeds_to_target": int(need), "core_h_to_target": (need - n) * len(g) / n * wall / 3600.0,
+                    "wall_s_per_run": wall,
                     "particle_steps_per_s": float(g.particle_steps_per_s.median())})
-        # the seeds its measured scatter needs for the target, SE ~ 1/sqrt(seeds), and their cost
-        n = out[-1]["seeds"]
-        need = n if c.mu_i_se <= SE_TARGET or c.scatter_from == "none" else math.ceil(n * (c.mu_i_se / SE_TARGET) ** 2)
-        out[-1].update(seeds_to_target=int(need),
-                       core_h_to_target=(need - n) * len(g) / n * out[-1]["wall_s_per_run"] / 3600.0)
     t = pd.DataFrame(out)
     if t.empty or base not in set(t.variant):
         return t
