@@ -33,7 +33,8 @@ A complete run's row goes into the committed run table RUN_TABLE
 the table of what it lacks, whole series first and only as many lines as fit the time left
 at 1.3 x this machine's estimate, runs it from a clean git worktree of HEAD (a run never
 picks up half-made edits, and its row's revision is the code that made it: run_batch
---pinned), and collects; `table` only writes that table, with its lines' estimated seconds
+--pinned), collects, and plans again while time is left and the batch ran out of lines (run);
+`table` only writes that table, with its lines' estimated seconds
 beside it (PATH without its suffix + .estimates.json, for run_batch --estimates).
 """
 import argparse
@@ -41,6 +42,7 @@ import functools
 import json
 import os
 import sys
+import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -265,6 +267,30 @@ def fit(lines, seconds, jobs, time_left_s, factor=START_FACTOR, partial=True):
     return out
 
 
+def makespan(seconds, jobs):
+    """The wall time of `seconds` run in that order on `jobs` slots, each line to the first
+    slot free (as yade-batch starts them)."""
+    slots = [0.0] * max(jobs, 1)
+    for s in seconds:
+        slots[slots.index(min(slots))] += s
+    return max(slots)
+
+
+def slot_order(seconds, jobs):
+    """The order to start lines of estimated `seconds` in: longest first (so that the batch's
+    last lines are short and no slot idles long beside the other's last line) where that ends
+    no later than the planned order, else the planned order.
+
+    Returns
+    -------
+    list of int
+        Indices into `seconds`.
+    """
+    longest = sorted(range(len(seconds)), key=lambda i: -seconds[i])
+    planned = list(range(len(seconds)))
+    return longest if makespan([seconds[i] for i in longest], jobs) <= makespan(seconds, jobs) else planned
+
+
 def throughput_here(results, slowdown=None, engine="yade"):
     """({law: particle-steps/s}, source): the shear throughput of this machine, from the best
     of (last wins): the defaults (profiles.throughput), its benchmark (results/bench.json), the
@@ -370,7 +396,8 @@ def write_table(path, lines, what=None, engine="yade"):
 def plan(stages, results, jobs, time_left_s, engine="yade"):
     """(lines to run now, their estimated seconds, every line still missing, theirs, throughput
     source): what the engine's run table lacks for `stages`, resumed runs first (their
-    checkpoints are here), sized to the time (fit).
+    checkpoints are here), sized to the time (fit); where the engine keeps no checkpoint (so
+    every line planned fits whole), started longest first where that ends no later (slot_order).
 
     Returns
     -------
@@ -387,6 +414,8 @@ def plan(stages, results, jobs, time_left_s, engine="yade"):
     todo, done = [todo[i] for i in order], [done[i] for i in order]
     secs, source = line_seconds_here(todo, results, engine, yade_rows, done)
     now = fit(range(len(todo)), secs, jobs, time_left_s, partial=ENGINES[engine]["checkpoints"])
+    if time_left_s is not None and not ENGINES[engine]["checkpoints"]:
+        now = [now[k] for k in slot_order([secs[i] for i in now], jobs)]
     return [todo[i] for i in now], [secs[i] for i in now], todo, secs, source
 
 
@@ -618,6 +647,67 @@ def next_runs(proposals, path, law="cohfrict", jobs=2):
     return 0
 
 
+def plan_text(stages, now, todo, secs, source, left_s):
+    """The planner's line: what the run table lacks for `stages`, its cost, what fits the time left."""
+    return "granshear: campaign stages %s: %d lines missing from the run table (%.1f core-hours at %s); %d fit %s" % (
+        ",".join(map(str, stages)), len(todo), sum(secs) / 3600.0, source, len(now),
+        "the time left (%s, each started with %.1f x its estimate to spare)" % (harness._hms(left_s), START_FACTOR)
+        if left_s is not None else "(no time limit)")
+
+
+def run(results, stages, jobs, time_limit_s, engine="yade"):
+    """Run what the run table lacks for `stages` within `time_limit_s`, batch after batch: plan
+    what fits the time left, run it from a clean worktree of HEAD (run_batch --pinned),
+    collect its rows, and plan again while time is left, so that a batch whose lines end early
+    (its estimates are 1.3 x to spare, and a LAMMPS line that does not fit is passed over)
+    does not leave the cores idle to the limit.  Another batch starts only after one whose
+    every line completed, that added rows, and that no drain file or stop signal wound down
+    (run_batch's batch_end.json); a time_limit file's new deadline holds for the batches after.
+
+    Returns
+    -------
+    int
+        run_batch's exit code of the last batch (1: lines left undone), 0 where none ran.
+    """
+    deadline = None if time_limit_s is None else time.time() + time_limit_s
+    eng, rc = ENGINES[engine], 0
+    while True:
+        collect(results, engine)
+        left_s = None if deadline is None else deadline - time.time()
+        now, now_secs, todo, secs, source = plan(stages, results, jobs, left_s, engine)
+        print(plan_text(stages, now, todo, secs, source, left_s), flush=True)
+        if not now:
+            return rc
+        path = os.path.join(results, "study.table")
+        write_table(path, now, engine=engine)
+        estimates = os.path.join(results, "study.estimates.json")
+        write_estimates(estimates, now, now_secs, source)
+        cmd = [sys.executable, os.path.join(HERE, "run_batch.py"), path, results, "--jobs", str(jobs), "--pinned",
+               "--estimates", estimates,
+               "--scene", os.path.join(ROOT, "yade_scripts", eng["scene"]), "--scene-kind", eng["kind"]]
+        if left_s is not None:
+            cmd += ["--time-limit", "%.0f" % left_s]
+        end_path = os.path.join(results, run_batch.END_FILE)
+        if os.path.exists(end_path):
+            os.remove(end_path)                  # an earlier batch's
+        rc = run_batch.call_forwarding(cmd)
+        added = collect(results, engine)
+        end = run_batch.read_batch_end(results)
+        why = ("no time limit: the batch held every line that fits" if deadline is None else
+               "a line of the batch is not complete" if rc != 0 else
+               "a drain was asked" if end.get("drained") else
+               "stopped by %s" % end["stopped"] if end.get("stopped") else
+               "the batch added no row to the run table" if not added else None)
+        if why:
+            if deadline is not None:
+                print("granshear: campaign: no further batch (%s)" % why, flush=True)
+            return rc
+        if end.get("limit_reset") and end.get("deadline_s") is not None:
+            deadline = float(end["deadline_s"])
+        print("granshear: campaign: the batch ended with %s left; planning the next" % harness._hms(
+            max(0.0, deadline - time.time())), flush=True)
+
+
 def main(argv=None):
     """The campaign's CLI: run, collect, report, cost, next-runs.
 
@@ -683,33 +773,13 @@ def main(argv=None):
     if a.cmd == "report":
         print("granshear: " + report(a.out, a.jobs))
         return 0
-    results = a.results if a.cmd == "run" else os.path.dirname(os.path.abspath(a.path))
-    now, now_secs, todo, secs, source = plan(a.stages, results, a.jobs, left_s, a.engine)
-    print("granshear: campaign stages %s: %d lines missing from the run table (%.1f core-hours at %s);"
-          " %d fit %s" % (",".join(map(str, a.stages)), len(todo), sum(secs) / 3600.0, source, len(now),
-                          "the time left (%s, each started with %.1f x its estimate to spare)" % (left, START_FACTOR)
-                          if left else "(no time limit)"))
-    if a.cmd == "table":
-        write_table(a.path, now, engine=a.engine)
-        write_estimates(os.path.splitext(a.path)[0] + ".estimates.json", now, now_secs, source)   # for run_batch
-        return 0
     if a.cmd == "run":
-        collect(a.results, a.engine)
-        if not now:
-            return 0
-        path = os.path.join(a.results, "study.table")
-        write_table(path, now, engine=a.engine)
-        estimates = os.path.join(a.results, "study.estimates.json")
-        write_estimates(estimates, now, now_secs, source)
-        eng = ENGINES[a.engine]
-        cmd = [sys.executable, os.path.join(HERE, "run_batch.py"), path, a.results, "--jobs", str(a.jobs), "--pinned",
-               "--estimates", estimates,
-               "--scene", os.path.join(ROOT, "yade_scripts", eng["scene"]), "--scene-kind", eng["kind"]]
-        if left:
-            cmd += ["--time-limit", str(left_s)]
-        rc = run_batch.call_forwarding(cmd)
-        collect(a.results, a.engine)
-        return rc
+        return run(a.results, a.stages, a.jobs, left_s, a.engine)
+    now, now_secs, todo, secs, source = plan(a.stages, os.path.dirname(os.path.abspath(a.path)), a.jobs, left_s,
+                                             a.engine)
+    print(plan_text(a.stages, now, todo, secs, source, left_s))
+    write_table(a.path, now, engine=a.engine)
+    write_estimates(os.path.splitext(a.path)[0] + ".estimates.json", now, now_secs, source)   # for run_batch
     return 0
 
 

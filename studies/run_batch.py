@@ -31,6 +31,9 @@
 6. yade-batch exits 0 even when jobs fail, so the outcome comes from the result files: a
    summary of done, failed (with the reason) and missing lines; the exit status is 1 if
    any line is not complete.
+7. RESULTS_DIR/batch_end.json says how the batch ended (a drain asked, a stop signal, its
+   deadline and whether a time_limit file set it): the campaign starts another batch only
+   after one that ran out of lines.
 """
 import argparse
 import json
@@ -257,6 +260,41 @@ def take_time_limit(results_dir):
         return text
     except FileNotFoundError:
         return None
+
+
+END_FILE = "batch_end.json"  # RESULTS_DIR/batch_end.json: how the last batch ended, for an outer driver
+
+
+def write_batch_end(results_dir, drained, stopped, limit_reset, deadline_s):
+    """RESULTS_DIR/batch_end.json, written atomically at the batch's end: whether a drain file
+    wound it down (`drained`), the stop signal that ended it (`stopped`, or None), and its
+    deadline in epoch seconds (`deadline_s`, None without a time limit) with whether a
+    time_limit file set it (`limit_reset`).  The campaign reads it (read_batch_end) to start
+    another batch only where this one ran out of lines, not of time or of the user's patience.
+
+    Returns
+    -------
+    None
+    """
+    from granshear_analysis.files import write_atomic
+    write_atomic(os.path.join(results_dir, END_FILE), json.dumps(dict(
+        drained=bool(drained), stopped=stopped, limit_reset=bool(limit_reset), deadline_s=deadline_s,
+        ended_utc=time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()))))
+
+
+def read_batch_end(results_dir):
+    """RESULTS_DIR/batch_end.json as a dict ({} where it is missing or unreadable).
+
+    Returns
+    -------
+    dict
+    """
+    try:
+        with open(os.path.join(results_dir, END_FILE)) as f:
+            out = json.load(f)
+        return out if isinstance(out, dict) else {}
+    except (OSError, ValueError):
+        return {}
 
 
 def freeze_batch(proc):
@@ -660,6 +698,7 @@ def main(argv=None):
         proc = subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL)
         progress = BatchProgress(todo, a.results, estimates, a.jobs)
         draining, printed_s = None, time.time()   # the running jobs once a drain was asked for
+        asked_drain, stopped, limit_reset = False, None, False
         try:
             while True:
                 left = None if limit_s is None else limit_s - (time.time() - t_start)
@@ -671,7 +710,7 @@ def main(argv=None):
                     if asked is not None:
                         limit_path = os.path.join(a.results, LIMIT_FILE)
                         try:
-                            limit_s, limit_text = duration_s(asked), asked
+                            limit_s, limit_text, limit_reset = duration_s(asked), asked, True
                             left = limit_s - (time.time() - t_start)
                             print("granshear: time limit set to %s by %s, counted from the batch's start"
                                   " (%.0f s left)" % (asked, limit_path, max(0.0, left)), flush=True)
@@ -684,7 +723,9 @@ def main(argv=None):
                         break
                     late = progress.late_start(left) if draining is None and left is not None and \
                         not KEEPS_CHECKPOINTS[a.scene_kind] else None
-                    if draining is None and (late or take_drain(a.results)):
+                    if draining is None and not late:
+                        asked_drain = take_drain(a.results)
+                    if draining is None and (late or asked_drain):
                         draining = freeze_batch(proc)
                         progress.drain()
                         print("granshear: " + (
@@ -704,6 +745,7 @@ def main(argv=None):
                         print("granshear: " + progress.line(), flush=True)
                         printed_s = time.time()
         except Stopped as exc:
+            stopped = str(exc)
             for sig in STOP_SIGNALS:            # the runs get theirs from stop_batch (a second after grace)
                 signal.signal(sig, signal.SIG_IGN)
             print("granshear: %s: the batch stops as at a time limit (no new run; each run at its next sample)"
@@ -712,6 +754,8 @@ def main(argv=None):
         finally:
             for sig, h in old.items():
                 signal.signal(sig, h)
+            write_batch_end(a.results, asked_drain, stopped, limit_reset,
+                            None if limit_s is None else t_start + limit_s)
     if a.dry_run:
         return 0
     return 1 if summary(rows, a.results) else 0

@@ -151,6 +151,75 @@ def test_fit_sizes_to_the_time_left():
     assert campaign.fit(lines, secs, 2, None) == lines
 
 
+def test_slot_order_starts_the_longest_first_where_that_ends_no_later():
+    """A batch whose short lines come first leaves one slot idle beside the other's long last
+    line: longest first ends sooner; where it would end later the planned order stays."""
+    assert campaign.makespan([300.0, 300.0, 1200.0], 2) == 1500.0
+    assert campaign.slot_order([300.0, 300.0, 1200.0], 2) == [2, 0, 1]          # ends at 1200
+    assert campaign.slot_order([300.0, 300.0, 1200.0], 1) == [2, 0, 1]          # ties: longest first
+    rng = np.random.default_rng(3)
+    for _ in range(300):
+        secs = list(rng.choice([300.0, 600.0, 1300.0, 1400.0, 1500.0], size=rng.integers(1, 9)))
+        jobs = int(rng.integers(1, 4))
+        order = campaign.slot_order(secs, jobs)
+        assert sorted(order) == list(range(len(secs)))
+        assert campaign.makespan([secs[i] for i in order], jobs) <= campaign.makespan(secs, jobs)
+    # longest first is not always best: 3, 3, 2, 2, 2 ends at 7; this order puts 3 + 3 on one
+    # slot and 2 + 2 + 2 on the other, ending at 6, and is kept
+    assert campaign.makespan([3.0, 3.0, 2.0, 2.0, 2.0], 2) == 7.0
+    assert campaign.makespan([2.0, 3.0, 2.0, 3.0, 2.0], 2) == 6.0
+    assert campaign.slot_order([2.0, 3.0, 2.0, 3.0, 2.0], 2) == [0, 1, 2, 3, 4]
+
+
+def test_a_campaign_run_plans_again_when_its_batch_runs_out_of_lines(tmp_path, monkeypatch):
+    """campaign run: a batch whose every line completed early is followed by another, planned for
+    the time left, until nothing fits; no further batch after a drain, a stop signal, a line not
+    complete or a batch that added no row; a time_limit file's deadline holds for the next."""
+    import time
+    import run_batch
+    lines = [campaign.line(0.5, 0.1, "cohfrict", phi, 1) for phi in (0.62, 0.61, 0.60)]
+    res = str(tmp_path / "res")
+    os.makedirs(res)
+
+    def drive(ends, limit_s=3600.0):
+        """campaign.run with batch k ending as ends[k] = (rc, batch_end fields, rows added)."""
+        calls, batches, pending = [], list(ends), [0]
+
+        def plan(stages, results, jobs, left_s, engine):
+            calls.append(left_s)
+            n = len(batches)
+            return lines[:1] if n else [], [100.0] if n else [], lines[:n], [100.0] * n, "test"
+
+        def batch(cmd):
+            assert not os.path.exists(os.path.join(res, run_batch.END_FILE))     # the earlier one's removed
+            rc, end, pending[0] = batches.pop(0)
+            run_batch.write_batch_end(res, end.get("drained"), end.get("stopped"), end.get("limit_reset"),
+                                      end.get("deadline_s"))
+            return rc
+
+        def collect(results, engine="yade"):
+            added, pending[0] = ["row"] * pending[0], 0
+            return added
+
+        monkeypatch.setattr(campaign, "plan", plan)
+        monkeypatch.setattr(campaign.run_batch, "call_forwarding", batch)
+        monkeypatch.setattr(campaign, "collect", collect)
+        return campaign.run(res, [2], 2, limit_s, "lammps"), calls
+
+    rc, calls = drive([(0, {}, 1), (0, {}, 1)])
+    assert rc == 0 and len(calls) == 3 and calls[2] is not None and calls[0] >= calls[1] >= calls[2]
+    for end, rc_batch in (({"drained": True}, 0), ({"stopped": "SIGTERM"}, 0), ({}, 1)):
+        rc, calls = drive([(rc_batch, end, 1), (0, {}, 1)])
+        assert rc == rc_batch and len(calls) == 1, end
+    rc, calls = drive([(0, {}, 0), (0, {}, 1)])
+    assert len(calls) == 1                                     # added no row: it would run again
+    soon = time.time() + 60.0
+    rc, calls = drive([(0, {"limit_reset": True, "deadline_s": soon}, 1), (0, {}, 1)])
+    assert len(calls) == 3 and 0 < calls[1] <= 60.0
+    rc, calls = drive([(0, {}, 1), (0, {}, 1)], limit_s=None)
+    assert len(calls) == 1                                     # no limit: the one batch held every line
+
+
 def test_the_plans_estimates_are_the_lines_it_starts(tmp_path, monkeypatch):
     """The study table's estimates (run_batch --estimates) are each started line's own, also
     when the plan passed over a line that would be cut at the limit (LAMMPS)."""
