@@ -98,8 +98,10 @@ RUN_TABLE = os.path.join(HERE, "reference", "table5_runs.jsonl")
 # dashpots, so its mu_r 0 -> 0.1 effect is measured within one law at about a tenth of
 # cohfrict's cost here.  Beside it, as in YADE's STAGES (the rule of issue 19), eq. 5 on the own
 # spin with the paper's dashpots (granshear/lsd own_spin) at the paper's dt, the one it needs
-# (settings.LAMMPS_OWN_SPIN_DT_FRAC): 3.3 x the steps; each mu_s's own-spin series runs after
-# its default one, so that the two readings meet at mu_s 0.5 first.  Stage 3 (more seeds) is
+# (settings.LAMMPS_OWN_SPIN_DT_FRAC): 3.3 x the steps.  The default reading's series run at every
+# mu_s before the own-spin reading's: the two readings have met at mu_s 0.5 (and 0.3 begun), the
+# default's five series are issue 19's column, and the own-spin reading the screens put within
+# Table 5's noise is stage 7's, with the spring kept.  Stage 3 (more seeds) is
 # YADE's.  Stages 5 and 6 test readings of the mu_r 0 gap with no free constant (issue 20): 5,
 # Table 5's mu_s as the particle-particle friction at the paper's particle-wall share, 0.6 x its
 # mu_s (0.3 is stage 1's own series); 6, stage 1's column with the tangential spring kept on
@@ -178,9 +180,10 @@ def extra_seeds(rows, mu_r, law):
 def design(stages, rows=None, engine="yade"):
     """The campaign's lines for `stages`, in the order they run: whole series first, mu_s by
     mu_s, each mu_s's laws in turn (the two readings of eq. 5 side by side at the screen's mu_s
-    first).  The LAMMPS engine runs the series of LAMMPS_STAGES in that order, each from its
-    highest phi down: the jammed tau/sigma carries mu_i, so a series cut short still holds
-    most of it.
+    first).  The LAMMPS engine runs a stage's series law by law (LAMMPS_STAGES' order: the
+    default reading of eq. 5 at every mu_s, issue 19's column, before the own-spin reading's),
+    mu_s by mu_s, each from its highest phi down: the jammed tau/sigma carries mu_i, so a
+    series cut short still holds most of it.
 
     Returns
     -------
@@ -188,7 +191,7 @@ def design(stages, rows=None, engine="yade"):
         Validated lines.
     """
     if engine == "lammps":
-        ranked = [((st, rank, k, p["seed"] != 1, -p["phi"]), p) for st in sorted(stages)
+        ranked = [((st, k, rank, p["seed"] != 1, -p["phi"]), p) for st in sorted(stages)
                   for k, (mu_r, law, mus, setting) in enumerate(LAMMPS_STAGES.get(st, []))
                   for rank, mu_s in enumerate(mus) for p in series_lines(mu_s, mu_r, law, (1, 2), setting)]
         return [p for _, p in sorted(ranked, key=lambda t: t[0])]

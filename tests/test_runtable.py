@@ -406,7 +406,7 @@ def test_report_column_and_effects_on_synthetic_rows(tmp_path):
 
 def test_lammps_column_design_and_rows():
     """The LAMMPS engine runs stage 1's lines packed with frictvisco, the rolling stages'
-    packed with cohfrict: at each mu_s the default reading's series, then the own-spin
+    packed with cohfrict: the default reading's series at every mu_s, then the own-spin
     reading's at the paper's dt (no stage 3); its rows are the series of the engine's model,
     lammps_paper, not of the packing law."""
     lines = campaign.design([1], engine="lammps")
@@ -415,9 +415,9 @@ def test_lammps_column_design_and_rows():
     assert len(rolling) == 90
     default, own = (1 / 15, "elastic_plastic"), (0.02, "own_spin")
     assert [(p["mu_s"], p["dt_frac"], p["rolling_law"]) for p in rolling[::9]] == [
-        (m, *r) for m in campaign.MU_S for r in (default, own)]
+        (m, *r) for r in (default, own) for m in campaign.MU_S]
     assert {(p["mu_r"], p["contact_law"]) for p in rolling} == {(0.1, "cohfrict")}
-    assert [(p["mu_s"], p["phi"], p["seed"], p["rolling_law"]) for p in rolling[9:18]] == [
+    assert [(p["mu_s"], p["phi"], p["seed"], p["rolling_law"]) for p in rolling[45:54]] == [
         (0.5, phi, 1, "own_spin") for phi in (0.62, 0.61, 0.60, 0.59, 0.58, 0.57, 0.56)] + [
         (0.5, 0.62, 2, "own_spin"), (0.5, 0.61, 2, "own_spin")]
     assert len({P.run_name(p) for p in rolling}) == 90
