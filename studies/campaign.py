@@ -26,7 +26,9 @@ paper's particle-wall share of the friction taken for its particle-particle cont
 stage 6: stage 1's column with the tangential spring kept on sliding (tangential_spring=keep),
 and a stage 7: mu_r 0.1 with the spring kept and eq. 5 on the own spin, the one combination of
 readings the N 500 screens put within Table 5's noise at mu_r 0, at mu_r 0.1 and in the
-rolling effect together under sigma = p (docs/PAPER_COMPARISON.md).
+rolling effect together under sigma = p (docs/PAPER_COMPARISON.md), and a stage 8: the same
+readings at mu_r 0.2, the test of that combination on Table 5's third column, which no screen
+has seen.
 
 A complete run's row goes into the committed run table RUN_TABLE
 (granshear_analysis.runtable); a line that table holds is never run again.  `run` writes
@@ -120,7 +122,8 @@ LAMMPS_STAGES = {1: [(0.0, "frictvisco", MU_S, {})],
                  4: [(0.2, "cohfrict", MU_S, {}), (0.2, "cohfrict+own_spin", MU_S, LAMMPS_OWN_SPIN)],
                  5: [(0.0, "frictvisco", WALL_MU_S, {})],
                  6: [(0.0, "frictvisco", KEEP_MU_S, {"tangential_spring": "keep"})],
-                 7: [(0.1, "cohfrict+own_spin", KEEP_ROLLING_MU_S, dict(LAMMPS_OWN_SPIN, tangential_spring="keep"))]}
+                 7: [(0.1, "cohfrict+own_spin", KEEP_ROLLING_MU_S, dict(LAMMPS_OWN_SPIN, tangential_spring="keep"))],
+                 8: [(0.2, "cohfrict+own_spin", KEEP_ROLLING_MU_S, dict(LAMMPS_OWN_SPIN, tangential_spring="keep"))]}
 ALL_STAGES = sorted(set(YADE_STAGES) | set(LAMMPS_STAGES))
 ENGINES = {"yade": dict(table=RUN_TABLE, scene="lebc_shear.py", kind="lebc", results="reproduce",
                         checkpoints=run_batch.KEEPS_CHECKPOINTS["lebc"]),
@@ -722,8 +725,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
     stages = dict(type=lambda s: [int(x) for x in s.split(",")], default=[1],
-                  help="stages, comma separated (1 mu_r 0; 2 mu_r 0.1; 3 more seeds; 4 mu_r 0.2; 5, LAMMPS only:"
-                       " mu_r 0 at 0.6 x Table 5's mu_s)")
+                  help="stages, comma separated (1 mu_r 0; 2 mu_r 0.1; 3 more seeds; 4 mu_r 0.2; LAMMPS only: 5"
+                       " mu_r 0 at 0.6 x Table 5's mu_s, 6 mu_r 0 with the tangential spring kept, 7 and 8 mu_r"
+                       " 0.1 and 0.2 with the spring kept and eq. 5 on the own spin)")
     c = sub.add_parser("cost")
     c.add_argument("--stages", **dict(stages, default=ALL_STAGES))
     c.add_argument("--results", default=os.path.join(ROOT, "results", "reproduce"))

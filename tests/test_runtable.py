@@ -432,6 +432,11 @@ def test_lammps_column_design_and_rows():
         P.run_name(p) for p in rolling if p["rolling_law"] == "own_spin")
     assert [p["mu_s"] for p in keep_own[::9]] == [0.5, 0.3, 0.1, 0.7, 0.9]
     assert {rt.series_law(p, "lammps_paper") for p in keep_own} == {"lammps_paper+own_spin+keep"}
+    # stage 8: stage 7's at mu_r 0.2, its own lines
+    keep_own2 = campaign.design([8], engine="lammps")
+    assert [P.run_name(dict(p, mu_r=0.1)) for p in keep_own2] == [P.run_name(p) for p in keep_own]
+    assert {(p["mu_r"], p["strain_end"], rt.series_law(p, "lammps_paper")) for p in keep_own2} == {
+        (0.2, 8.0, "lammps_paper+own_spin+keep")}
     assert campaign.design([3], engine="lammps") == []
     both = campaign.design([2, 1], engine="lammps")
     assert both == lines + rolling                       # mu_r 0 first, whatever the order asked
