@@ -664,7 +664,8 @@ def local_throughput(folder, slowdown=None):
         rate = r.get("cost", {}).get("shear_particle_steps_per_s")
         if rate:
             law = cost_law(r["params"], r["contact"]["law"] if r.get("scene") == "lammps_shear" else None)
-            f = slowdown_at(slowdown, r["params"]["phi"], r["params"].get("mu_r")) if slowdown else 1.0
+            f = slowdown_at(slowdown, r["params"]["phi"], r["params"].get("mu_r"), r["params"].get("mu_s")) \
+                if slowdown else 1.0
             seen.setdefault(law, []).append(rate * f)
     return {law: float(np.median(v)) for law, v in seen.items()}
 
@@ -709,7 +710,7 @@ def committed_throughput(rows, cpu_model, slowdown=None):
 
         rate(law) = median over the law's rows on cpu_model of rate x f(phi),
 
-    f the phi_slowdown factor at each row's phi and mu_r (slowdown_at), as in local_throughput.  Where
+    f the phi_slowdown factor at each row's phi, mu_r and mu_s (slowdown_at), as in local_throughput.  Where
     a law's rows name the version of their engine's code (pair_version: build/lmp_granshear's
     pair, made faster at version 2), only the rows of its latest version count.  A law with no
     row on cpu_model takes its rate on each other model m that shares a law with this one,
@@ -751,7 +752,8 @@ def committed_throughput(rows, cpu_model, slowdown=None):
             keep = latest.isna() | (r.pair_version == latest)
             r, key = r[keep], key[keep]
         mu_r = r["mu_r"] if "mu_r" in r else pd.Series(0.0, index=r.index)
-        f = pd.Series([slowdown_at(slowdown, phi, m) for phi, m in zip(r.phi, mu_r)], index=r.index,
+        mu_s = r["mu_s"] if "mu_s" in r else pd.Series(None, index=r.index, dtype=float)
+        f = pd.Series([slowdown_at(slowdown, phi, m, ms) for phi, m, ms in zip(r.phi, mu_r, mu_s)], index=r.index,
                       dtype=float) if slowdown else 1.0
         typical = (r.particle_steps_per_s * f).groupby(key).median()
         at_phi = r.particle_steps_per_s.groupby([key, r.phi.round(4)]).median()
@@ -803,6 +805,13 @@ def phi_slowdown(rows, iterations=20):
 
     each class's f normalised to a median of 1 over its phi measured.  An estimate is then
     work f(class, phi) / base, base from local_throughput(folder, slowdown) or a benchmark.
+    Where a class has rows at more than one mu_s, each mu_s has its own factors too, at the phi
+    it has rows at (the same base, the same normalisation):
+
+        f(class, mu_s, phi) = median over the class's rows at (mu_s, phi) of base / rate,
+
+    since the cell jams at a phi that falls with the friction: at mu_s 0.1 and mu_r 0.1 the
+    runs at phi 0.56-0.58 flow and took a third of the class's time there (LAMMPS, stage 7).
 
     Parameters
     ----------
@@ -814,7 +823,8 @@ def phi_slowdown(rows, iterations=20):
     Returns
     -------
     dict
-        {class: {phi: f}} for the classes with rows; slowdown_at() looks a run up.
+        {class: {phi: f}} for the classes with rows, and {mu_s_shape_key(class, mu_s): {phi:
+        f}} where a class has rows at several mu_s; slowdown_at() looks a run up.
     """
     if rows is None or not len(rows):
         return {}
@@ -832,27 +842,47 @@ def phi_slowdown(rows, iterations=20):
     out = {}
     for (klass, phi), v in f_at.items():
         out.setdefault(klass, {})[float(phi)] = float(v)
-    return {k: {phi: v / float(np.median(list(shape.values()))) for phi, v in shape.items()}
-            for k, shape in out.items()}
+    norm = {k: float(np.median(list(shape.values()))) for k, shape in out.items()}
+    out = {k: {phi: v / norm[k] for phi, v in shape.items()} for k, shape in out.items()}
+    if "mu_s" in r and r.mu_s.notna().all():
+        base = (rate * f).groupby(keys).transform("median")
+        r = r.assign(mu_s=r.mu_s.round(4))
+        several = r.groupby("klass").mu_s.nunique()
+        for (klass, mu_s, phi), v in (base / rate).groupby([r.klass, r.mu_s, r.phi]).median().items():
+            if several[klass] > 1:
+                out.setdefault(mu_s_shape_key(klass, mu_s), {})[float(phi)] = float(v) / norm[klass]
+    return out
 
 
-def slowdown_at(slowdown, phi, mu_r=0.0, reach=0.015):
-    """The factor of phi_slowdown at `phi` for a run of `mu_r` (its slowdown_class's shape,
-    the same for every law of the class): that phi's, else the nearest phi's within `reach`,
-    else 1 (1 too where the class has no rows).
+def mu_s_shape_key(klass, mu_s):
+    """phi_slowdown's key of one mu_s's factors in a class: "mu_r > 0 at mu_s 0.1"."""
+    return "%s at mu_s %g" % (klass, float(mu_s))
+
+
+def slowdown_at(slowdown, phi, mu_r=0.0, mu_s=None, reach=0.015):
+    """The factor of phi_slowdown at `phi` for a run of `mu_r` and `mu_s`: its mu_s's own
+    factor at that phi where the rows have one, else its slowdown_class's shape (the same for
+    every law of the class): that phi's, else the nearest phi's within `reach`, else 1 (1 too
+    where the class has no rows).
 
     Parameters
     ----------
     slowdown : dict
         phi_slowdown's factors.
-    phi, mu_r, reach : float
+    phi, mu_r : float
+    mu_s : float or None
+        None: the class's shape only.
+    reach : float
 
     Returns
     -------
     float
     """
-    shape = (slowdown or {}).get(slowdown_class(mu_r), {})
-    phi = round(float(phi), 4)
+    slowdown, klass, phi = slowdown or {}, slowdown_class(mu_r), round(float(phi), 4)
+    own = slowdown.get(mu_s_shape_key(klass, mu_s), {}) if mu_s is not None and math.isfinite(float(mu_s)) else {}
+    if phi in own:
+        return own[phi]
+    shape = slowdown.get(klass, {})
     near = min(shape, key=lambda f: abs(f - phi), default=None)
     return shape[near] if near is not None and abs(near - phi) <= reach + 1e-9 else 1.0
 

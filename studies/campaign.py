@@ -225,7 +225,7 @@ def missing(lines, held):
 def estimate_s(p, throughput, done=0.0, engine="yade", slowdown=None, overhead=None):
     """Estimated wall seconds of one run at this machine's throughput (particle-steps/s of
     its law, or LAMMPS's), what is left of it if a checkpoint holds `done` of its shear,
-    times the committed rows' slowdown at its phi and mu_r (runtable.phi_slowdown; 1 where none),
+    times the committed rows' slowdown at its phi, mu_r and mu_s (runtable.phi_slowdown; 1 where none),
     and a whole run times its law's measured overhead (runtable.wall_overhead: the packing and
     set-up; 1 where none, and for a resumed run, which does not pack).
 
@@ -236,7 +236,8 @@ def estimate_s(p, throughput, done=0.0, engine="yade", slowdown=None, overhead=N
     """
     steps = profiles.steps(p) if not done else P.shear_schedule(p, P.contact_values(p)["dt_s"])[0] * (1 - done)
     law = runtable.cost_law(p, "lammps_paper" if engine == "lammps" else None)
-    factor = runtable.slowdown_at(slowdown, p["phi"], p["mu_r"]) * (1.0 if done else (overhead or {}).get(law, 1.0))
+    factor = runtable.slowdown_at(slowdown, p["phi"], p["mu_r"], p["mu_s"]) * \
+        (1.0 if done else (overhead or {}).get(law, 1.0))
     return steps * p["N"] / model_rate(throughput, law) * factor
 
 
@@ -532,9 +533,9 @@ def cost_lines(stages, results, jobs):
     out.append("throughput: " + source)
     out += ["%s overhead: %s" % (e, overhead_factors(o)) for e, o in sorted(over.items()) if overhead_factors(o)]
     if yade_slow:
-        out.append("slowdown by phi (committed rows, every law of a class, runtable.phi_slowdown): " + "; ".join(
+        out.append("slowdown by phi (committed rows, every law of a class; each mu_s its own where it ran, runtable.phi_slowdown): " + "; ".join(
             "%s: %s" % (k, ", ".join("%.2f x%.2f" % kv for kv in sorted(shape.items())))
-            for k, shape in sorted(yade_slow.items())))
+            for k, shape in sorted(yade_slow.items()) if k in runtable.SLOWDOWN_CLASSES))
     return out
 
 

@@ -563,6 +563,34 @@ def test_phi_slowdown_has_a_shape_of_its_own_with_rolling_resistance():
         campaign.profiles.steps(p) * p["N"] / 0.55 * 1.1 / 1.2)
 
 
+def test_phi_slowdown_gives_a_mu_s_its_own_factors_where_its_rows_flow():
+    """At mu_s 0.1 the cell still flows at phi 0.56 where mu_s 0.5 has jammed: its runs there
+    take a third of the class's time.  That mu_s gets its own factor at the phi it was run at;
+    another phi, or a mu_s without rows, takes the class's shape; a class run at one mu_s only
+    has no factors of its own mu_s."""
+    import pandas as pd
+    shape = {0.56: 1.0, 0.58: 1.0, 0.60: 1.0}
+    rows = pd.DataFrame([dict(contact_law=law, mu_r=0.1, rolling_law="elastic_plastic", mu_s=mu_s, phi=phi,
+                              cpu_model="c", particle_steps_per_s=rate * (3.0 if (mu_s, phi) == (0.1, 0.56) else 1.0))
+                         for law, rate in (("cohfrict", 2.0), ("lammps_paper", 4.0))
+                         for mu_s in (0.5, 0.3, 0.1) for phi in shape])
+    slow = rt.phi_slowdown(rows)
+    assert set(slow) == {"mu_r > 0"} | {rt.mu_s_shape_key("mu_r > 0", m) for m in (0.5, 0.3, 0.1)}
+    assert [rt.slowdown_at(slow, phi, 0.1) for phi in shape] == pytest.approx([1.0, 1.0, 1.0])
+    assert rt.slowdown_at(slow, 0.56, 0.1, 0.1) == pytest.approx(1 / 3)
+    assert rt.slowdown_at(slow, 0.58, 0.1, 0.1) == pytest.approx(1.0)
+    assert rt.slowdown_at(slow, 0.57, 0.1, 0.1) == pytest.approx(1.0)        # not run there: the class's
+    assert rt.slowdown_at(slow, 0.56, 0.1, 0.7) == pytest.approx(1.0)        # a mu_s without rows
+    assert rt.slowdown_at(slow, 0.56, 0.0, 0.1) == 1.0                       # another class
+    assert set(rt.phi_slowdown(rows[rows.mu_s == 0.5])) == {"mu_r > 0"}
+    # a typical run of each law is the same with the mu_s factors as without the flowing runs
+    assert rt.committed_throughput(rows, "c", slow) == pytest.approx(
+        rt.committed_throughput(rows[(rows.mu_s != 0.1) | (rows.phi != 0.56)], "c", slow))
+    p = campaign.line(0.1, 0.1, "cohfrict", 0.56, 1)
+    assert campaign.estimate_s(p, {"cohfrict": 2.0}, 0.0, "yade", slow) == pytest.approx(
+        campaign.profiles.steps(p) * p["N"] / 2.0 / 3)
+
+
 def test_a_law_measured_only_where_the_cell_flows_is_not_taken_for_fast_everywhere(tmp_path):
     """cohfrict measured only at phi 0.56, twice as fast as frictvisco there: its estimate at
     the jammed phi 0.60 is half frictvisco's measured time there, not a quarter (the rate
