@@ -533,7 +533,8 @@ def cost_lines(stages, results, jobs):
     out.append("throughput: " + source)
     out += ["%s overhead: %s" % (e, overhead_factors(o)) for e, o in sorted(over.items()) if overhead_factors(o)]
     if yade_slow:
-        out.append("slowdown by phi (committed rows, every law of a class; each mu_s its own where it ran, runtable.phi_slowdown): " + "; ".join(
+        out.append("slowdown by phi (committed rows, every law of a class; each mu_s its own where it ran,"
+                   " runtable.phi_slowdown): " + "; ".join(
             "%s: %s" % (k, ", ".join("%.2f x%.2f" % kv for kv in sorted(shape.items())))
             for k, shape in sorted(yade_slow.items()) if k in runtable.SLOWDOWN_CLASSES))
     return out
