@@ -283,17 +283,21 @@ def makespan(seconds, jobs):
     return max(slots)
 
 
-def slot_order(seconds, jobs):
-    """The order to start lines of estimated `seconds` in: longest first (so that the batch's
-    last lines are short and no slot idles long beside the other's last line) where that ends
-    no later than the planned order, else the planned order.
+def slot_order(seconds, jobs, groups=None):
+    """The order to start lines of estimated `seconds` in: longest first within each of the
+    plan's groups (`groups[i]`, e.g. a line's series law; the groups in their planned order,
+    so that where the pace runs behind and the last lines are not started, those are the
+    lowest priority's), so that the batch's last lines are short and no slot idles long beside
+    the other's last line; where that would end later than the planned order, the planned one.
 
     Returns
     -------
     list of int
         Indices into `seconds`.
     """
-    longest = sorted(range(len(seconds)), key=lambda i: -seconds[i])
+    groups = [0] * len(seconds) if groups is None else list(groups)
+    rank = {g: k for k, g in reversed(list(enumerate(groups)))}
+    longest = sorted(range(len(seconds)), key=lambda i: (rank[groups[i]], -seconds[i]))
     planned = list(range(len(seconds)))
     return longest if makespan([seconds[i] for i in longest], jobs) <= makespan(seconds, jobs) else planned
 
@@ -404,7 +408,8 @@ def plan(stages, results, jobs, time_left_s, engine="yade"):
     """(lines to run now, their estimated seconds, every line still missing, theirs, throughput
     source): what the engine's run table lacks for `stages`, resumed runs first (their
     checkpoints are here), sized to the time (fit); where the engine keeps no checkpoint (so
-    every line planned fits whole), started longest first where that ends no later (slot_order).
+    every line planned fits whole), each series law's lines started longest first where that
+    ends no later (slot_order).
 
     Returns
     -------
@@ -422,7 +427,8 @@ def plan(stages, results, jobs, time_left_s, engine="yade"):
     secs, source = line_seconds_here(todo, results, engine, yade_rows, done)
     now = fit(range(len(todo)), secs, jobs, time_left_s, partial=ENGINES[engine]["checkpoints"])
     if time_left_s is not None and not ENGINES[engine]["checkpoints"]:
-        now = [now[k] for k in slot_order([secs[i] for i in now], jobs)]
+        law = [runtable.series_law(todo[i], "lammps_paper" if engine == "lammps" else None) for i in now]
+        now = [now[k] for k in slot_order([secs[i] for i in now], jobs, law)]
     return [todo[i] for i in now], [secs[i] for i in now], todo, secs, source
 
 

@@ -169,6 +169,10 @@ def test_slot_order_starts_the_longest_first_where_that_ends_no_later():
     assert campaign.makespan([3.0, 3.0, 2.0, 2.0, 2.0], 2) == 7.0
     assert campaign.makespan([2.0, 3.0, 2.0, 3.0, 2.0], 2) == 6.0
     assert campaign.slot_order([2.0, 3.0, 2.0, 3.0, 2.0], 2) == [0, 1, 2, 3, 4]
+    # longest first within each group, the groups in their planned order: a lower priority's
+    # long lines do not start before a higher one's short ones (the pace guard drops the last)
+    assert campaign.slot_order([300.0, 1200.0, 2400.0, 2000.0], 2, ["a", "a", "b", "b"]) == [1, 0, 2, 3]
+    assert campaign.slot_order([300.0, 1200.0, 2400.0, 2000.0], 2) == [2, 3, 1, 0]
 
 
 def test_a_campaign_run_plans_again_when_its_batch_runs_out_of_lines(tmp_path, monkeypatch):
