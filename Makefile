@@ -177,14 +177,16 @@ reproduce-lammps: | setup setup-lammps
 ##              clean worktree of HEAD, collects the rows, writes docs/PAPER_COMPARISON.md;
 ##              SCENE=lammps: its readings in LAMMPS with the paper's dashpots (LAMMPS_VARIANTS,
 ##              into attribution_lammps_runs.jsonl); VARIANTS=a,b: only those variants (default: every
-##              one of the engine)
+##              one of the engine); TO_TARGET=1: each variant short of the SE target to the seeds its
+##              measured scatter needs (one without rows to SEEDS)
 SEEDS ?= 1,2
 VARIANTS ?=
+TO_TARGET ?=
 ATTRIBUTION_ENGINE := $(if $(filter lammps,$(SCENE)),lammps,yade)
 ATTRIBUTION_DIR := $(RESULTS)/attribution$(if $(filter lammps,$(SCENE)),_lammps)
 attribution: | setup $(if $(filter lammps,$(SCENE)),setup-lammps)
 	$(PYTHON) studies/attribution.py table $(ATTRIBUTION_DIR)/study.table --seeds $(SEEDS) --engine $(ATTRIBUTION_ENGINE) \
-	  $(if $(VARIANTS),--variants $(VARIANTS))
+	  $(if $(VARIANTS),--variants $(VARIANTS)) $(if $(TO_TARGET),--to-target)
 	-$(PYTHON) studies/run_batch.py $(ATTRIBUTION_DIR)/study.table $(ATTRIBUTION_DIR) --jobs $(JOBS) --pinned $(LIMIT) \
 	  --estimates $(ATTRIBUTION_DIR)/study.estimates.json \
 	  $(if $(filter lammps,$(SCENE)),--scene $(SCRIPT) --scene-kind lammps)

@@ -129,6 +129,45 @@ def analyse(rows, variants=VARIANTS, base="base", compared_with=None):
     return t.merge(paired, on="variant", how="left")
 
 
+def screen_analysis(engine="yade"):
+    """analyse of one engine's committed screen rows (the LAMMPS readings' with "lammps").
+
+    Returns
+    -------
+    DataFrame
+    """
+    if engine == "lammps":
+        return analyse(rows_with_variant(LAMMPS_RUN_TABLE, lammps_design_index()), LAMMPS_VARIANTS, LAMMPS_BASE,
+                       LAMMPS_COMPARED_WITH)
+    return analyse(rows_with_variant())
+
+
+def seeds_to_target(analysis, variants, seeds):
+    """{variant: its seeds}: each of `variants` with rows whose SE(mu_i) is above SE_TARGET
+    gets seeds 1 to its seeds_to_target (at least 2, so that a variant of one seed measures
+    its scatter); one without rows gets `seeds`; one at its target none.
+
+    Parameters
+    ----------
+    analysis : DataFrame
+        analyse's (or screen_analysis's).
+    variants : list of str
+    seeds : list of int
+
+    Returns
+    -------
+    dict
+    """
+    an = analysis.set_index("variant") if len(analysis) else pd.DataFrame()
+    out = {}
+    for v in variants:
+        if v not in an.index:
+            out[v] = list(seeds)
+        elif not an.loc[v, "meets_se_target"]:
+            out[v] = list(range(1, max(int(an.loc[v, "seeds_to_target"]), 2) + 1))
+    return out
+
+
 def screens_under(normal):
     """The YADE screen's and the LAMMPS screen's analyse with sigma read as `normal` ("s_zz" or
     "p"), every row's tau and sigma from its committed blocks over its main window
@@ -225,6 +264,9 @@ def main(argv=None):
     t.add_argument("path", help="the yade-batch table to write; its lines' estimated seconds go beside it (PATH without its suffix + .estimates.json)")
     t.add_argument("--seeds", default="1,2")
     t.add_argument("--variants", default=None, help="comma-separated (default: every variant of the engine)")
+    t.add_argument("--to-target", action="store_true", help="each variant short of the SE target (%g on mu_i) to"
+                   " the seeds its measured scatter needs (seeds_to_target), a variant without rows to --seeds;"
+                   " a variant at its target none" % SE_TARGET)
     t.add_argument("--engine", choices=("yade", "lammps"), default="yade",
                    help="lammps: the readings in LAMMPS (LAMMPS_VARIANTS), for lammps_shear.py")
     k = sub.add_parser("collect")
@@ -247,7 +289,12 @@ def main(argv=None):
             print("granshear: %s; nothing was written" % exc)
             return 2
         held = runtable.held_keys(runtable.read(table))
-        lines = [p for _, p in design(seeds, wanted) if P.run_name(p) not in held]
+        per = seeds_to_target(screen_analysis(a.engine), wanted, seeds) if a.to_target else {v: seeds for v in wanted}
+        if a.to_target:
+            print("granshear: to the SE target (%g on mu_i): %s" % (SE_TARGET, "; ".join(
+                "%s seeds 1-%d" % (v, max(ss)) for v, ss in per.items()) or "every variant named is at it"))
+        top = max([max(ss) for ss in per.values()] + [1])
+        lines = [p for v, p in design(range(1, top + 1), list(per)) if p["seed"] in per[v] and P.run_name(p) not in held]
         cols = sorted(set().union(*[set(dict(dict(SETTING, **BASE), **known[v][2])) for v in known])) + ["phi", "seed"]
         profiles.write_lines(a.path, lines, cols, "granshear attribution screen (studies/attribution.py): what %s lacks"
                              % os.path.relpath(table, ROOT))
@@ -312,9 +359,7 @@ def write_doc(out=DOC):
         return float(m.mu_i.iloc[0]) if len(m) else None
     p1, p0 = paper_mu_i(BASE["mu_r"]), paper_mu_i(0.0)
     screen = rows_with_variant()
-    an = analyse(screen)
-    an_lmp = analyse(rows_with_variant(LAMMPS_RUN_TABLE, lammps_design_index()), LAMMPS_VARIANTS, LAMMPS_BASE,
-                     LAMMPS_COMPARED_WITH)
+    an, an_lmp = analyse(screen), screen_analysis("lammps")
     readings, readings_text, readings_sigma = None, "", None
     ref = col[(col.mu_s == SETTING["mu_s"]) & (col.mu_r == 0) & (col.contact_law == "frictvisco")] if len(col) else col
     if len(ref) and p1 is not None and p0 is not None and {0.0, BASE["mu_r"]} <= set(rel):

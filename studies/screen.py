@@ -99,7 +99,7 @@ def design(seeds=(1, 2), variants=tuple(VARIANTS)):
     return [(v, line(v, phi, s)) for s in seeds for v in variants for phi in PHI]
 
 
-def design_index(seeds=range(1, 11)):
+def design_index(seeds=range(1, 21)):
     """{run name: (variant, params)} of the screen's possible lines.
 
     Returns
@@ -109,7 +109,7 @@ def design_index(seeds=range(1, 11)):
     return {P.run_name(p): (v, p) for v, p in design(seeds)}
 
 
-def lammps_design_index(seeds=range(1, 11)):
+def lammps_design_index(seeds=range(1, 21)):
     """{run name: (variant, params)} of the LAMMPS readings' possible lines.
 
     Returns

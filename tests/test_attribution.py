@@ -526,6 +526,28 @@ def test_the_screens_table_comes_with_its_lines_estimates(tmp_path, capsys):
     assert "unknown nope" in capsys.readouterr().out
 
 
+def test_a_screen_short_of_its_target_is_topped_up_to_the_seeds_its_scatter_needs(tmp_path, capsys, monkeypatch):
+    """--to-target: a variant whose SE(mu_i) is above SE_TARGET gets seeds 1 to its
+    seeds_to_target (n (SE / target)^2 rounded up, at least 2); one at its target none; one
+    without rows the --seeds given; the table holds only the lines its run table lacks."""
+    an = pd.DataFrame({"variant": ["base", "R/2", "poly5"], "meets_se_target": [True, False, False],
+                       "seeds": [3, 3, 1], "seeds_to_target": [3, 7, 1]})
+    got = attribution.seeds_to_target(an, ["base", "R/2", "poly5", "kr10"], [1, 2])
+    assert got == {"R/2": list(range(1, 8)), "poly5": [1, 2], "kr10": [1, 2]}
+    assert attribution.seeds_to_target(an.iloc[:0], ["base"], [4]) == {"base": [4]}
+    import screen
+    an = attribution.analyse(screen_rows(tmp_path, {"base": 0.45, "R/2": 0.45}))
+    monkeypatch.setattr(attribution, "screen_analysis", lambda engine="yade": an.assign(
+        meets_se_target=an.variant != "R/2", seeds_to_target=np.where(an.variant == "R/2", 5, an.seeds)))
+    path = tmp_path / "study.table"
+    assert attribution.main(["table", str(path), "--variants", "base,R/2", "--to-target"]) == 0
+    assert "to the SE target (0.01 on mu_i): R/2 seeds 1-5" in capsys.readouterr().out
+    held = rt.held_keys(rt.read(attribution.RUN_TABLE))
+    assert {(p["seed"], p["phi"]) for _, _, p in P.check_table(str(path))} == {
+        (s, phi) for s in range(1, 6) for phi in attribution.PHI
+        if P.run_name(screen.line("R/2", phi, s)) not in held}
+
+
 def test_phi_c_rolling_against_hand_values():
     """A reading with a transition at 0.583 +- 0.002 (Table 4 0.585, its own mu_r 0 at 0.586
     +- 0.0015): z = -0.002 / hypot(0.002, 0.0005/sqrt(3)), d_phi_c -0.003 +- 0.0025; one whose
