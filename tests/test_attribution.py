@@ -548,6 +548,28 @@ def test_a_screen_short_of_its_target_is_topped_up_to_the_seeds_its_scatter_need
         if P.run_name(screen.line("R/2", phi, s)) not in held}
 
 
+def test_the_column_beside_table5_against_hand_values():
+    """The page's first table: per Table 5 mu_s the paper's value with its noise and each law's
+    whole series with z = (ours - paper) / sqrt(SE^2 + SE_paper^2); a short series, or a mu_s
+    Table 5 lacks, is left out."""
+    paper = paper_tables.table5()
+    series = pd.DataFrame([
+        dict(mu_s=0.5, mu_r=0.0, contact_law="lammps_paper", n_phi=7, mu_i=0.366, mu_i_se=0.003, mu_i_se_paper=0.004),
+        dict(mu_s=0.3, mu_r=0.0, contact_law="lammps_paper", n_phi=5, mu_i=0.300, mu_i_se=0.003, mu_i_se_paper=0.004),
+        dict(mu_s=0.42, mu_r=0.0, contact_law="lammps_paper", n_phi=7, mu_i=0.35, mu_i_se=0.003, mu_i_se_paper=0.004),
+        dict(mu_s=0.5, mu_r=0.1, contact_law="lammps_paper+own_spin", n_phi=7, mu_i=0.362 - 0.012, mu_i_se=0.009,
+             mu_i_se_paper=0.012)])
+    t = attribution_report.column_beside_table5(series, paper).set_index("mu_s")
+    assert list(t.index) == [0.1, 0.3, 0.5, 0.7, 0.9]
+    assert list(t.columns) == ["mu_r 0: Table 5", "mu_r 0: lammps_paper", "mu_r 0.1: Table 5",
+                               "mu_r 0.1: lammps_paper+own_spin"]
+    assert t.loc[0.5, "mu_r 0: Table 5"] == "0.340 +- 0.004" and t.loc[0.3, "mu_r 0: Table 5"] == "0.307"
+    assert t.loc[0.5, "mu_r 0: lammps_paper"] == "0.3660 +- 0.0030 (z +%.1f)" % (0.026 / math.hypot(0.003, 0.004))
+    assert t.loc[0.3, "mu_r 0: lammps_paper"] == ""                       # five phi: not the estimand
+    assert t.loc[0.5, "mu_r 0.1: lammps_paper+own_spin"] == "0.3500 +- 0.0090 (z -0.8)"   # -0.012 / 0.015
+    assert attribution_report.column_beside_table5(series.iloc[:0], paper).empty
+
+
 def test_phi_c_rolling_against_hand_values():
     """A reading with a transition at 0.583 +- 0.002 (Table 4 0.585, its own mu_r 0 at 0.586
     +- 0.0015): z = -0.002 / hypot(0.002, 0.0005/sqrt(3)), d_phi_c -0.003 +- 0.0025; one whose
