@@ -67,6 +67,48 @@ def paper_column(col, paper, gamma=100.0, n_phi_full=7):
     return m
 
 
+def column_beside_table5(series, paper, gamma=100.0, n_phi_full=7):
+    """Table 5's column at `gamma` beside every law's whole series: one row per Table 5 mu_s,
+    per mu_r the paper's mu_i with its likely noise, then each law's mu_i +- SE and its z
+    against the paper (paper_column: z = (ours - paper) / sqrt(SE^2 + SE_paper^2)).
+
+    Parameters
+    ----------
+    series : DataFrame
+        runtable.column's series of every engine (contact_law the series' model).
+    paper : DataFrame
+        Table 5.
+    gamma : float
+    n_phi_full : int
+        The filling fractions of a whole series; shorter ones are left out.
+
+    Returns
+    -------
+    DataFrame
+        Columns mu_s, then per mu_r "mu_r R: Table 5" and "mu_r R: <law>", each a text cell
+        "0.3658 +- 0.0009 (z +10.6)"; blank where a law has no whole series at that mu_s.
+    """
+    if series is None or not len(series):
+        return pd.DataFrame()
+    m = paper_column(series, paper, gamma, n_phi_full)
+    m = m[m.complete & m.mu_i_paper.notna()]
+    pub = paper[np.isclose(paper.gamma_1_s, gamma)]
+    out = pd.DataFrame({"mu_s": sorted(set(pub.mu_s))})
+    for mu_r in sorted(set(m.mu_r)):
+        at = m[m.mu_r == mu_r]
+        noise = at.groupby("mu_s").mu_i_se_paper.median()
+        ref = pub[pub.mu_r == mu_r].set_index("mu_s").mu_i
+        out["mu_r %g: Table 5" % mu_r] = [
+            "%.3f +- %.3f" % (ref[v], noise[v]) if v in noise.index else "%.3f" % ref[v] if v in ref.index else ""
+            for v in out.mu_s]
+        for law in sorted(set(at.contact_law), key=lambda law: (len(law), law)):
+            g = at[at.contact_law == law].set_index("mu_s")
+            out["mu_r %g: %s" % (mu_r, law)] = [
+                "%.4f +- %.4f (z %+.1f)" % (g.mu_i[v], g.mu_i_se[v], g.z[v]) if v in g.index else ""
+                for v in out.mu_s]
+    return out
+
+
 def _pair(a, b, what, setting, pa=None, pb=None, sea_p=None, seb_p=None):
     """One effect b - a with its SE and z; the paper's effect pb - pa beside it, with the
     z of ours against the paper's (both noises)."""
@@ -401,6 +443,11 @@ def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), so
                                "scatter_from") if c in pc]]
         done = progress(pc, paper, begun=rows[["contact_law", "mu_r", "mu_s"]].drop_duplicates().itertuples(
             index=False)) if "meets_target" in pc else pd.DataFrame()
+        beside = column_beside_table5(col, paper, n_phi_full=n_phi_full)
+        if len(beside):
+            md += ["## Table 5 beside every law's whole series", "", "mu_i +- its SE (z against Table 5 counting "
+                   "the paper's likely noise, the +- beside its value); the laws are described under the column.",
+                   "", _md(beside), ""]
         if len(done):
             md += ["## Progress", "", "Table 5's mu_s at each (law, mu_r): whole series (%d phi) at their SE target, "
                    "whole but short of it, begun, not begun." % n_phi_full, "", _md(done), ""]

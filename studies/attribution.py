@@ -334,7 +334,7 @@ def write_doc(out=DOC):
         attribution_report.write's summary line.
     """
     import campaign
-    from granshear_analysis import attribution_report, plots
+    from granshear_analysis import attribution_report, campaign_report, plots
     camp = runtable.read(campaign.RUN_TABLE)
     lmp = runtable.read(campaign.ENGINES["lammps"]["table"])
     rel = campaign.paper_rel_sd()
@@ -415,7 +415,7 @@ def write_doc(out=DOC):
         stress=stress_readings(camp),
         stress_source="%s, %d runs" % (os.path.relpath(campaign.RUN_TABLE, ROOT), len(camp)),
         law_rows=laws, campaign_col=col[cols_camp] if len(col) else col, paper_mu_i=p1,
-        table5_column=attribution_report.column_beside_table5(series, paper, SETTING["gamma"], len(campaign.PHI)),
+        table5_column=campaign_report.column_beside_table5(series, paper, SETTING["gamma"], len(campaign.PHI)),
         order=attribution_report.order_rows(order),
         rate_unit=attribution_report.rate_unit_reading(camp, paper, {
             phi: P.cell_side(2000, phi) for phi in campaign.PHI}) if len(camp) else None,

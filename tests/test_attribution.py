@@ -10,7 +10,7 @@ import pytest
 
 import attribution
 import parameters as P
-from granshear_analysis import attribution_report, paper as paper_tables, plots, runtable as rt
+from granshear_analysis import attribution_report, campaign_report, paper as paper_tables, plots, runtable as rt
 from test_runtable import fake_result
 
 
@@ -559,7 +559,7 @@ def test_the_column_beside_table5_against_hand_values():
         dict(mu_s=0.42, mu_r=0.0, contact_law="lammps_paper", n_phi=7, mu_i=0.35, mu_i_se=0.003, mu_i_se_paper=0.004),
         dict(mu_s=0.5, mu_r=0.1, contact_law="lammps_paper+own_spin", n_phi=7, mu_i=0.362 - 0.012, mu_i_se=0.009,
              mu_i_se_paper=0.012)])
-    t = attribution_report.column_beside_table5(series, paper).set_index("mu_s")
+    t = campaign_report.column_beside_table5(series, paper).set_index("mu_s")
     assert list(t.index) == [0.1, 0.3, 0.5, 0.7, 0.9]
     assert list(t.columns) == ["mu_r 0: Table 5", "mu_r 0: lammps_paper", "mu_r 0.1: Table 5",
                                "mu_r 0.1: lammps_paper+own_spin"]
@@ -567,7 +567,7 @@ def test_the_column_beside_table5_against_hand_values():
     assert t.loc[0.5, "mu_r 0: lammps_paper"] == "0.3660 +- 0.0030 (z +%.1f)" % (0.026 / math.hypot(0.003, 0.004))
     assert t.loc[0.3, "mu_r 0: lammps_paper"] == ""                       # five phi: not the estimand
     assert t.loc[0.5, "mu_r 0.1: lammps_paper+own_spin"] == "0.3500 +- 0.0090 (z -0.8)"   # -0.012 / 0.015
-    assert attribution_report.column_beside_table5(series.iloc[:0], paper).empty
+    assert campaign_report.column_beside_table5(series.iloc[:0], paper).empty
 
 
 def test_phi_c_rolling_against_hand_values():
