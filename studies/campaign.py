@@ -676,7 +676,7 @@ def run(results, stages, jobs, time_limit_s, engine="yade"):
     (its estimates are 1.3 x to spare, and a LAMMPS line that does not fit is passed over)
     does not leave the cores idle to the limit.  Another batch starts only after one whose
     every line completed, that added rows, and that no drain file or stop signal wound down
-    (run_batch's batch_end.json); a time_limit file's new deadline holds for the batches after.
+    (run_batch's batch_end); a time_limit file's new deadline holds for the batches after.
 
     Returns
     -------

@@ -31,7 +31,7 @@
 6. yade-batch exits 0 even when jobs fail, so the outcome comes from the result files: a
    summary of done, failed (with the reason) and missing lines; the exit status is 1 if
    any line is not complete.
-7. RESULTS_DIR/batch_end.json says how the batch ended (a drain asked, a stop signal, its
+7. RESULTS_DIR/batch_end says how the batch ended (a drain asked, a stop signal, its
    deadline and whether a time_limit file set it): the campaign starts another batch only
    after one that ran out of lines.
 """
@@ -262,11 +262,11 @@ def take_time_limit(results_dir):
         return None
 
 
-END_FILE = "batch_end.json"  # RESULTS_DIR/batch_end.json: how the last batch ended, for an outer driver
+END_FILE = "batch_end"  # RESULTS_DIR/batch_end: how the last batch ended, for an outer driver
 
 
 def write_batch_end(results_dir, drained, stopped, limit_reset, deadline_s):
-    """RESULTS_DIR/batch_end.json, written atomically at the batch's end: whether a drain file
+    """RESULTS_DIR/batch_end, written atomically at the batch's end: whether a drain file
     wound it down (`drained`), the stop signal that ended it (`stopped`, or None), and its
     deadline in epoch seconds (`deadline_s`, None without a time limit) with whether a
     time_limit file set it (`limit_reset`).  The campaign reads it (read_batch_end) to start
@@ -283,7 +283,7 @@ def write_batch_end(results_dir, drained, stopped, limit_reset, deadline_s):
 
 
 def read_batch_end(results_dir):
-    """RESULTS_DIR/batch_end.json as a dict ({} where it is missing or unreadable).
+    """RESULTS_DIR/batch_end as a dict ({} where it is missing or unreadable).
 
     Returns
     -------

@@ -131,7 +131,7 @@ def test_a_time_limit_file_sets_the_limit_anew_from_the_batch_start(tmp_path):
     for k in range(2):
         assert json.loads((res / ("long%d.json" % k)).read_text())["status"] == "interrupted"
     assert not (res / "long2.json").exists() and not (res / "time_limit").exists()
-    end = json.loads((res / "batch_end.json").read_text())         # for the campaign's next batch
+    end = json.loads((res / "batch_end").read_text())         # for the campaign's next batch
     assert end["limit_reset"] and end["deadline_s"] == pytest.approx(t0 + 25, abs=10) and not end["drained"]
 
 
@@ -154,7 +154,7 @@ def test_a_signal_to_the_driver_stops_the_batch_as_a_time_limit(tmp_path):
     out = p.communicate(timeout=240)[0]
     assert p.returncode == 1, out
     assert "SIGTERM: the batch stops as at a time limit" in out and "every run of the batch stopped" in out
-    assert json.loads((res / "batch_end.json").read_text())["stopped"] == "SIGTERM"
+    assert json.loads((res / "batch_end").read_text())["stopped"] == "SIGTERM"
     assert "batch summary (%s): 2 interrupted, 1 missing" % res in out
     for k in range(2):
         assert json.loads((res / ("long%d.json" % k)).read_text())["status"] == "interrupted"
@@ -189,7 +189,7 @@ def test_a_drain_file_lets_the_running_lines_finish_and_starts_no_new_one(tmp_pa
     for k in range(2):
         assert json.loads((res / ("short%d.json" % k)).read_text())["status"] == "complete"
     assert not (res / "short2.json").exists() and not (res / "drain").exists()
-    end = json.loads((res / "batch_end.json").read_text())
+    end = json.loads((res / "batch_end").read_text())
     assert end["drained"] and end["stopped"] is None and end["deadline_s"] is None
 
 
