@@ -292,7 +292,8 @@ def main(argv=None):
         per = seeds_to_target(screen_analysis(a.engine), wanted, seeds) if a.to_target else {v: seeds for v in wanted}
         if a.to_target:
             print("granshear: to the SE target (%g on mu_i): %s" % (SE_TARGET, "; ".join(
-                "%s seeds 1-%d" % (v, max(ss)) for v, ss in per.items()) or "every variant named is at it"))
+                "%s seeds %s" % (v, "%d-%d" % (ss[0], ss[-1]) if ss == list(range(ss[0], ss[-1] + 1)) and len(ss) > 1
+                                 else ",".join(map(str, ss))) for v, ss in per.items()) or "every variant named is at it"))
         top = max([max(ss) for ss in per.values()] + [1])
         lines = [p for v, p in design(range(1, top + 1), list(per)) if p["seed"] in per[v] and P.run_name(p) not in held]
         cols = sorted(set().union(*[set(dict(dict(SETTING, **BASE), **known[v][2])) for v in known])) + ["phi", "seed"]
