@@ -109,6 +109,20 @@ def column_beside_table5(series, paper, gamma=100.0, n_phi_full=7):
     return out
 
 
+def to_target(rows, r):
+    """(runs, "phi x runs, ...") a whole series of the column (a row `r` of paper_column with
+    its target) still needs for its SE target at its measured seed scatter (runtable.
+    runs_to_target); (0, "") where it meets it, (nan, "") where its scatter is not measured
+    yet (one seed: its SE is a floor) or it is not whole."""
+    if r.meets_target:
+        return 0, ""
+    if r.scatter_from == "none" or not r.complete:
+        return math.nan, ""
+    g = rows[np.all([rows[c] == getattr(r, c) for c in rt.SERIES], axis=0)]
+    added, _ = rt.runs_to_target(rt.series_points(g, r.k2_tau, r.k2_sigma), r.target)
+    return sum(added.values()), ", ".join("%.2f x%d" % kv for kv in added.items())
+
+
 def _pair(a, b, what, setting, pa=None, pb=None, sea_p=None, seb_p=None):
     """One effect b - a with its SE and z; the paper's effect pb - pa beside it, with the
     z of ours against the paper's (both noises)."""
@@ -411,6 +425,7 @@ def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), so
     if len(pc) and targets:
         pc["target"] = [targets.get(m, math.nan) for m in pc.mu_r]
         pc["meets_target"] = (pc.mu_i_se <= pc.target) & (pc.scatter_from != "none") & pc.complete   # one seed: a floor
+        pc["runs_to_target"], pc["where_phi"] = zip(*[to_target(rows, r) for r in pc.itertuples()])
     eff = effects(col[col.n_phi >= n_phi_full] if len(col) else col, paper)
     summary, per = window_check(rows, col)
     pts = as_points(rows)
@@ -435,12 +450,14 @@ def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), so
           "fit's residual SE, shown for contrast only. `mu_i_se_paper` is the paper's own likely noise on "
           "its value (one run per phi, each tau off by the relative scatter of one run's tau/sigma at its "
           "setting: %s); z uses both. `meets_target` needs the SE within its target and from a measured seed "
-          "scatter (`scatter_from` none: the runs' own SEs, a floor)." % (", ".join("%.4f at mu_r %g" % (v, k) for k, v in sorted(paper_rel_sd.items()))
+          "scatter (`scatter_from` none: the runs' own SEs, a floor). `runs_to_target` is what a whole series short "
+          "of it still needs at its measured scatter, and `where_phi` where (one run at a time where it lowers "
+          "SE(mu_i) most); a scatter measured on few seed pairs is itself uncertain, so it is re-read as runs come." % (", ".join("%.4f at mu_r %g" % (v, k) for k, v in sorted(paper_rel_sd.items()))
                                            if isinstance(paper_rel_sd, dict) else paper_rel_sd), ""]
     if len(pc):
         show = pc[[c for c in ("mu_s", "mu_r", "contact_law", "n_phi", "complete", "n_runs", "mu_i", "mu_i_se", "mu_i_se_resid",
-                               "mu_i_paper", "mu_i_se_paper", "diff", "z", "target", "meets_target", "chi2",
-                               "scatter_from") if c in pc]]
+                               "mu_i_paper", "mu_i_se_paper", "diff", "z", "target", "meets_target",
+                               "runs_to_target", "where_phi", "chi2", "scatter_from") if c in pc]]
         done = progress(pc, paper, begun=rows[["contact_law", "mu_r", "mu_s"]].drop_duplicates().itertuples(
             index=False)) if "meets_target" in pc else pd.DataFrame()
         beside = column_beside_table5(col, paper, n_phi_full=n_phi_full)

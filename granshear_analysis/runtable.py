@@ -916,6 +916,43 @@ def locus_fit(sigma, tau, var_sigma, var_tau, cov):
             "chi2": float(np.sum(resid ** 2 / var_r)), "n": int(sigma.size)}
 
 
+def runs_to_target(points, target, max_new=200):
+    """The runs a locus needs, and where, for SE(mu_i) <= target at its measured scatter: one
+    run at a time to the phi whose point, with one more seed, lowers the propagated SE the
+    most (locus_fit; a point of n seeds has n / (n + 1) of its variances and covariance with
+    one more).  Greedy, so near the fewest runs: the ends of the sigma range carry the slope.
+
+    Parameters
+    ----------
+    points : DataFrame
+        series_points' (phi, n_seeds, sigma_Pa, tau_Pa, var_sigma, var_tau, cov_Pa2).
+    target : float
+    max_new : int
+        Stop there even if the target is not met.
+
+    Returns
+    -------
+    (dict, float)
+        {phi: new runs} (phi with none left out) and the SE they are predicted to give.
+    """
+    pt = points.reset_index(drop=True).copy()
+    n = pt.n_seeds.astype(float).to_numpy()
+
+    def se(q):
+        return locus_fit(q.sigma_Pa, q.tau_Pa, q.var_sigma, q.var_tau, q.cov_Pa2)["mu_i_se"]
+    cur, added = se(pt), {}
+    while cur > target and sum(added.values()) < max_new:
+        trials = []
+        for j in range(len(pt)):
+            q = pt.copy()
+            q.loc[j, ["var_sigma", "var_tau", "cov_Pa2"]] *= n[j] / (n[j] + 1)
+            trials.append((se(q), j, q))
+        cur, j, pt = min(trials, key=lambda t: t[0])
+        n[j] += 1
+        added[float(pt.phi[j])] = added.get(float(pt.phi[j]), 0) + 1
+    return dict(sorted(added.items())), cur
+
+
 def scatter_factor(g, series=None):
     """The seed scatter over the runs' own SEs, pooled over the phi of `g` that have two or more
     seeds:

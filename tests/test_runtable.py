@@ -519,6 +519,21 @@ def test_the_one_result_reader_on_complete_incomplete_and_half_written_files(tmp
     assert list(results.scan(str(tmp_path / "nowhere"))) == []
 
 
+def test_runs_to_target_against_the_closed_form():
+    """Three points at sigma 1, 2, 3, one seed each, var_tau v: the OLS slope's variance is
+    (v/n_1 + v/n_3) / 4 (the middle point's gradient is 0).  For SE <= sqrt(v/8): 1/n_1 + 1/n_3
+    <= 1/2, three more runs at each end and none in the middle."""
+    v = 4.0e-4
+    pts = pd.DataFrame(dict(phi=[0.58, 0.60, 0.62], n_seeds=[1, 1, 1], sigma_Pa=[1.0, 2.0, 3.0],
+                            tau_Pa=[0.4, 0.8, 1.2], var_sigma=0.0, var_tau=v, cov_Pa2=0.0))
+    assert rt.locus_fit(pts.sigma_Pa, pts.tau_Pa, pts.var_sigma, pts.var_tau, pts.cov_Pa2)["mu_i_se"] == \
+        pytest.approx(math.sqrt(v / 2))
+    added, se = rt.runs_to_target(pts, math.sqrt(v / 8) * (1 + 1e-9))
+    assert added == {0.58: 3, 0.62: 3} and se == pytest.approx(math.sqrt(v / 8))
+    assert rt.runs_to_target(pts, 1.0) == ({}, pytest.approx(math.sqrt(v / 2)))        # met already
+    assert sum(rt.runs_to_target(pts, 1e-6, max_new=5)[0].values()) == 5              # capped
+
+
 def test_phi_slowdown_from_rows_of_two_machines():
     """A machine twice as fast runs every phi twice as fast: the slowdown by phi is the same
     from either machine's rows; a phi without rows takes the nearest phi's factor within
