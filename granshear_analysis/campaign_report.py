@@ -204,16 +204,21 @@ def effects(col, paper, gamma=100.0):
     for (mu_r, law), g in col.groupby(["mu_r", "contact_law"]):
         if len(g) < 3:
             continue
-        w = 1.0 / g.mu_i_se.to_numpy() ** 2
+        # the OLS slope, as the paper's beside it: where mu_i bends over mu_s a weighted slope
+        # follows the best-measured mu_s and is not the paper's estimand
         x, y = g.mu_s.to_numpy(), g.mu_i.to_numpy()
-        xm = np.sum(w * x) / np.sum(w)
-        slope = np.sum(w * (x - xm) * y) / np.sum(w * (x - xm) ** 2)
-        se = 1.0 / math.sqrt(np.sum(w * (x - xm) ** 2))
+        grad = (x - x.mean()) / np.sum((x - x.mean()) ** 2)
+        slope, se = float(np.sum(grad * y)), float(np.sqrt(np.sum(grad ** 2 * g.mu_i_se.to_numpy() ** 2)))
         rec = {"effect": "mu_s trend d mu_i/d mu_s (%s)" % law, "at": "mu_r %g, mu_s %s" % (
             mu_r, ",".join("%g" % v for v in sorted(x))), "ours": slope, "se": se, "z": slope / se}
         pp = [pub.get((v, mu_r)) for v in x]
         if all(v is not None for v in pp):
-            rec["paper"] = float(np.polyfit(x, pp, 1)[0])
+            rec["paper"] = float(np.sum(grad * np.asarray(pp)))
+            if "mu_i_se_paper" in g:
+                rec["paper_se"] = float(np.sqrt(np.sum(grad ** 2 * g.mu_i_se_paper.to_numpy() ** 2)))
+                rec["paper_z"] = rec["paper"] / rec["paper_se"]
+                rec["ours_minus_paper"] = slope - rec["paper"]
+                rec["z_vs_paper"] = rec["ours_minus_paper"] / math.hypot(se, rec["paper_se"])
         out.append(rec)
     return pd.DataFrame(out)
 

@@ -519,6 +519,28 @@ def test_the_one_result_reader_on_complete_incomplete_and_half_written_files(tmp
     assert list(results.scan(str(tmp_path / "nowhere"))) == []
 
 
+def test_the_mu_s_trend_is_the_ols_slope_as_the_papers():
+    """mu_i bending over mu_s, best measured at low mu_s: the trend is the OLS slope over the
+    series' mu_s (as the paper's beside it), SE sqrt(sum g_i^2 SE_i^2) with g_i = (x_i - xbar)
+    / Sxx, not a weighted slope that follows the best-measured end."""
+    from granshear_analysis import campaign_report as cr
+    paper = paper_tables.table5()
+    mus = [0.1, 0.3, 0.5, 0.7, 0.9]
+    mu_i = [0.33, 0.43, 0.41, 0.40, 0.41]
+    se = [0.0015, 0.0046, 0.0044, 0.017, 0.036]
+    col = pd.DataFrame(dict(mu_s=mus, mu_r=0.1, contact_law="lammps_paper", mu_i=mu_i, mu_i_se=se,
+                            mu_i_se_paper=0.012))
+    t = cr.effects(col, paper).set_index("effect").loc["mu_s trend d mu_i/d mu_s (lammps_paper)"]
+    x = np.array(mus)
+    g = (x - x.mean()) / np.sum((x - x.mean()) ** 2)
+    assert t.ours == pytest.approx(np.polyfit(x, mu_i, 1)[0]) == pytest.approx(0.026 / 0.4)   # sum (x - xbar) y / Sxx
+    assert t.se == pytest.approx(math.sqrt(np.sum(g ** 2 * np.array(se) ** 2)))
+    pp = [float(paper[(paper.mu_s == m) & (paper.mu_r == 0.1) & (paper.gamma_1_s == 100)].mu_i.iloc[0]) for m in mus]
+    assert t.paper == pytest.approx(np.polyfit(x, pp, 1)[0])
+    assert t.paper_se == pytest.approx(0.012 * math.sqrt(np.sum(g ** 2)))
+    assert t.z_vs_paper == pytest.approx((t.ours - t.paper) / math.hypot(t.se, t.paper_se))
+
+
 def test_runs_to_target_against_the_closed_form():
     """Three points at sigma 1, 2, 3, one seed each, var_tau v: the OLS slope's variance is
     (v/n_1 + v/n_3) / 4 (the middle point's gradient is 0).  For SE <= sqrt(v/8): 1/n_1 + 1/n_3
