@@ -165,7 +165,7 @@ reproduce: | setup
 	@$(PYTHON) studies/campaign.py run $(RESULTS)/reproduce --stages $(STAGES) --jobs $(JOBS) $(LIMIT); rc=$$?; \
 	$(PYTHON) studies/campaign.py report --out report/reproduce || exit $$?; exit $$rc
 
-## reproduce-lammps: the STAGES (1, 2, 4: mu_r 0, 0.1, 0.2; 5: mu_r 0 at 0.6 x Table 5's mu_s; 6: mu_r 0,
+## reproduce-lammps: the STAGES (1, 2, 4: mu_r 0, 0.1, 0.2; 3: more seeds; 5: mu_r 0 at 0.6 x Table 5's mu_s; 6: mu_r 0,
 ##                   the tangential spring kept; 7, 8: mu_r 0.1, 0.2, kept, eq. 5 on the own spin) in the
 ##                   LAMMPS reference scene (the paper's springs and dashpots, with rolling sds at
 ##                   mu_r > 0), into studies/reference/table5_lammps_runs.jsonl

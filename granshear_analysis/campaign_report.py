@@ -119,7 +119,7 @@ def to_target(rows, r):
     if r.scatter_from == "none" or not r.complete:
         return math.nan, ""
     g = rows[np.all([rows[c] == getattr(r, c) for c in rt.SERIES], axis=0)]
-    added, _ = rt.runs_to_target(rt.series_points(g, r.k2_tau, r.k2_sigma), r.target)
+    added, _ = rt.more_runs(g, r.k2_tau, r.k2_sigma, r.target)
     return sum(added.values()), ", ".join("%.2f x%d" % kv for kv in added.items())
 
 

@@ -953,6 +953,26 @@ def runs_to_target(points, target, max_new=200):
     return dict(sorted(added.items())), cur
 
 
+def more_runs(g, k2_tau, k2_sigma, target, max_new=200):
+    """runs_to_target of one series: its rows `g` as points (series_points, its scatter
+    factors from column or scatter_factors).
+
+    Parameters
+    ----------
+    g : DataFrame
+        One series' rows.
+    k2_tau, k2_sigma : float
+    target : float
+    max_new : int
+
+    Returns
+    -------
+    (dict, float)
+        {phi: new runs} and the SE they are predicted to give.
+    """
+    return runs_to_target(series_points(g, k2_tau, k2_sigma), target, max_new)
+
+
 def scatter_factor(g, series=None):
     """The seed scatter over the runs' own SEs, pooled over the phi of `g` that have two or more
     seeds:

@@ -14,10 +14,11 @@ Stages, each a result on its own:
    default law at mu_r = 0) and cohfrict (the default at mu_r > 0, so that the rolling
    effect is measured within one law), plus a second seed at phi 0.61 and 0.62;
 2. mu_r = 0.1 with cohfrict, the same lines;
-3. more seeds at phi 0.61 and 0.62 where SE(mu_i) is still above its target (SE_TARGET);
+3. more seeds wherever a whole series of stages 1, 2 and 4 is still above its SE target
+   (SE_TARGET), where they lower SE(mu_i) most, in rounds (more_seeds; either engine);
 4. mu_r = 0.2, as stages 2 and 3.
 Stages 2-4 wait on the screening of eq. 5's readings (issue 20); the default is stage 1.
-`--engine lammps` runs stages 1, 2 and 4 in the LAMMPS reference scene (the paper's springs
+`--engine lammps` runs stages 1-4 in the LAMMPS reference scene (the paper's springs
 and dashpots; at mu_r > 0 LAMMPS's rolling sds, the default reading of eq. 5, about ten times
 cheaper here than YADE's cohfrict, then eq. 5 on the own spin at the paper's dt) into a table
 of its own, and a stage 5 of its own: mu_r 0
@@ -61,7 +62,7 @@ import profiles  # noqa: E402
 import run_batch  # noqa: E402
 import settings  # noqa: E402
 import species  # noqa: E402
-from granshear_analysis import files, paper as paper_tables, runtable  # noqa: E402
+from granshear_analysis import files, paper as paper_tables, results as grs, runtable  # noqa: E402
 
 SETTING = dict(profiles.PROFILES["paper_equivalent"]["fixed"], window_start=3.0)
 GAMMA = 100.0
@@ -75,7 +76,10 @@ REPLICATE_PHI = (0.61, 0.62)              # the highest sigma: most of the slope
 STAGES = {1: [(0.0, "frictvisco"), (0.0, "cohfrict")],
           2: [(0.1, "cohfrict"), (0.1, "cohfrict+own_spin")],
           4: [(0.2, "cohfrict"), (0.2, "cohfrict+own_spin")]}
-YADE_STAGES = (1, 2, 3, 4)                # 3: more seeds for the rolling stages
+MORE_SEEDS = 3                            # the stage of more seeds, either engine's (more_seeds)
+COLUMN_STAGES = (1, 2, 4)                 # ... for the series of these stages: Table 5's column
+MORE_SEEDS_ROUND = 10                     # ... at most this many runs per series per plan
+YADE_STAGES = (1, 2, 3, 4)
 SE_TARGET = {0.0: 0.004, 0.1: 0.01, 0.2: 0.01}
 # The rolling stages' lines end at gamma*t 8 and average over 3-8 (issue 19's shorter run, a
 # fair trade where it meets the targets): the first whole mu_r 0.1 series (LAMMPS, mu_s 0.5, to
@@ -104,7 +108,7 @@ RUN_TABLE = os.path.join(HERE, "reference", "table5_runs.jsonl")
 # mu_s before the own-spin reading's: the two readings have met at mu_s 0.5 (and 0.3 begun), the
 # default's five series are issue 19's column, and the own-spin reading the screens put within
 # Table 5's noise is stage 7's, with the spring kept.  Stage 3 (more seeds) is
-# YADE's.  Stages 5 and 6 test readings of the mu_r 0 gap with no free constant (issue 20): 5,
+# either engine's (more_seeds).  Stages 5 and 6 test readings of the mu_r 0 gap with no free constant (issue 20): 5,
 # Table 5's mu_s as the particle-particle friction at the paper's particle-wall share, 0.6 x its
 # mu_s (0.3 is stage 1's own series); 6, stage 1's column with the tangential spring kept on
 # sliding (eqs. 3-4 read with u_t the whole tangential displacement; build/lmp_granshear, about
@@ -124,7 +128,8 @@ LAMMPS_STAGES = {1: [(0.0, "frictvisco", MU_S, {})],
                  6: [(0.0, "frictvisco", KEEP_MU_S, {"tangential_spring": "keep"})],
                  7: [(0.1, "cohfrict+own_spin", KEEP_ROLLING_MU_S, dict(LAMMPS_OWN_SPIN, tangential_spring="keep"))],
                  8: [(0.2, "cohfrict+own_spin", KEEP_ROLLING_MU_S, dict(LAMMPS_OWN_SPIN, tangential_spring="keep"))]}
-ALL_STAGES = sorted(set(YADE_STAGES) | set(LAMMPS_STAGES))
+LAMMPS_STAGE_IDS = sorted(set(LAMMPS_STAGES) | {MORE_SEEDS})
+ALL_STAGES = sorted(set(YADE_STAGES) | set(LAMMPS_STAGE_IDS))
 ENGINES = {"yade": dict(table=RUN_TABLE, scene="lebc_shear.py", kind="lebc", results="reproduce",
                         checkpoints=run_batch.KEEPS_CHECKPOINTS["lebc"]),
            "lammps": dict(table=os.path.join(HERE, "reference", "table5_lammps_runs.jsonl"),
@@ -158,25 +163,68 @@ def series_lines(mu_s, mu_r, law, seeds=(1,), setting=None):
     return out + [line(mu_s, mu_r, law, phi, s, setting) for s in seeds if s != 1 for phi in REPLICATE_PHI]
 
 
-def extra_seeds(rows, mu_r, law):
-    """Stage 3: for each series of (mu_r, law) whose SE(mu_i) in the run table is above its
-    target, one more seed at each of REPLICATE_PHI.
+def more_seeds(rows, engine="yade", per_round=MORE_SEEDS_ROUND):
+    """Stage 3: for each whole series of COLUMN_STAGES (every phi) whose SE(mu_i) in the run
+    table `rows` is above its target (SE_TARGET) at a measured seed scatter, the next runs
+    where they lower it most (runtable.more_runs: one at a time at the phi whose point gains
+    most from one more seed), at most `per_round` per series: the scatter is re-read as the
+    runs come, so a later plan places the next round.  A phi's new runs take the seeds after
+    the highest it holds.  In the column stages' order (series law, mu_s), each series from
+    its highest phi down.
+
+    Parameters
+    ----------
+    rows : DataFrame or None
+        The engine's run table (runtable.read).
+    engine : str
+    per_round : int
 
     Returns
     -------
     list of dict
+        Validated lines.
     """
+    if rows is None or not len(rows):
+        return []
+    scene_law = "lammps_paper" if engine == "lammps" else None
+    base = {}
+    for p in design(COLUMN_STAGES, engine=engine):
+        if p["seed"] == 1:
+            base.setdefault((p["mu_s"], p["mu_r"], p["gamma"], runtable.series_law(p, scene_law)), {})[p["phi"]] = p
+    col = runtable.column(rows)
+    if not len(col):
+        return []
+    col = col.set_index(runtable.SERIES)
     out = []
-    loci = runtable.column(rows) if len(rows) else None
-    for mu_s in MU_S:
-        if loci is None:
-            break
-        sel = loci[(loci.mu_s == mu_s) & (loci.mu_r == mu_r) & (loci.contact_law == law)]
-        if sel.empty or not sel.mu_i_se.iloc[0] > SE_TARGET[mu_r]:
+    for key, by_phi in base.items():
+        if key not in col.index:
             continue
-        have = rows[(rows.mu_s == mu_s) & (rows.mu_r == mu_r) & (rows.contact_law == law)]
-        nxt = int(have.seed.max()) + 1
-        out += [line(mu_s, mu_r, law, phi, nxt) for phi in REPLICATE_PHI]
+        r = col.loc[key]
+        target = SE_TARGET[key[1]]
+        if r.n_phi < len(PHI) or r.scatter_from == "none" or not r.mu_i_se > target:
+            continue
+        have = rows[np.all([rows[c] == v for c, v in zip(runtable.SERIES, key)], axis=0)]
+        added, _ = runtable.more_runs(have, r.k2_tau, r.k2_sigma, target, per_round)
+        for phi in sorted(added, reverse=True):
+            top = int(have.seed[np.isclose(have.phi, phi)].max())
+            out += [P.validate(dict(by_phi[phi], seed=s)) for s in range(top + 1, top + 1 + added[phi])]
+    return out
+
+
+def with_seeds(lines, seeds):
+    """{run name: line} of `lines` and of each line at every seed of `seeds` (a more-seeds run
+    is its line at another seed, stage 3): the design a run is checked against.
+
+    Returns
+    -------
+    dict
+    """
+    out = {P.run_name(p): p for p in lines}
+    for p in lines:
+        for s in seeds:
+            if s != p["seed"]:
+                q = dict(p, seed=s)
+                out.setdefault(P.run_name(q), q)
     return out
 
 
@@ -186,30 +234,37 @@ def design(stages, rows=None, engine="yade"):
     first).  The LAMMPS engine runs a stage's series law by law (LAMMPS_STAGES' order: the
     default reading of eq. 5 at every mu_s, issue 19's column, before the own-spin reading's),
     mu_s by mu_s, each from its highest phi down: the jammed tau/sigma carries mu_i, so a
-    series cut short still holds most of it.
+    series cut short still holds most of it.  Stage 3 (MORE_SEEDS) is more_seeds over `rows`,
+    the engine's run table.  Stages in their numbers' order; a line is listed once.
 
     Returns
     -------
     list of dict
         Validated lines.
     """
-    if engine == "lammps":
-        ranked = [((st, k, rank, p["seed"] != 1, -p["phi"]), p) for st in sorted(stages)
-                  for k, (mu_r, law, mus, setting) in enumerate(LAMMPS_STAGES.get(st, []))
-                  for rank, mu_s in enumerate(mus) for p in series_lines(mu_s, mu_r, law, (1, 2), setting)]
-        return [p for _, p in sorted(ranked, key=lambda t: t[0])]
     out = []
     for st in sorted(stages):
-        if st == 3:
-            for k in (2, 4):
-                if k in stages and rows is not None:
-                    for mu_r, law in STAGES[k]:
-                        out += extra_seeds(rows, mu_r, law)
-            continue
-        for mu_s in MU_S:
-            for mu_r, law in STAGES[st]:
-                out += series_lines(mu_s, mu_r, law, seeds=(1, 2))
-    return out
+        if st == MORE_SEEDS:
+            out += more_seeds(rows, engine)
+        elif engine == "lammps":
+            ranked = [((k, rank, p["seed"] != 1, -p["phi"]), p)
+                      for k, (mu_r, law, mus, setting) in enumerate(LAMMPS_STAGES[st])
+                      for rank, mu_s in enumerate(mus) for p in series_lines(mu_s, mu_r, law, (1, 2), setting)]
+            out += [p for _, p in sorted(ranked, key=lambda t: t[0])]
+        else:
+            out += [p for mu_s in MU_S for mu_r, law in STAGES[st] for p in series_lines(mu_s, mu_r, law, seeds=(1, 2))]
+    return once(out)
+
+
+def once(lines):
+    """`lines` without a repeated run name, in order.
+
+    Returns
+    -------
+    list of dict
+    """
+    seen = set()
+    return [p for p in lines if not (P.run_name(p) in seen or seen.add(P.run_name(p)))]
 
 
 def missing(lines, held):
@@ -420,7 +475,7 @@ def plan(stages, results, jobs, time_left_s, engine="yade"):
     rows = runtable.read(ENGINES[engine]["table"])
     held = runtable.held_keys(rows)
     yade_rows = runtable.read(RUN_TABLE)
-    todo = missing(design(stages, yade_rows if len(yade_rows) else None, engine), held)
+    todo = missing(design(stages, rows if len(rows) else None, engine), held)
     done = [run_batch.checkpoint_share(results, P.run_name(p), p) for p in todo]
     order = sorted(range(len(todo)), key=lambda i: (done[i] == 0, i))
     todo, done = [todo[i] for i in order], [done[i] for i in order]
@@ -485,16 +540,17 @@ def overhead_text(overhead):
 
 
 def collect(results, engine="yade"):
-    """Append the complete runs of `results` that the engine's run table lacks; returns the
-    keys added.
+    """Append the complete runs of `results` that the engine's run table lacks and the design
+    holds, at any seed of a design line (stage 3's runs; with_seeds); returns the keys added.
 
     Returns
     -------
     list of str
     """
     table_path = ENGINES[engine]["table"]
-    design_lines = {P.run_name(p): p for p in design(sorted(LAMMPS_STAGES) if engine == "lammps" else (1, 2, 4),
-                                                       engine=engine)}
+    seeds = {int(r["params"]["seed"]) for _, r in grs.complete(results)}
+    design_lines = with_seeds(design(sorted(LAMMPS_STAGES) if engine == "lammps" else COLUMN_STAGES,
+                                     engine=engine), seeds)
     added = runtable.collect(results, table_path, design_lines, defect=lx.result_defect)
     for key in added:
         print("granshear: run table + %s" % key)
@@ -520,8 +576,8 @@ def cost_lines(stages, results, jobs):
     slow = {e: engine_slowdown(t, yade_slow) for e, t in tables.items()}
     over = {e: runtable.wall_overhead(t) for e, t in tables.items()}
     for engine, st in [("yade", s) for s in sorted(stages) if s in YADE_STAGES] + \
-            [("lammps", s) for s in sorted(stages) if s in LAMMPS_STAGES]:
-        lines = design([st], rows if len(rows) else None, engine)
+            [("lammps", s) for s in sorted(stages) if s in LAMMPS_STAGE_IDS]:
+        lines = design([st], tables[engine] if len(tables[engine]) else None, engine)
         todo = missing(lines, held[engine])
         secs = [estimate_s(p, tp, 0.0, engine, slow[engine], over[engine]) for p in todo]
         here = sum(secs) / 3600.0
@@ -733,7 +789,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
     stages = dict(type=lambda s: [int(x) for x in s.split(",")], default=[1],
-                  help="stages, comma separated (1 mu_r 0; 2 mu_r 0.1; 3 more seeds; 4 mu_r 0.2; LAMMPS only: 5"
+                  help="stages, comma separated (1 mu_r 0; 2 mu_r 0.1; 3 more seeds where a whole series of 1, 2, 4"
+                       " is short of its SE target; 4 mu_r 0.2; LAMMPS only: 5"
                        " mu_r 0 at 0.6 x Table 5's mu_s, 6 mu_r 0 with the tangential spring kept, 7 and 8 mu_r"
                        " 0.1 and 0.2 with the spring kept and eq. 5 on the own spin)")
     c = sub.add_parser("cost")
@@ -765,12 +822,12 @@ def main(argv=None):
     rp.add_argument("--jobs", type=int, default=2)
     a = ap.parse_args(argv)
     try:
-        allowed = LAMMPS_STAGES if getattr(a, "engine", "yade") == "lammps" else \
+        allowed = LAMMPS_STAGE_IDS if getattr(a, "engine", "yade") == "lammps" else \
             (ALL_STAGES if a.cmd == "cost" else YADE_STAGES)
         for s in getattr(a, "stages", []):
             if s not in allowed:
                 raise ValueError("--stages: %r is not a stage of %s; its stages are %s" % (
-                    s, "the LAMMPS engine" if allowed is LAMMPS_STAGES else "the campaign",
+                    s, "the LAMMPS engine" if allowed is LAMMPS_STAGE_IDS else "the campaign",
                     ", ".join(map(str, sorted(allowed)))))
         left = getattr(a, "time_left", None) or getattr(a, "time_limit", None)
         left_s = None if left is None else run_batch.duration_s(left)

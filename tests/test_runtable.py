@@ -411,7 +411,7 @@ def test_report_column_and_effects_on_synthetic_rows(tmp_path):
 def test_lammps_column_design_and_rows():
     """The LAMMPS engine runs stage 1's lines packed with frictvisco, the rolling stages'
     packed with cohfrict: the default reading's series at every mu_s, then the own-spin
-    reading's at the paper's dt (no stage 3); its rows are the series of the engine's model,
+    reading's at the paper's dt (stage 3, more seeds, lists nothing without rows); its rows are the series of the engine's model,
     lammps_paper, not of the packing law."""
     lines = campaign.design([1], engine="lammps")
     assert len(lines) == 45 and {p["contact_law"] for p in lines} == {"frictvisco"}
@@ -449,7 +449,7 @@ def test_lammps_column_design_and_rows():
     assert [p["mu_s"] for p in wall[::9]] == [0.18, 0.42, 0.06, 0.54] and len(wall) == 36
     assert {(p["mu_r"], p["contact_law"]) for p in wall} == {(0.0, "frictvisco")}
     assert campaign.main(["table", "/nonexistent/t.table", "--stages", "5"]) == 2          # YADE has no stage 5
-    assert campaign.main(["table", "/nonexistent/t.table", "--engine", "lammps", "--stages", "3"]) == 2
+    assert campaign.main(["table", "/nonexistent/t.table", "--engine", "lammps", "--stages", "9"]) == 2
     # mu_s 0.5 first, seed 1 from the jammed end down, then its replicates
     assert [(p["mu_s"], p["phi"], p["seed"]) for p in lines[:9]] == [(0.5, phi, 1) for phi in (
         0.62, 0.61, 0.60, 0.59, 0.58, 0.57, 0.56)] + [(0.5, 0.62, 2), (0.5, 0.61, 2)]
@@ -1041,3 +1041,55 @@ def test_a_whole_run_costs_its_packing_beside_its_shear():
     assert campaign.estimate_s(p, tp, 0.0, "lammps", None, over) == pytest.approx(1.26 * bare)
     assert campaign.estimate_s(p, tp, 0.5, "lammps", None, over) == pytest.approx(campaign.estimate_s(p, tp, 0.5, "lammps"))
     assert "lammps_paper 1.20" in campaign.overhead_text(over) and "rolling" not in campaign.overhead_text(over)
+
+
+def test_more_seeds_tops_up_a_whole_series_short_of_its_target_in_rounds(tmp_path, monkeypatch):
+    """Stage 3: a whole series above its SE target gets the runs runtable.more_runs places, at
+    most a round of them, each its design line at the seed after the highest its phi holds,
+    the highest phi first; a series within its target, or not whole, gets none; such a run is
+    collected into the run table, a run at a seed of no design line is not."""
+    import lammps_export as lx
+    rows = synthetic_rows(0.4, k=8.0, mu_r=0.1, law="lammps_paper", rng=np.random.default_rng(2))
+    c = rt.column(rows).iloc[0]
+    assert c.mu_i_se > campaign.SE_TARGET[0.1] and c.scatter_from == "series"
+    want, _ = rt.more_runs(rows, c.k2_tau, c.k2_sigma, campaign.SE_TARGET[0.1], 2)
+    lines = campaign.more_seeds(rows, "lammps", per_round=2)
+    assert len(lines) == 2 == sum(want.values())
+    assert [p["phi"] for p in lines] == sorted((p["phi"] for p in lines), reverse=True)
+    assert {phi: sum(p["phi"] == phi for p in lines) for phi in want} == want
+    stage2 = {P.run_name(p): p for p in campaign.design([2], engine="lammps")}
+    for p in lines:
+        first = 3 if p["phi"] in (0.61, 0.62) else 2
+        assert p["seed"] >= first and stage2[P.run_name(dict(p, seed=1))] == dict(p, seed=1)
+        assert rt.series_law(p, "lammps_paper") == "lammps_paper" and p["rolling_law"] == "elastic_plastic"
+    # all of it when the round is large enough, and the seeds at one phi run on
+    more = campaign.more_seeds(rows, "lammps", per_round=200)
+    full, _ = rt.more_runs(rows, c.k2_tau, c.k2_sigma, campaign.SE_TARGET[0.1])
+    assert len(more) == sum(full.values()) > 2
+    top = max(full, key=full.get)
+    assert sorted(p["seed"] for p in more if p["phi"] == top) == list(range(
+        2 + (top in (0.61, 0.62)), 2 + (top in (0.61, 0.62)) + full[top]))
+    # the stage is these lines, after the others', each once
+    assert campaign.design([3], rows, "lammps") == campaign.more_seeds(rows, "lammps")
+    both = campaign.design([2, 3], rows, "lammps")
+    assert len({P.run_name(p) for p in both}) == len(both) == 90 + len(campaign.more_seeds(rows, "lammps"))
+    # none within the target, none for a series not whole
+    calm = synthetic_rows(0.4, k=1.0, mu_r=0.1, law="lammps_paper", rng=np.random.default_rng(3))
+    assert rt.column(calm).iloc[0].mu_i_se <= campaign.SE_TARGET[0.1]
+    assert campaign.more_seeds(calm, "lammps") == [] and campaign.more_seeds(rows[rows.phi != 0.56], "lammps") == []
+    # the YADE engine's own series: cohfrict's
+    assert campaign.more_seeds(rows.assign(contact_law="cohfrict"), "yade", 4)[0]["contact_law"] == "cohfrict"
+    # collected: the run at seed 3 of a design line; not one at a seed of a line the design lacks
+    folder = tmp_path / "res"
+    folder.mkdir()
+    contact = {"engine": "lammps", "law": "lammps_paper", "packing_law": "cohfrict", "deviation_from_paper": "x",
+               "dashpots": "normal+tangential", "rolling_law": "rolling_sds", "pair_style": "granshear/lsd truncate"}
+    stray = P.validate(dict(lines[0], N=500))
+    for p in (lines[0], stray):
+        r = fake_result(p)
+        r["scene"], r["contact"] = "lammps_shear", contact
+        (folder / (P.run_name(p) + ".json")).write_text(json.dumps(r))
+    assert lx.result_defect(json.loads((folder / (P.run_name(p) + ".json")).read_text())) is None
+    monkeypatch.setitem(campaign.ENGINES, "lammps", dict(campaign.ENGINES["lammps"], table=str(tmp_path / "t.jsonl")))
+    assert campaign.collect(str(folder), "lammps") == [P.run_name(lines[0])]
+    assert campaign.collect(str(folder), "lammps") == []
