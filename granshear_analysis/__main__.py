@@ -10,6 +10,8 @@ import argparse
 import os
 import sys
 
+from granshear_analysis import cli
+
 FT4_HELP = """\
 Analyse FT4 shear-cell tests (rotational shear cell, pre-shear before every point).
 
@@ -143,4 +145,4 @@ def ft4_command(a):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    cli.run(main)

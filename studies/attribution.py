@@ -29,7 +29,7 @@ import parameters as P  # noqa: E402
 import profiles  # noqa: E402
 import settings  # noqa: E402
 import species  # noqa: E402
-from granshear_analysis import paper as paper_tables, runtable  # noqa: E402
+from granshear_analysis import cli, paper as paper_tables, runtable  # noqa: E402
 
 from screen import (BASE, LAMMPS_RUN_TABLE, LAMMPS_VARIANTS, PHI, RUN_TABLE, SETTING, VARIANTS,  # noqa: E402,F401
                     WINDOWS, design, design_index, lammps_design_index, rows_with_variant)
@@ -484,4 +484,4 @@ def rolling_series(column, paper):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    cli.run(main)

@@ -38,7 +38,7 @@ import granshear_path  # noqa: E402,F401  (its folders on sys.path)
 import harness                    # noqa: E402
 import lammps_export as lx        # noqa: E402
 import parameters as P            # noqa: E402
-from granshear_analysis import files   # noqa: E402
+from granshear_analysis import cli, files   # noqa: E402
 
 SCENE_PARAMS = dict(N=2000, phi=0.60, mu_s=0.5, mu_r=0.1, gamma=100.0, dt_frac=0.02, strain_end=0.02,
                     window_start=0.01, window_end=0.02, sample_strain=0.001)
@@ -181,4 +181,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    cli.run(main)

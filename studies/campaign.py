@@ -62,7 +62,7 @@ import profiles  # noqa: E402
 import run_batch  # noqa: E402
 import settings  # noqa: E402
 import species  # noqa: E402
-from granshear_analysis import files, paper as paper_tables, results as grs, runtable  # noqa: E402
+from granshear_analysis import cli, files, paper as paper_tables, results as grs, runtable  # noqa: E402
 
 SETTING = dict(profiles.PROFILES["paper_equivalent"]["fixed"], window_start=3.0)
 GAMMA = 100.0
@@ -856,4 +856,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    cli.run(main)

@@ -30,7 +30,7 @@ sys.path.insert(0, HERE)
 
 import screen  # noqa: E402  (the screen's tables' paths only: each collect is a fresh process)
 import campaign  # noqa: E402
-from granshear_analysis import runtable  # noqa: E402
+from granshear_analysis import cli, runtable  # noqa: E402
 
 CAMPAIGN, ATTRIBUTION = os.path.join(HERE, "campaign.py"), os.path.join(HERE, "attribution.py")
 # (results folder, the collect command (the folder appended), its table, the commit's label)
@@ -109,4 +109,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    cli.run(main)

@@ -48,7 +48,7 @@ import numpy as np  # noqa: E402
 import parameters as P  # noqa: E402
 import profiles  # noqa: E402
 import run_batch  # noqa: E402
-from granshear_analysis import frontier as fr  # noqa: E402
+from granshear_analysis import cli, frontier as fr  # noqa: E402
 from granshear_analysis import results  # noqa: E402
 from granshear_analysis.files import save_figure, write_atomic, write_csv  # noqa: E402
 from granshear_analysis.stats import mean_se, ratio_se  # noqa: E402
@@ -676,4 +676,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    cli.run(main)

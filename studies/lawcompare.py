@@ -39,7 +39,7 @@ import pandas as pd  # noqa: E402
 
 import parameters as P  # noqa: E402
 import profiles  # noqa: E402
-from granshear_analysis import lawcompare as lc  # noqa: E402
+from granshear_analysis import cli, lawcompare as lc  # noqa: E402
 from granshear_analysis import results  # noqa: E402
 from granshear_analysis.files import save_figure, write_atomic, write_csv  # noqa: E402
 from granshear_analysis.frontier import table_markdown  # noqa: E402
@@ -266,4 +266,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    cli.run(main)

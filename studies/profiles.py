@@ -34,6 +34,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))   # the repository
 import granshear_path  # noqa: E402,F401  (its folders on sys.path)
+from granshear_analysis import cli  # noqa: E402
 
 import packing                       # noqa: E402  (pure-Python helpers only)
 import parameters as P               # noqa: E402
@@ -372,4 +373,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    cli.run(main)

@@ -36,6 +36,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, ROOT)
 import granshear_path  # noqa: E402,F401  (its folders on sys.path)
+from granshear_analysis import cli  # noqa: E402
 
 import parameters as P   # noqa: E402
 import profiles          # noqa: E402
@@ -242,4 +243,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    cli.run(main)

@@ -10,6 +10,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))   # the repository
 import granshear_path  # noqa: E402,F401  (its folders on sys.path)
+from granshear_analysis import cli  # noqa: E402
 
 import slurm                            # noqa: E402
 from slurm_local import LocalCluster    # noqa: E402
@@ -54,4 +55,4 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    cli.run(main)

@@ -21,6 +21,7 @@ ROOT = os.path.dirname(HERE)
 SCENE = os.path.join(ROOT, "yade_scripts", "lebc_shear.py")
 sys.path.insert(0, ROOT)
 import granshear_path  # noqa: E402,F401  (its folders on sys.path)
+from granshear_analysis import cli  # noqa: E402
 import profiles  # noqa: E402
 import pandas as pd  # noqa: E402
 from granshear_analysis import results  # noqa: E402
@@ -136,4 +137,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    cli.run(main)

@@ -50,3 +50,23 @@ def test_csv_and_figure_through_the_same_path(tmp_path):
     plt.close(fig)
     assert (tmp_path / "f.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert _listing(tmp_path) == ["f.png", "sub"]
+
+
+def test_a_cli_whose_reader_has_gone_exits_quietly(tmp_path):
+    """`campaign.py cost | head -1`: the entry point exits 141 (128 + SIGPIPE, as a shell
+    tool) with nothing on stderr, not a BrokenPipeError traceback; its own code otherwise."""
+    import subprocess
+    import sys
+    from granshear_analysis import cli
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    code = "from granshear_analysis import cli; cli.run(lambda: [print('line %d' % i) for i in range(10 ** 6)] and 3)"
+    for main, want in ((code, cli.EXIT_BROKEN_PIPE), (code.replace("10 ** 6", "2"), 3)):
+        p = subprocess.Popen([sys.executable, "-c", main], cwd=root, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        first = p.stdout.readline()
+        if want == cli.EXIT_BROKEN_PIPE:
+            p.stdout.close()                      # the reader goes, as head does after a line
+        else:
+            p.stdout.read()
+        err = p.stderr.read()
+        assert p.wait(timeout=60) == want and first == b"line 0\n"
+        assert err == b"", err.decode()
