@@ -19,7 +19,7 @@ import pandas as pd
 from scipy.stats import chi2 as chi2_dist
 
 from .campaign_report import paper_column
-from .runtable import mu_r0_law
+from .runtable import REFERENCE_ROLLING, SLIP_DROP, mu_r0_law
 from .files import write_atomic
 from .frontier import mean_se_over_runs
 
@@ -982,6 +982,42 @@ def _readings_section(readings, z_counts, paper_se_text, pairs=None, figure=None
     return md
 
 
+def fluctuation_text(fluct):
+    """How the campaign's jammed runs fluctuate, law by law (campaign_report.fluctuations): per
+    (law, mu_r) the range of its series' block_rsd, its runs with a slip and at which mu_s, the
+    largest seed scatter factor; and where a law at mu_r > 0 slips and a reference reading of
+    eq. 5 (no rolling spring) does not, that contrast.
+
+    Returns
+    -------
+    list of str
+        Markdown lines ([] without rows).
+    """
+    if fluct is None or not len(fluct):
+        return []
+    lines, slipping, calm = [], [], []
+    for (law, mu_r), g in fluct.sort_values("mu_s").groupby(["contact_law", "mu_r"]):
+        n = int(g.n_runs.sum())
+        k = int(round(float((g.n_runs * g.runs_slipping).sum())))
+        at = ", ".join("%g" % m for m in g.mu_s[g.runs_slipping > 0])
+        k2 = float(np.nanmax(g[["k2_tau", "k2_sigma"]].to_numpy())) if g[["k2_tau", "k2_sigma"]].notna().any().any() \
+            else math.nan
+        rsd = ("%.3f" % g.block_rsd.min()) + ("-%.3f" % g.block_rsd.max() if len(g) > 1 else "")
+        lines.append("%s at mu_r %g: robust SD %s over mu_s %s; slips in %d of %d runs%s; k2 up to %.1f" % (
+            law, mu_r, rsd, "/".join("%g" % m for m in g.mu_s), k, n, " (mu_s %s)" % at if k else "", k2))
+        if mu_r > 0:
+            (slipping if k else calm).append((law, k, n) if k else law)
+    md = ["**How the jammed runs fluctuate** (the campaign's run tables, phi >= 0.60, tau/sigma over blocks of 0.25 "
+          "of strain: the robust SD of the block values, and slips, a block more than %g below its run's median; "
+          "report/reproduce has the table): " % SLIP_DROP + "; ".join(lines) + "."]
+    own = [law for law in calm if any(r in law for r in REFERENCE_ROLLING)]
+    if slipping and own:
+        md[0] += (" Eq. 5 as a rolling spring (%s) makes the jammed flow intermittent and its seeds scatter; eq. 5 "
+                  "on the own spin, a torque with no stored spring (%s), does not slip at any mu_s measured."
+                  % (", ".join(law for law, _, _ in slipping), ", ".join(own)))
+    return md + [""]
+
+
 def _stress_section(stress, stress_source, reading_gap=None, reading_source="", figure=None):
     """Cause 5: the stress readings from the campaign's committed tensors, run by run, then
     over whole series per law against Table 5 (stress_reading_gap)."""
@@ -1375,7 +1411,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           dashpot=None, dashpot_loci=None, gap=None, rolling=None, phi_c=None, pairs=None, lammps_screen=None,
           lammps_base="mu_r0_lammps", lammps_mu_r0=(), paper_mu_r0=None, reading_gap=None, reading_source="",
           reading_figure=None, readings_figure=None, not_run=(), phi_c_rolling=None, readings_sigma=None,
-          rolling_sigma=None, screen_laws=None, rolling_figure=None, table5_column=None):
+          rolling_sigma=None, screen_laws=None, rolling_figure=None, table5_column=None, fluctuations=None):
     """docs/PAPER_COMPARISON.md from the committed rows, one section function each: the gap
     and its shape over mu_s, the rule and the attribution table, the readings of eq. 5, the stress readings (cause 5),
     the dashpot (cause 6), order (cause 7), other readings (cause 8), what remains unexplained.
@@ -1393,6 +1429,8 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
     table5_column : DataFrame or None
         campaign_report.column_beside_table5: Table 5's column beside every law's whole series, the page's
         first table.
+    fluctuations : DataFrame or None
+        campaign_report.fluctuations over both engines' run tables (fluctuation_text).
     stress_source : str
     reading_gap : (DataFrame, DataFrame) or None
         stress_reading_gap: Table 5's mu_r 0 column under each reading of sigma, per law.
@@ -1460,6 +1498,7 @@ def write(screen, out, setting, phi, se_target, z_counts, source, *, stress=None
           + _screen_section(screen, setting, setting_text, se_target, z_counts, not_run)
           + _lammps_screen_section(lammps_screen, lammps_base, setting_text)
           + _readings_section(readings, z_counts, paper_se_text, pairs, readings_figure, phi_c_rolling)
+          + fluctuation_text(fluctuations)
           + _stress_section(stress, stress_source, reading_gap, reading_source, reading_figure)
           + (_readings_by_sigma_section(readings_sigma, paper_mu_r0, setting["mu_s"]) if paper_mu_r0 is not None else [])
           + _rolling_by_sigma_section(rolling_sigma, readings_sigma, screen_laws, rolling_figure)

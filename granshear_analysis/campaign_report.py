@@ -246,6 +246,40 @@ def window_check(rows, col):
     return summary, per
 
 
+def fluctuations(rows, col, phi_min=0.60):
+    """Per series, how tau/sigma fluctuates in its jammed runs (phi >= phi_min), from the
+    block means (runtable.block_fluctuation): the median over runs of the blocks' robust SD
+    (block_rsd), the mean share of blocks that slip (slip_share: more than runtable.SLIP_DROP
+    below the run's median), the share of runs with a slip; beside the series' seed scatter
+    factors k2 (column).  Large fluctuations make the seeds scatter beyond their runs' own
+    SEs, and the series needs more seeds for its target (runs_to_target).
+
+    Parameters
+    ----------
+    rows : DataFrame
+        The run table (runtable.read).
+    col : DataFrame
+        runtable.column of it.
+    phi_min : float
+
+    Returns
+    -------
+    DataFrame
+        SERIES, n_runs, block_rsd, slip_share, runs_slipping, k2_tau, k2_sigma.
+    """
+    if not len(rows) or "block_rsd" not in rows:
+        return pd.DataFrame()
+    jam = rows[rows.phi >= phi_min - 1e-9]
+    if not len(jam):
+        return pd.DataFrame()
+    g = jam.groupby(rt.SERIES)
+    out = pd.DataFrame({"n_runs": g.size(), "block_rsd": g.block_rsd.median(), "slip_share": g.slip_share.mean(),
+                        "runs_slipping": g.slip_share.apply(lambda x: float((x > 0).mean()))}).reset_index()
+    if len(col):
+        out = out.merge(col[rt.SERIES + ["k2_tau", "k2_sigma"]], on=rt.SERIES, how="left")
+    return out
+
+
 def shorter_run(rows, strain_end=12.0, cut=8.0):
     """The trade of a shorter run (gamma*t to `cut`, window 3-`cut`) against the campaign's
     3-`strain_end`, from the committed block means (runtable.BLOCK_WINDOWS): per series with
@@ -441,8 +475,9 @@ def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), so
     label = "Campaign: %s. Points: seeds averaged per phi, error bars the seed-scaled SE." % setting_text
     figs = figures(pts, col, crit, paper, out, label, n_phi_full, wall_share)
     trade = shorter_run(rows)
+    fluct = fluctuations(rows, col)
     for name, df in (("column", pc), ("effects", eff), ("windows", per), ("points", pts), ("critical_phi", crit),
-                     ("shorter_run", trade)):
+                     ("shorter_run", trade), ("fluctuations", fluct)):
         write_csv(df, os.path.join(out, name + ".csv"))
     md = ["# Table 5 at 100 1/s: the campaign", "",
           "From the committed run table `%s`: %d runs, %d series. Setting: %s." % (
@@ -492,6 +527,14 @@ def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), so
             summary["runs"], summary["mean_diff"], summary["mean_diff_se"], summary["rms_z"], summary["n_abs_z_gt_2"]), ""]
     if len(per):
         md += [_md(per), ""]
+    if len(fluct):
+        md += ["## How tau/sigma fluctuates in the jammed runs (phi >= 0.60)", "",
+               "From the committed block means (every 0.25 of strain, the main window): `block_rsd` the median over "
+               "runs of the blocks' robust SD of tau/sigma (1.4826 x the median absolute deviation), `slip_share` the "
+               "mean share of blocks that slip (tau/sigma more than %g below the run's median), `runs_slipping` the "
+               "share of runs with a slip; `k2_tau`, `k2_sigma` the series' seed scatter over its runs' own SEs "
+               "(1: none beyond them). A series whose runs slip scatters from seed to seed and needs more seeds "
+               "for its target." % rt.SLIP_DROP, "", _md(fluct), ""]
     md += ["## A shorter run: gamma*t to 8, window 3-8", ""]
     if len(trade):
         md += ["From the committed block means (every 0.25 of strain): mu_i over 3-8 against 8-12 (independent"

@@ -437,6 +437,40 @@ def block_drift(row, column, start, end):
     return second - first
 
 
+SLIP_DROP = 0.08     # a slip: a block's tau/sigma this far below its run's median (block_fluctuation)
+
+
+def block_fluctuation(row, drop=SLIP_DROP):
+    """How tau/sigma = -s_yz / s_zz fluctuates from block to block (each BLOCK_STRAIN of
+    strain) over a run's main window: the robust SD of the block values,
+
+        rsd = 1.4826 median |q_k - median q|,
+
+    and the share of blocks that slip, q_k < median q - `drop`.  In the jammed runs at mu_r 0
+    rsd is about 0.01, so a slip of 0.08 is 8 of those: the intermittent failures that make
+    a series' seeds scatter beyond their runs' own SEs.
+
+    Parameters
+    ----------
+    row : dict
+        A run table row (its blocks and main_window).
+    drop : float
+
+    Returns
+    -------
+    (float, float)
+        rsd and the slip share; NaN without 4 blocks in the window.
+    """
+    b = row.get("blocks") or {}
+    inside = _blocks_in(np.asarray(b.get("strain_from", []), dtype=float),
+                        *window_bounds(row.get("main_window", MAIN_WINDOW)))
+    if inside.sum() < 4:
+        return math.nan, math.nan
+    q = -np.asarray(b["s_yz"], dtype=float)[inside] / np.asarray(b["s_zz"], dtype=float)[inside]
+    med = float(np.median(q))
+    return 1.4826 * float(np.median(np.abs(q - med))), float(np.mean(q < med - drop))
+
+
 def read_rows(path):
     """The rows of a run table as dicts.
 
@@ -507,6 +541,7 @@ def flatten(row):
                 out[c + "_Pa"] = v
             out["Z"], out["overlap_mean_d"], out["q6"] = w["Z"], w["overlap_mean_d"], w.get("q6")
             out["q6_drift"] = block_drift(row, "q6", *window_bounds(main))
+            out["block_rsd"], out["slip_share"] = block_fluctuation(row)
     for ws, we in BLOCK_WINDOWS:
         suffix = "_b%g_%g" % (ws, we)
         bw = block_window(row, ws, we)

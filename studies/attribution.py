@@ -417,6 +417,7 @@ def write_doc(out=DOC):
         stress_source="%s, %d runs" % (os.path.relpath(campaign.RUN_TABLE, ROOT), len(camp)),
         law_rows=laws, campaign_col=col[cols_camp] if len(col) else col, paper_mu_i=p1,
         table5_column=campaign_report.column_beside_table5(series, paper, SETTING["gamma"], len(campaign.PHI)),
+        fluctuations=campaign_report.fluctuations(every, series),
         order=attribution_report.order_rows(order),
         rate_unit=attribution_report.rate_unit_reading(camp, paper, {
             phi: P.cell_side(2000, phi) for phi in campaign.PHI}) if len(camp) else None,

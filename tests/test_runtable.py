@@ -1093,3 +1093,34 @@ def test_more_seeds_tops_up_a_whole_series_short_of_its_target_in_rounds(tmp_pat
     monkeypatch.setitem(campaign.ENGINES, "lammps", dict(campaign.ENGINES["lammps"], table=str(tmp_path / "t.jsonl")))
     assert campaign.collect(str(folder), "lammps") == [P.run_name(lines[0])]
     assert campaign.collect(str(folder), "lammps") == []
+
+
+def test_block_fluctuation_against_a_hand_count_and_in_the_report():
+    """block_fluctuation over the main window's blocks: the robust SD 1.4826 x the median
+    absolute deviation of tau/sigma, and the share below the median by more than SLIP_DROP;
+    blocks outside the window are not counted; the report's table per series."""
+    from granshear_analysis import campaign_report as cr
+    p = campaign.line(0.5, 0.1, "cohfrict", 0.61, 1)
+    row = rt.run_row(fake_result(p), P.run_name(p))
+    b = row["blocks"]
+    sf = np.asarray(b["strain_from"])
+    inside = (sf >= 3.0) & (sf + rt.BLOCK_STRAIN <= 8.0 + 1e-9)
+    assert row["main_window"] == "3-8" and inside.sum() == 20
+    q = 0.40 + 0.01 * np.where(np.arange(20) % 2, 1.0, -1.0) * (1 + np.arange(20) % 3)   # |dev| 0.01, 0.02, 0.03
+    q[[4, 11]] = [0.40 - rt.SLIP_DROP - 0.03, 0.40 - rt.SLIP_DROP + 0.04]           # one slip, one short of it
+    s_zz = np.full(len(sf), 1000.0)
+    s_yz = np.full(len(sf), -900.0)                    # outside the window: tau/sigma 0.9, not counted
+    s_yz[inside] = -q * 1000.0
+    b["s_zz"], b["s_yz"] = list(s_zz), list(s_yz)
+    rsd, slips = rt.block_fluctuation(row)
+    med = np.median(q)
+    assert q[4] < med - rt.SLIP_DROP < q[11]
+    assert rsd == pytest.approx(1.4826 * np.median(np.abs(q - med)), rel=1e-9)
+    assert slips == pytest.approx(1 / 20)
+    flat = rt.flatten(row)
+    assert (flat["block_rsd"], flat["slip_share"]) == (rsd, slips)
+    calm = rt.run_row(fake_result(dict(p, seed=2)), P.run_name(dict(p, seed=2)))
+    rows = pd.DataFrame([flat, rt.flatten(calm)])
+    f = cr.fluctuations(rows, rt.column(rows)).iloc[0]
+    assert (f.n_runs, f.runs_slipping, f.slip_share) == (2, 0.5, pytest.approx(1 / 40))
+    assert math.isnan(rt.block_fluctuation({"blocks": {}, "main_window": "3-8"})[0])
