@@ -79,6 +79,7 @@ STAGES = {1: [(0.0, "frictvisco"), (0.0, "cohfrict")],
 MORE_SEEDS = 3                            # the stage of more seeds, either engine's (more_seeds)
 COLUMN_STAGES = (1, 2, 4)                 # ... for the series of these stages: Table 5's column
 MORE_SEEDS_ROUND = 10                     # ... at most this many runs per series per plan
+MORE_SEEDS_ALL = 200                      # ... and every one the target needs (runtable.runs_to_target's cap)
 YADE_STAGES = (1, 2, 3, 4)
 SE_TARGET = {0.0: 0.004, 0.1: 0.01, 0.2: 0.01}
 # The rolling stages' lines end at gamma*t 8 and average over 3-8 (issue 19's shorter run, a
@@ -163,7 +164,7 @@ def series_lines(mu_s, mu_r, law, seeds=(1,), setting=None):
     return out + [line(mu_s, mu_r, law, phi, s, setting) for s in seeds if s != 1 for phi in REPLICATE_PHI]
 
 
-def more_seeds(rows, engine="yade", per_round=MORE_SEEDS_ROUND):
+def more_seeds(rows, engine="yade", per_round=None):
     """Stage 3: for each whole series of COLUMN_STAGES (every phi) whose SE(mu_i) in the run
     table `rows` is above its target (SE_TARGET) at a measured seed scatter, the next runs
     where they lower it most (runtable.more_runs: one at a time at the phi whose point gains
@@ -177,7 +178,8 @@ def more_seeds(rows, engine="yade", per_round=MORE_SEEDS_ROUND):
     rows : DataFrame or None
         The engine's run table (runtable.read).
     engine : str
-    per_round : int
+    per_round : int or None
+        None: MORE_SEEDS_ROUND.
 
     Returns
     -------
@@ -186,6 +188,7 @@ def more_seeds(rows, engine="yade", per_round=MORE_SEEDS_ROUND):
     """
     if rows is None or not len(rows):
         return []
+    per_round = MORE_SEEDS_ROUND if per_round is None else per_round
     scene_law = "lammps_paper" if engine == "lammps" else None
     base = {}
     for p in design(COLUMN_STAGES, engine=engine):
@@ -592,6 +595,13 @@ def cost_lines(stages, results, jobs):
                    " %.1f at the default throughput%s" % (
                        st, " (LAMMPS, --engine lammps)" if engine == "lammps" else "", len(lines),
                        len(lines) - len(todo), len(todo), here, here / jobs, jobs, dflt, longest))
+        if st == MORE_SEEDS and todo:       # a round; the whole of it at the scatter measured so far
+            every = more_seeds(tables[engine], engine, per_round=MORE_SEEDS_ALL)
+            out.append("stage %d%s to every target at the seed scatter measured so far: %d runs, %.1f core-hours here"
+                       " (%d per series per round; the scatter is re-read as they come)" % (
+                           st, " (LAMMPS)" if engine == "lammps" else "", len(every), sum(
+                               estimate_s(p, tp, 0.0, engine, slow[engine], over[engine]) for p in every) / 3600.0,
+                           MORE_SEEDS_ROUND))
     out.append("throughput: " + source)
     out += ["%s overhead: %s" % (e, overhead_factors(o)) for e, o in sorted(over.items()) if overhead_factors(o)]
     if yade_slow:

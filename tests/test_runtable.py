@@ -1124,3 +1124,24 @@ def test_block_fluctuation_against_a_hand_count_and_in_the_report():
     f = cr.fluctuations(rows, rt.column(rows)).iloc[0]
     assert (f.n_runs, f.runs_slipping, f.slip_share) == (2, 0.5, pytest.approx(1 / 40))
     assert math.isnan(rt.block_fluctuation({"blocks": {}, "main_window": "3-8"})[0])
+
+
+def test_cost_of_more_seeds_is_a_round_and_the_whole_beside_it(tmp_path, monkeypatch):
+    """`make cost` for stage 3: the round's lines (at most MORE_SEEDS_ROUND per series) and,
+    beside them, every run the targets need at the scatter measured so far."""
+    import re
+    rows = synthetic_rows(0.4, k=8.0, mu_r=0.1, law="lammps_paper", rng=np.random.default_rng(2)).assign(
+        cpu_model="elsewhere", particle_steps_per_s=3e6, wall_s=1000.0, particle_steps=3e9, N=2000,
+        dt_frac=1 / 15, strain_end=8.0, rolling_law="elastic_plastic", tangential_spring="truncate",
+        key=lambda d: ["synthetic_%d" % i for i in range(len(d))])
+    table, read = campaign.ENGINES["lammps"]["table"], rt.read
+    monkeypatch.setattr(rt, "read", lambda path: rows if path == table else read(path))
+    monkeypatch.setattr(campaign, "MORE_SEEDS_ROUND", 2)
+    out = campaign.cost_lines([3], str(tmp_path), 2)
+    rnd = [t for t in out if t.startswith("stage 3 (LAMMPS, --engine lammps)")][0]
+    whole = [t for t in out if t.startswith("stage 3 (LAMMPS) to every target")][0]
+    c = rt.column(rows).iloc[0]
+    full, _ = rt.more_runs(rows, c.k2_tau, c.k2_sigma, campaign.SE_TARGET[0.1], campaign.MORE_SEEDS_ALL)
+    assert int(re.search(r"(\d+) to run", rnd).group(1)) == 2
+    assert int(re.search(r": (\d+) runs", whole).group(1)) == sum(full.values()) > 2
+    assert "2 per series per round" in whole
