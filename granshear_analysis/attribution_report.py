@@ -292,7 +292,8 @@ def gap_over_mu_s(column, paper, gamma=100.0, n_phi=7, wall_share=None):
 def stress_reading_gap(columns, paper, gamma=100.0, n_phi=7):
     """Table 5's mu_r 0 column under each reading of sigma (cause 5 over whole series): for
     each reading's runtable.column (runtable.reading_rows: every run's tau = -s_yz and sigma
-    from its committed blocks over the main window), each series' gap to Table 5 and one
+    over its main window, its own statistics, the covariance of tau and p from its blocks),
+    each series' gap to Table 5 and one
     offset per law fitted over mu_s (gap_over_mu_s),
 
         diff = mu_i(reading) - mu_i(Table 5),   z = diff / sqrt(mu_i_se^2 + mu_i_se_paper^2),
@@ -1037,9 +1038,9 @@ def _stress_section(stress, stress_source, reading_gap=None, reading_source="", 
                               values=["mu_i", "mu_i_se", "z"], aggfunc="first")
     wide = wide[[(q, r) for r in names for q in ("mu_i", "mu_i_se", "z")]]
     wide.columns = ["%s (%s)" % (q, r) for q, r in wide.columns]
-    md += ["Over whole series (%s): every run's tau and sigma over its main window from its committed block means "
-           "(their SEs from the blocks' autocorrelation, a floor "
-           "scaled by the seed scatter as in the campaign), Table 5's estimand per reading of sigma, with z "
+    md += ["Over whole series (%s): every run's tau and sigma over its main window, its row's own means and SEs "
+           "(under p the covariance of tau and p from the row's committed block means, the row having none of its "
+           "own; the SEs a floor scaled by the seed scatter as in the campaign), Table 5's estimand per reading of sigma, with z "
            "against Table 5 counting the paper's noise:" % reading_source, "", _md(wide.reset_index()), "",
            ] + (["![Table 5's mu_r 0 column and each law under each reading of sigma](%s)" % figure, ""] if figure else []) + [
            "One offset per law and reading over mu_s (weighted mean of diff; chi2 of a constant on dof):", "",
@@ -1076,7 +1077,7 @@ def _readings_by_sigma_section(table, paper_r0, mu_s):
     if table is None or not len(table):
         return []
     md = ["### The readings of eq. 5 under each reading of sigma", "",
-          "The screens' rows read again from their committed blocks with sigma = s_zz or p = tr(s)/3 (no new runs): "
+          "The screens' rows read again with sigma = s_zz or p = tr(s)/3 (no new runs; runtable.reading_rows): "
           "each reading of eq. 5 and its own mu_r 0 (`effect_from`) against Table 5 at mu_s %g on three numbers: "
           "mu_i at mu_r 0 (Table 5 %.3f +- %.4f), at mu_r 0.1 and the rolling effect, z as above; `n_agree` counts "
           "the three within the paper's noise. One mu_s and N 500: a pointer for the full-size campaign, not a "

@@ -365,12 +365,32 @@ def block_window(row, start, end, normal="s_zz"):
                 mu_app_se=ratio_se(tau, sigma)["se"], n_blocks=int(inside.sum()))
 
 
+def _own_window(flat, tau, sigma, normal):
+    """A row's own main-window statistics under a reading of sigma (reading_rows): s_zz as the
+    row has them; p with the row's own SEs of p and, as the row has no covariance of tau and
+    p, the blocks' correlation of the two means (mean_corr of the block series) times those
+    SEs; tau/p's SE by the delta method.  The SEs are the larger of block and autocorrelation
+    SE, as series_points takes them."""
+    if normal == "s_zz":
+        return {k: flat[k] for k in ("tau_Pa", "sigma_Pa", "tau_se_Pa", "tau_se_iat_Pa", "sigma_se_Pa",
+                                     "sigma_se_iat_Pa", "cov_tau_sigma_Pa2", "mu_app", "mu_app_se", "mu_app_se_iat")}
+    t, p = flat["tau_Pa"], flat["p_Pa"]
+    st, sp = max(flat["tau_se_Pa"], flat["tau_se_iat_Pa"]), max(flat["p_se_Pa"], flat["p_se_iat_Pa"])
+    cov = mean_corr(tau, sigma) * st * sp
+    ratio_se_ = abs(t / p) * math.sqrt(max((st / t) ** 2 + (sp / p) ** 2 - 2 * cov / (t * p), 0.0))
+    return dict(tau_Pa=t, sigma_Pa=p, tau_se_Pa=flat["tau_se_Pa"], tau_se_iat_Pa=flat["tau_se_iat_Pa"],
+                sigma_se_Pa=flat["p_se_Pa"], sigma_se_iat_Pa=flat["p_se_iat_Pa"], cov_tau_sigma_Pa2=cov,
+                mu_app=t / p, mu_app_se=ratio_se_, mu_app_se_iat=ratio_se_)
+
+
 def reading_rows(rows, normal, window=None):
-    """The run table read with sigma as one of NORMAL_STRESS, every run over the same window
-    from its committed blocks (block_window), so that runtable.column fits the locus
-    tau = tau_0 + mu_i sigma under that reading with the campaign's propagation (seed
-    scatter, covariance) and no rerun.  s_zz this way gives the campaign's mu_i up to the
-    blocks' grain; the sub-windows are left out.
+    """The run table read with sigma as one of NORMAL_STRESS, so that runtable.column fits the
+    locus tau = tau_0 + mu_i sigma under that reading with the campaign's propagation (seed
+    scatter, covariance) and no rerun.  Over a row's own main window (`window` None or that
+    window) the row's own statistics: under s_zz exactly the campaign's; under p its own
+    means and SEs of p, with the covariance of tau and p from the blocks' correlation
+    (_own_window).  Over another window, every statistic from the committed blocks
+    (block_window, a coarser grain).  The sub-windows are left out.
 
     Parameters
     ----------
@@ -384,23 +404,35 @@ def reading_rows(rows, normal, window=None):
     Returns
     -------
     DataFrame
-        flatten's parameter, cost and provenance columns with tau_Pa, sigma_Pa, their SEs
-        (the _se_iat columns equal to the _se ones), cov_tau_sigma_Pa2, mu_app and its SEs
-        under the reading, and normal_stress; rows without blocks in the window are dropped.
+        flatten's parameter, cost and provenance columns with tau_Pa, sigma_Pa, their SEs,
+        cov_tau_sigma_Pa2, mu_app and its SEs under the reading, and normal_stress; rows
+        without blocks in the window are dropped.
     """
     _check_normal(normal)
     out = []
     for row in rows:
-        bw = block_window(row, *(window or window_bounds(row.get("main_window", MAIN_WINDOW))), normal=normal)
-        if not math.isfinite(bw["sigma_Pa"]):          # no blocks in the window
-            continue
-        rec = {k: v for k, v in flatten(row).items() if not k.startswith(_STAT_PREFIXES)}
-        for q in ("tau", "sigma"):
-            rec[q + "_Pa"] = bw[q + "_Pa"]
-            rec[q + "_se_Pa"] = rec[q + "_se_iat_Pa"] = bw[q + "_se_Pa"]
-        rec["cov_tau_sigma_Pa2"] = bw["cov_tau_sigma_Pa2"]
-        rec["mu_app"], rec["mu_app_se"] = bw["mu_app"], bw["mu_app_se"]
-        rec["mu_app_se_iat"], rec["normal_stress"] = bw["mu_app_se"], normal
+        own = window_bounds(row.get("main_window", MAIN_WINDOW))
+        bounds = window or own
+        flat = flatten(row)
+        rec = {k: v for k, v in flat.items() if not k.startswith(_STAT_PREFIXES)}
+        if tuple(bounds) == tuple(own):
+            b = row.get("blocks") or {}
+            inside = _blocks_in(np.asarray(b.get("strain_from", []), dtype=float), *own)
+            if inside.sum() < 2:
+                continue
+            rec.update(_own_window(flat, -np.asarray(b["s_yz"], dtype=float)[inside],
+                                   _normal_blocks(b, normal)[inside], normal))
+        else:
+            bw = block_window(row, *bounds, normal=normal)
+            if not math.isfinite(bw["sigma_Pa"]):          # no blocks in the window
+                continue
+            for q in ("tau", "sigma"):
+                rec[q + "_Pa"] = bw[q + "_Pa"]
+                rec[q + "_se_Pa"] = rec[q + "_se_iat_Pa"] = bw[q + "_se_Pa"]
+            rec["cov_tau_sigma_Pa2"] = bw["cov_tau_sigma_Pa2"]
+            rec["mu_app"], rec["mu_app_se"] = bw["mu_app"], bw["mu_app_se"]
+            rec["mu_app_se_iat"] = bw["mu_app_se"]
+        rec["normal_stress"] = normal
         out.append(rec)
     return pd.DataFrame(out)
 

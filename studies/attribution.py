@@ -170,8 +170,8 @@ def seeds_to_target(analysis, variants, seeds):
 
 def screens_under(normal):
     """The YADE screen's and the LAMMPS screen's analyse with sigma read as `normal` ("s_zz" or
-    "p"), every row's tau and sigma from its committed blocks over its main window
-    (runtable.reading_rows): no new runs.
+    "p"), every row's tau and sigma over its main window (runtable.reading_rows: its own
+    statistics, under p the covariance of tau and p from its committed blocks): no new runs.
 
     Returns
     -------
@@ -343,9 +343,6 @@ def write_doc(out=DOC):
     tables = (campaign.RUN_TABLE, campaign.ENGINES["lammps"]["table"])
     raw = [row for t in tables for row in runtable.read_rows(t)]
     by_reading = {n: runtable.reading_rows(raw, n) for n in runtable.NORMAL_STRESS} if raw else {}
-    block_agreement = float(np.max(np.abs(by_reading["s_zz"].set_index("key").sigma_Pa
-                                          / every.set_index("key").sigma_Pa.reindex(by_reading["s_zz"].key) - 1))) \
-        if raw else math.nan
     col = runtable.column(camp, rel) if len(camp) else pd.DataFrame()
     series = runtable.column(every, rel) if len(every) else pd.DataFrame()
     if len(col):     # whole series only: a slope over fewer phi is not Table 5's estimand
@@ -400,11 +397,11 @@ def write_doc(out=DOC):
     figure = plots.stress_readings_column(
         reading_gap[0], paper, os.path.join(os.path.dirname(out), "figures", "mu_r0_stress_readings.png"),
         "Whole mu_r 0 series of the campaign's run tables (N 2000, tc/15, window 3-12, 100 1/s), each reading of sigma "
-        "from the committed blocks.", SETTING["gamma"])
+        "from the committed rows (runtable.reading_rows).", SETTING["gamma"])
     rolling_figure = plots.rolling_by_sigma_column(
         rolling_sigma, paper, os.path.join(os.path.dirname(out), "figures", "rolling_by_sigma.png"),
         "Whole mu_r %g series of the campaign's run tables (N 2000, seven phi, 100 1/s), each with its model's whole"
-        " mu_r 0 series, each reading of sigma from the committed blocks." % BASE["mu_r"], SETTING["gamma"],
+        " mu_r 0 series, each reading of sigma from the committed rows (runtable.reading_rows)." % BASE["mu_r"], SETTING["gamma"],
         BASE["mu_r"])
     cols_camp = ["mu_s", "mu_r", "contact_law", "n_phi", "n_runs", "mu_i", "mu_i_se"]
     cols = ["label", "N", "phi", "Z", "q6", "q6_drift"]
@@ -442,9 +439,8 @@ def write_doc(out=DOC):
                      for v, (_, _, params) in LAMMPS_VARIANTS.items()},
         not_run=[(v, c, r) for variants, done in ((VARIANTS, an), (LAMMPS_VARIANTS, an_lmp))
                  for v, (c, r, _) in variants.items() if v not in set(done.variant if len(done) else ())],
-        reading_source="%s; the blocks' s_zz is the window's to %.1g at most, relative" % (
-            " and ".join("%s, %d runs" % (os.path.relpath(t, ROOT), len(runtable.read_rows(t))) for t in tables),
-            block_agreement))
+        reading_source=" and ".join("%s, %d runs" % (os.path.relpath(t, ROOT), len(runtable.read_rows(t)))
+                                    for t in tables))
 
 
 def phi_c_beside_table4(rows):

@@ -991,9 +991,10 @@ def test_mean_corr_of_two_correlated_series():
 
 def test_reading_rows_fit_the_locus_under_each_normal_stress():
     """Three phi on tau = 50 + 0.4 s_zz with s_xx = 0.8 s_zz and s_yy = 0.9 s_zz (p = 0.9 s_zz):
-    the blocks give the windows' own means (but one sample), the locus over s_zz has slope 0.4 and over p
-    0.4/0.9; tau nearly proportional to sigma keeps the blocks' covariance consistent with
-    their SEs (correlation near 1); an unknown reading is refused."""
+    over a row's own window, s_zz is the row's own statistics (the campaign's numbers exactly)
+    and p its own mean and SEs of p, the covariance the blocks' correlation (near 1 here: tau
+    nearly proportional to sigma) times those SEs; another window comes from the blocks; the
+    locus over s_zz has slope 0.4 and over p 0.4/0.9; an unknown reading is refused."""
     rows = []
     for k, phi in enumerate((0.58, 0.60, 0.62)):
         q = campaign.line(0.5, 0.0, "frictvisco", phi, 1)
@@ -1005,12 +1006,24 @@ def test_reading_rows_fit_the_locus_under_each_normal_stress():
         rows.append(rt.run_row(res, P.run_name(q)))
     flat = pd.DataFrame([rt.flatten(r) for r in rows])
     by = {n: rt.reading_rows(rows, n) for n in rt.NORMAL_STRESS}
-    # the blocks end where the window's last sample (gamma*t 12) begins: 900 of its 901 samples
-    assert by["s_zz"].sigma_Pa.to_numpy() == pytest.approx(flat.sigma_Pa.to_numpy(), rel=1e-4)
-    assert by["p"].sigma_Pa.to_numpy() == pytest.approx(flat.p_Pa.to_numpy(), rel=1e-4)
-    assert (by["p"].normal_stress == "p").all() and not any(c.startswith("tau_Pa_w") for c in by["p"].columns)
-    rho = by["s_zz"].cov_tau_sigma_Pa2 / (by["s_zz"].tau_se_Pa * by["s_zz"].sigma_se_Pa)
-    assert (rho > 0.95).all() and (rho <= 1.0 + 1e-12).all()
+    for c in ("tau_Pa", "sigma_Pa", "tau_se_Pa", "sigma_se_iat_Pa", "cov_tau_sigma_Pa2", "mu_app", "mu_app_se"):
+        assert by["s_zz"][c].to_numpy() == pytest.approx(flat[c].to_numpy(), rel=1e-12), c
+    p = by["p"]
+    assert p.sigma_Pa.to_numpy() == pytest.approx(flat.p_Pa.to_numpy(), rel=1e-12)
+    assert p.sigma_se_Pa.to_numpy() == pytest.approx(flat.p_se_Pa.to_numpy(), rel=1e-12)
+    assert p.mu_app.to_numpy() == pytest.approx((flat.tau_Pa / flat.p_Pa).to_numpy(), rel=1e-12)
+    assert (p.normal_stress == "p").all() and not any(c.startswith("tau_Pa_w") for c in p.columns)
+    rho = p.cov_tau_sigma_Pa2 / (np.maximum(p.tau_se_Pa, p.tau_se_iat_Pa) * np.maximum(p.sigma_se_Pa, p.sigma_se_iat_Pa))
+    assert (rho > 0.9).all() and (rho <= 1.0 + 1e-12).all()
+    # tau/p's SE by the delta method from those
+    t, sp, st = p.tau_Pa, np.maximum(p.sigma_se_Pa, p.sigma_se_iat_Pa), np.maximum(p.tau_se_Pa, p.tau_se_iat_Pa)
+    want = (t / p.sigma_Pa) * np.sqrt(np.maximum((st / t) ** 2 + (sp / p.sigma_Pa) ** 2
+                                                 - 2 * p.cov_tau_sigma_Pa2 / (t * p.sigma_Pa), 0))
+    assert p.mu_app_se.to_numpy() == pytest.approx(want.to_numpy(), rel=1e-9)
+    # another window: from the blocks, which end where the window's last sample begins
+    early = rt.reading_rows(rows, "s_zz", (3.0, 6.0))
+    assert early.sigma_Pa.to_numpy() == pytest.approx(flat["sigma_Pa_early"].to_numpy(), rel=1e-3)
+    assert not np.allclose(early.tau_se_Pa.to_numpy(), flat["tau_se_Pa_early"].to_numpy(), rtol=1e-9)
     assert rt.column(by["s_zz"]).mu_i.iloc[0] == pytest.approx(0.4, abs=0.002)
     assert rt.column(by["p"]).mu_i.iloc[0] == pytest.approx(0.4 / 0.9, abs=0.002)
     with pytest.raises(ValueError, match="normal"):
