@@ -535,6 +535,12 @@ def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), so
                "share of runs with a slip; `k2_tau`, `k2_sigma` the series' seed scatter over its runs' own SEs "
                "(1: none beyond them). A series whose runs slip scatters from seed to seed and needs more seeds "
                "for its target." % rt.SLIP_DROP, "", _md(fluct), ""]
+        from . import plots
+        ffig = plots.fluctuations(fluct, os.path.join(out, "fluctuations.png"), "Campaign: %s. Each series' runs at "
+                                  "phi >= 0.60, tau/sigma over its blocks of 0.25 of strain; a slip: a block more than "
+                                  "%g below its run's median." % (setting_text, rt.SLIP_DROP))
+        if ffig:
+            md += ["![How tau/sigma fluctuates in the jammed runs](%s)" % os.path.basename(ffig), ""]
     md += ["## A shorter run: gamma*t to 8, window 3-8", ""]
     if len(trade):
         md += ["From the committed block means (every 0.25 of strain): mu_i over 3-8 against 8-12 (independent"

@@ -10,6 +10,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402,F401
 import numpy as np  # noqa: E402
 
 from . import yieldlocus as yl  # noqa: E402
@@ -706,3 +707,48 @@ def stress_readings_column(series, published, path, label, gamma=100.0):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)
     return _save(fig, path, label + "  Error bars: +- 1 SE (propagated from the seed-scaled points).")
+
+
+def fluctuations(fluct, path, label):
+    """How tau/sigma fluctuates in the jammed runs, law by law over mu_s (campaign_report.
+    fluctuations): left, the blocks' robust SD of tau/sigma; right, the series' seed scatter
+    factor max(k2_tau, k2_sigma) (1: the seeds scatter as their runs' own SEs say); a filled
+    marker where a run of the series slips, an open one where none does.
+
+    Parameters
+    ----------
+    fluct : DataFrame
+        campaign_report.fluctuations.
+    path, label : str
+
+    Returns
+    -------
+    str or None
+        The figure's path; None when there is nothing to draw.
+    """
+    if fluct is None or not len(fluct):
+        return None
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10.0, 4.2))
+    for c, ((law, mu_r), g) in enumerate(fluct.sort_values("mu_s").groupby(["contact_law", "mu_r"])):
+        color, name = "C%d" % (c % 10), r"%s, $\mu_r$ = %g" % (law, mu_r)
+        k2 = np.fmax(g.k2_tau.to_numpy(float), g.k2_sigma.to_numpy(float))
+        for ax, y in ((a, g.block_rsd.to_numpy(float)), (b, k2)):
+            ax.plot(g.mu_s, y, "-", color=color, lw=1.0, alpha=0.7, label=name if ax is a else None)
+            slips = g.runs_slipping.to_numpy(float) > 0
+            ax.plot(g.mu_s[slips], y[slips], "o", color=color, ms=7)
+            ax.plot(g.mu_s[~slips], y[~slips], "o", mfc="white", color=color, ms=6)
+    a.set_xlabel(r"$\mu_s$")
+    a.set_ylabel(r"robust SD of $\tau/\sigma$ over blocks of 0.25 strain")
+    a.set_ylim(bottom=0)
+    a.plot([], [], "o", color="0.4", label="a run of the series slips")
+    a.plot([], [], "o", mfc="white", color="0.4", label="none slips")
+    a.legend(fontsize=7)
+    b.set_xlabel(r"$\mu_s$")
+    b.set_ylabel(r"seed scatter factor max($k^2_\tau$, $k^2_\sigma$)")
+    b.set_yscale("log")
+    b.yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+    b.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    b.set_yticks([1, 2, 3, 5, 10, 20])
+    b.axhline(1.0, color="k", lw=0.8, ls=":")
+    fig.suptitle(r"How $\tau/\sigma$ fluctuates in the jammed runs ($\phi \geq$ 0.60)", fontsize=10)
+    return _save(fig, path, label)

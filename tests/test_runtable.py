@@ -1108,7 +1108,7 @@ def test_more_seeds_tops_up_a_whole_series_short_of_its_target_in_rounds(tmp_pat
     assert campaign.collect(str(folder), "lammps") == []
 
 
-def test_block_fluctuation_against_a_hand_count_and_in_the_report():
+def test_block_fluctuation_against_a_hand_count_and_in_the_report(tmp_path):
     """block_fluctuation over the main window's blocks: the robust SD 1.4826 x the median
     absolute deviation of tau/sigma, and the share below the median by more than SLIP_DROP;
     blocks outside the window are not counted; the report's table per series."""
@@ -1136,6 +1136,10 @@ def test_block_fluctuation_against_a_hand_count_and_in_the_report():
     rows = pd.DataFrame([flat, rt.flatten(calm)])
     f = cr.fluctuations(rows, rt.column(rows)).iloc[0]
     assert (f.n_runs, f.runs_slipping, f.slip_share) == (2, 0.5, pytest.approx(1 / 40))
+    from granshear_analysis import plots
+    fig = plots.fluctuations(cr.fluctuations(rows, rt.column(rows)), str(tmp_path / "f.png"), "synthetic")
+    assert fig and os.path.getsize(fig) > 10000
+    assert plots.fluctuations(pd.DataFrame(), str(tmp_path / "g.png"), "none") is None and not (tmp_path / "g.png").exists()
     assert math.isnan(rt.block_fluctuation({"blocks": {}, "main_window": "3-8"})[0])
 
 
