@@ -276,8 +276,8 @@ def fluctuations(rows, col, phi_min=0.60):
     out = pd.DataFrame({"n_runs": g.size(), "block_rsd": g.block_rsd.median(), "slip_share": g.slip_share.mean(),
                         "runs_slipping": g.slip_share.apply(lambda x: float((x > 0).mean()))}).reset_index()
     if len(col):
-        out = out.merge(col[rt.SERIES + ["k2_tau", "k2_sigma"]], on=rt.SERIES, how="left")
-    return out
+        return out.merge(col[rt.SERIES + ["k2_tau", "k2_sigma"]], on=rt.SERIES, how="left")
+    return out.assign(k2_tau=math.nan, k2_sigma=math.nan)       # no series fitted yet
 
 
 def shorter_run(rows, strain_end=12.0, cut=8.0):
