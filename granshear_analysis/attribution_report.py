@@ -1004,8 +1004,9 @@ def fluctuation_text(fluct):
         k2 = float(np.nanmax(g[["k2_tau", "k2_sigma"]].to_numpy())) if g[["k2_tau", "k2_sigma"]].notna().any().any() \
             else math.nan
         rsd = ("%.3f" % g.block_rsd.min()) + ("-%.3f" % g.block_rsd.max() if len(g) > 1 else "")
-        lines.append("%s at mu_r %g: robust SD %s over mu_s %s; slips in %d of %d runs%s; k2 up to %.1f" % (
-            law, mu_r, rsd, "/".join("%g" % m for m in g.mu_s), k, n, " (mu_s %s)" % at if k else "", k2))
+        lines.append("%s at mu_r %g: robust SD %s over mu_s %s; slips in %d of %d runs%s%s" % (
+            law, mu_r, rsd, "/".join("%g" % m for m in g.mu_s), k, n, " (mu_s %s)" % at if k else "",
+            "; k2 up to %.1f" % k2 if math.isfinite(k2) else ""))
         if mu_r > 0:
             (slipping if k else calm).append((law, k, n) if k else law)
     md = ["**How the jammed runs fluctuate** (the campaign's run tables, phi >= 0.60, tau/sigma over blocks of 0.25 "

@@ -710,3 +710,4 @@ def test_the_fluctuation_text_counts_each_laws_slips_and_names_the_contrast():
     calm = attribution_report.fluctuation_text(f.assign(runs_slipping=0.0, slip_share=0.0))[0]
     assert "slips in 0 of 15 runs" in calm and "intermittent" not in calm
     assert attribution_report.fluctuation_text(pd.DataFrame()) == []
+    assert "k2" not in attribution_report.fluctuation_text(f.assign(k2_tau=math.nan, k2_sigma=math.nan))[0]
