@@ -159,10 +159,12 @@ $(RESULTS)/lawcompare/yade.table: studies/lawcompare.py yade_scripts/parameters.
 ## reproduce: the Table 5 campaign at 100 1/s (studies/campaign.py, issue 19): runs what the committed
 ##            run table studies/reference/table5_runs.jsonl lacks for STAGES (1: mu_r 0, 2: mu_r 0.1,
 ##            3: more seeds, 4: mu_r 0.2), whole series first, as many as fit TIME_LIMIT, from a clean
-##            worktree of HEAD; each complete run's row goes into the run table; then its report
+##            worktree of HEAD; each complete run's row goes into the run table; then its report;
+##            BACKEND=slurm submits every missing line as one job array and waits (docs/SLURM.md)
 STAGES ?= 1
 reproduce: | setup
-	@$(PYTHON) studies/campaign.py run $(RESULTS)/reproduce --stages $(STAGES) --jobs $(JOBS) $(LIMIT); rc=$$?; \
+	@$(PYTHON) studies/campaign.py run $(RESULTS)/reproduce --stages $(STAGES) --jobs $(JOBS) \
+	  $(if $(filter slurm,$(BACKEND)),--backend slurm --margin $(SLURM_MARGIN),$(LIMIT)); rc=$$?; \
 	$(PYTHON) studies/campaign.py report --out report/reproduce || exit $$?; exit $$rc
 
 ## reproduce-lammps: the STAGES (1, 2, 4: mu_r 0, 0.1, 0.2; 3: more seeds; 5: mu_r 0 at 0.6 x Table 5's mu_s; 6: mu_r 0,

@@ -3,6 +3,7 @@
     /usr/bin/python3 studies/campaign.py cost    [--stages 1,2] [--jobs 2]
     /usr/bin/python3 studies/campaign.py table   PATH [--stages 1] [--time-left 2.5h] [--jobs 2]
     /usr/bin/python3 studies/campaign.py run     RESULTS [--stages 1] [--time-limit 2.5h] [--jobs 2]
+                                                 [--backend slurm [--margin 1.5]]
     /usr/bin/python3 studies/campaign.py collect RESULTS
     /usr/bin/python3 studies/campaign.py report  [--out report/reproduce]
 
@@ -788,6 +789,37 @@ def run(results, stages, jobs, time_limit_s, engine="yade"):
             max(0.0, deadline - time.time())), flush=True)
 
 
+def run_slurm(results, stages, margin, engine="yade"):
+    """Submit what the run table lacks for `stages` to a SLURM cluster as one job array
+    (studies/slurm.py submit --pinned --wait: a task a line, each running the scene of a clean
+    worktree of HEAD, a task near its time limit (the estimate x `margin` + 10 min) stopping at
+    a checkpoint and requeueing itself), wait for it, and collect the rows.  Stage 3 is a round
+    (more_seeds): the next submission places the next.
+
+    Returns
+    -------
+    int
+        slurm.py's exit code (1: lines not complete, 2: refused).
+    """
+    import slurm
+    if engine not in slurm.SCENE_KINDS_BY_ENGINE:
+        print("granshear: the %s engine has no SLURM scene (its shear keeps no checkpoint to requeue from);"
+              " run it here with `make reproduce-lammps`; nothing was submitted" % engine)
+        return 2
+    collect(results, engine)
+    now, now_secs, todo, secs, source = plan(stages, results, 1, None, engine)
+    print(plan_text(stages, now, todo, secs, source, None), flush=True)
+    if not now:
+        return 0
+    path = os.path.join(results, "study.table")
+    write_table(path, now, engine=engine)
+    write_estimates(os.path.join(results, "study.estimates.json"), now, now_secs, source)
+    rc = slurm.main(["submit", path, results, "--scene-kind", slurm.SCENE_KINDS_BY_ENGINE[engine], "--pinned",
+                     "--margin", "%g" % margin, "--wait"])
+    collect(results, engine)
+    return rc
+
+
 def main(argv=None):
     """The campaign's CLI: run, collect, report, cost, next-runs.
 
@@ -819,6 +851,9 @@ def main(argv=None):
     r.add_argument("--stages", **stages)
     r.add_argument("--time-limit", default=None)
     r.add_argument("--jobs", type=int, default=2)
+    r.add_argument("--backend", default="local", choices=("local", "slurm"),
+                   help="slurm: one job array of every line missing, waited for (run_slurm); no --time-limit")
+    r.add_argument("--margin", type=float, default=1.5, help="slurm: a task's time limit = estimate x margin + 10 min")
     k = sub.add_parser("collect")
     k.add_argument("results")
     k.add_argument("--engine", default="yade", choices=sorted(ENGINES))
@@ -855,6 +890,10 @@ def main(argv=None):
     if a.cmd == "report":
         print("granshear: " + report(a.out, a.jobs))
         return 0
+    if a.cmd == "run" and a.backend == "slurm":
+        if left_s is not None:
+            print("granshear: --time-limit has no meaning on SLURM (each task has its own); left out")
+        return run_slurm(a.results, a.stages, a.margin, a.engine)
     if a.cmd == "run":
         return run(a.results, a.stages, a.jobs, left_s, a.engine)
     now, now_secs, todo, secs, source = plan(a.stages, os.path.dirname(os.path.abspath(a.path)), a.jobs, left_s,

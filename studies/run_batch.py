@@ -582,9 +582,33 @@ def _command_lines():
     return [cmd.replace(b"\0", b" ").decode(errors="replace") for _, cmd in _each_process("cmdline")]
 
 
+SLURM_JOBS_FILE = ".granshear-slurm-jobs"     # in a pinned tree: the SLURM jobs that run its scene
+
+
+def slurm_jobs_queued(tree):
+    """Whether a SLURM job that runs the scene of a pinned `tree` (its SLURM_JOBS_FILE, written
+    by slurm.py submit --pinned) is still queued or running: squeue knows it, or squeue cannot
+    be asked (kept, to be safe: its tasks run on other nodes, which no local process list shows).
+
+    Returns
+    -------
+    bool
+    """
+    path = os.path.join(tree, SLURM_JOBS_FILE)
+    if not os.path.exists(path):
+        return False
+    jobs = {j.strip() for j in open(path) if j.strip()}
+    try:                 # every queued job (asking for gone ids by -j is an error squeue shares with others)
+        out = subprocess.run(["squeue", "-h", "-o", "%i"], capture_output=True, text=True)
+    except OSError:
+        return True
+    return out.returncode != 0 or bool(jobs & {ln.split("_")[0].strip() for ln in out.stdout.splitlines()})
+
+
 def prune_pinned(folder):
     """Remove the pinned worktrees in `folder` that no running process names on its command
-    line (an older revision's batch may still run from its own), and git's records of gone ones.
+    line (an older revision's batch may still run from its own) and no queued SLURM job runs
+    (slurm_jobs_queued), and git's records of gone ones.
 
     Returns
     -------
@@ -596,7 +620,7 @@ def prune_pinned(folder):
         cmds = _command_lines()
         for name in sorted(os.listdir(folder)):
             tree = os.path.join(folder, name)
-            if os.path.isdir(tree) and not any(tree + os.sep in c for c in cmds):
+            if os.path.isdir(tree) and not any(tree + os.sep in c for c in cmds) and not slurm_jobs_queued(tree):
                 if subprocess.run(["git", "-C", ROOT, "worktree", "remove", "--force", tree],
                                   capture_output=True).returncode == 0:
                     gone.append(tree)

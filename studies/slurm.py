@@ -1,6 +1,6 @@
 """Run a study table on a SLURM cluster: one job array, one array task per table line.
 
-    /usr/bin/python3 studies/slurm.py submit TABLE RESULTS_DIR [--scene-kind lebc|sbc]
+    /usr/bin/python3 studies/slurm.py submit TABLE RESULTS_DIR [--scene-kind lebc|sbc] [--pinned]
         [--partition P] [--account A] [--sbatch-extra "--qos=x ..."] [--preamble "module load yade"]
         [--margin 1.5] [--max-parallel K] [--wait] [--timeout S] [--poll S] [--dry-run]
     /usr/bin/python3 studies/slurm.py wait JOBID TABLE RESULTS_DIR [--timeout S] [--poll S]
@@ -44,6 +44,7 @@ import run_batch         # noqa: E402
 
 SCENES = {"lebc": os.path.join(ROOT, "yade_scripts", "lebc_shear.py"),
           "sbc": os.path.join(ROOT, "yade_scripts", "sbc_shear.py")}
+SCENE_KINDS_BY_ENGINE = {"yade": "lebc"}       # the campaign's engines a task can run (campaign.run_slurm)
 MEMORY_BASE_MB, MEMORY_PER_PARTICLE_MB = 400, 0.1
 TIME_PAD_S = 600
 
@@ -81,8 +82,9 @@ def hms(s):
     return "%d-%02d:%02d:%02d" % (s // 86400, (s % 86400) // 3600, (s % 3600) // 60, s % 60)
 
 
-def array_script(table, results, lines, kind, mem, limit, a):
-    """The sbatch script of the array (written next to the results, for the record).
+def array_script(table, results, lines, kind, mem, limit, a, scene=None):
+    """The sbatch script of the array (written next to the results, for the record); `scene`
+    the scene each task runs (default SCENES[kind]; a pinned tree's with --pinned).
 
     Returns
     -------
@@ -113,7 +115,7 @@ def array_script(table, results, lines, kind, mem, limit, a):
             "  scontrol requeue \"${SLURM_JOB_ID}\"; exit 0",
             "}",
             "trap requeue USR1",
-            "yade -n -j1 -x %s < /dev/null &" % SCENES[kind],
+            "yade -n -j1 -x %s < /dev/null &" % (scene or SCENES[kind]),
             "child=$!",
             "# scancel signals every process of the task, yade too; the shell stays until yade has",
             "# written its checkpoint and let go of the run's lock, so the task leaves the queue after it",
@@ -144,9 +146,14 @@ def submit(a):
     print("granshear: estimated cost: " + run_batch.estimate(todo, a.cores or len(todo), estimates))
     mem, limit = memory_mb(todo), time_limit_s(todo, a.scene_kind, a.margin, a.bench)
     os.makedirs(os.path.join(a.results, "logs"), exist_ok=True)
+    scene, tree = SCENES[a.scene_kind], None
+    if a.pinned and not a.dry_run:
+        tree, rev = run_batch.pinned_tree(a.results)
+        scene = os.path.join(tree, os.path.relpath(scene, ROOT))
+        print("granshear: the tasks run the scene of the clean worktree %s (HEAD %s)" % (tree, rev[:10]))
     script = os.path.join(a.results, "slurm-array.sh")
     with open(script, "w") as f:
-        f.write(array_script(a.table, a.results, [ln for ln, _, _ in todo], a.scene_kind, mem, limit, a))
+        f.write(array_script(a.table, a.results, [ln for ln, _, _ in todo], a.scene_kind, mem, limit, a, scene))
     print("granshear: per task 1 core, %d MB, time limit %s (estimate x %.2f + %d s)" % (mem, hms(limit), a.margin, TIME_PAD_S))
     if a.dry_run:
         print(open(script).read())
@@ -156,6 +163,9 @@ def submit(a):
         print("granshear: sbatch failed: %s" % out.stderr.strip())
         return 1, None
     job = out.stdout.strip().split(";")[0]
+    if tree:       # the tree stays while the job is queued (run_batch.prune_pinned)
+        with open(os.path.join(tree, run_batch.SLURM_JOBS_FILE), "a") as f:
+            f.write(job + "\n")
     with open(os.path.join(a.results, "slurm-jobs.jsonl"), "a") as f:
         f.write(json.dumps({"job": job, "lines": [ln for ln, _, _ in todo], "utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}) + "\n")
     print("granshear: submitted array job %s" % job)
@@ -218,6 +228,9 @@ def main(argv=None):
     s.add_argument("--timeout", type=float, default=7 * 86400)
     s.add_argument("--poll", type=float, default=2.0, help="seconds between looks at the queue with --wait")
     s.add_argument("--dry-run", action="store_true")
+    s.add_argument("--pinned", action="store_true", help="the tasks run the scene of a clean git worktree of HEAD"
+                   " (RESULTS/pinned, kept while the job is queued): they never see later edits, and their"
+                   " revision is the code that made them")
     w = sub.add_parser("wait")
     w.add_argument("job")
     w.add_argument("table")

@@ -447,3 +447,25 @@ def test_a_line_that_keeps_no_checkpoint_starts_only_if_it_ends_in_time(tmp_path
     prog.jobs = 2                                                          # one per slot: both lines
     assert prog.pace() == pytest.approx(1.25)
     assert run_batch.KEEPS_CHECKPOINTS == {"lebc": True, "sbc": True, "lammps": False}
+
+
+def test_a_pinned_tree_with_a_queued_slurm_job_is_kept(tmp_path, monkeypatch):
+    """run_batch.slurm_jobs_queued: a tree without a jobs file is free; with one, it is kept
+    while squeue lists one of its jobs (an array task as JOB_TASK), or when squeue cannot be
+    run (its tasks run on other nodes, which no local process list shows)."""
+    import run_batch
+    tree = tmp_path / "tree"
+    tree.mkdir()
+    assert not run_batch.slurm_jobs_queued(str(tree))
+    (tree / run_batch.SLURM_JOBS_FILE).write_text("123\n")
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    squeue = bin_dir / "squeue"
+    monkeypatch.setenv("PATH", str(bin_dir))
+    assert run_batch.slurm_jobs_queued(str(tree))                       # no squeue: kept
+    for listed, queued in (("123_4\n77\n", True), ("77\n1234_1\n", False), ("", False)):
+        squeue.write_text("#!/bin/sh\nprintf '%s'\n" % listed.replace("\n", "\\n"))
+        squeue.chmod(0o755)
+        assert run_batch.slurm_jobs_queued(str(tree)) == queued, listed
+    squeue.write_text("#!/bin/sh\nexit 1\n")                           # no controller: kept
+    assert run_batch.slurm_jobs_queued(str(tree))

@@ -1162,3 +1162,27 @@ def test_cost_of_more_seeds_is_a_round_and_the_whole_beside_it(tmp_path, monkeyp
     assert int(re.search(r"(\d+) to run", rnd).group(1)) == 2
     assert int(re.search(r": (\d+) runs", whole).group(1)) == sum(full.values()) > 2
     assert "2 per series per round" in whole
+
+
+def test_the_campaign_on_slurm_submits_every_missing_line_pinned_and_collects(tmp_path, monkeypatch):
+    """campaign run --backend slurm: every line the run table lacks (no time limit) in the
+    study table, submitted as one pinned array and waited for, then collected; the LAMMPS
+    engine, which keeps no checkpoint to requeue from, is refused (exit 2) before anything."""
+    import slurm
+    results = tmp_path / "res"
+    results.mkdir()
+    monkeypatch.setitem(campaign.ENGINES, "yade", dict(campaign.ENGINES["yade"], table=str(tmp_path / "t.jsonl")))
+    seen, collected = {}, []
+    monkeypatch.setattr(slurm, "main", lambda argv: seen.setdefault("argv", argv) and 0)
+    monkeypatch.setattr(campaign, "collect", lambda res, engine="yade": collected.append(res) or [])
+    assert campaign.main(["run", str(results), "--stages", "1", "--backend", "slurm", "--margin", "2",
+                          "--time-limit", "1h"]) == 0
+    argv = seen["argv"]
+    assert argv[:3] == ["submit", str(results / "study.table"), str(results)]
+    assert "--pinned" in argv and "--wait" in argv and argv[argv.index("--margin") + 1] == "2"
+    rows = P.check_table(str(results / "study.table"), "lebc")
+    assert [P.run_name(p) for _, _, p in rows] == [P.run_name(p) for p in campaign.design([1])]   # all 90
+    assert len(collected) == 2
+    seen.clear()
+    assert campaign.main(["run", str(results), "--engine", "lammps", "--stages", "1", "--backend", "slurm"]) == 2
+    assert "argv" not in seen

@@ -95,3 +95,22 @@ def slurm_args(table, results):
                       sbatch_extra=None, preamble=None, margin=1.5, max_parallel=0, cores=2,
                       bench=os.path.join(ROOT, "results", "bench.json"), dry_run=False)
     return ns
+
+
+def test_a_pinned_array_runs_heads_scene_and_keeps_its_tree_while_queued(cluster, tmp_path):
+    """submit --pinned: the tasks run the scene of a clean worktree of HEAD under
+    RESULTS/pinned, whose revision the results carry; the tree names its job, and
+    run_batch.prune_pinned removes it only once the job has left the queue."""
+    t = tmp_path / "t.table"
+    t.write_text(COLS + "p0 150 0.60 0.15 0.05 0.15 0.01 0.05 3\n")
+    rs = tmp_path / "slurm"
+    assert slurm.main(["submit", str(t), str(rs), "--pinned", "--wait", "--timeout", "600"]) == 0
+    rev = subprocess.run(["git", "-C", ROOT, "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
+    tree = rs / "pinned" / rev[:12]
+    script = open(rs / "slurm-array.sh").read()
+    assert "-x %s" % (tree / "yade_scripts" / "lebc_shear.py") in script
+    r = results(rs)["p0.json"]
+    assert r["status"] == "complete" and r["provenance"]["git_revision"].startswith(rev[:10])
+    jobs = (tree / run_batch.SLURM_JOBS_FILE).read_text().split()
+    assert len(jobs) == 1 and not run_batch.slurm_jobs_queued(str(tree))      # it has left the queue
+    assert run_batch.prune_pinned(str(rs / "pinned")) == [str(tree)] and not tree.exists()
