@@ -93,7 +93,7 @@ def slurm_args(table, results):
     ap = slurm.main.__globals__["argparse"]
     ns = ap.Namespace(table=str(table), results=str(results), scene_kind="lebc", partition=None, account=None,
                       sbatch_extra=None, preamble=None, margin=1.5, max_parallel=0, cores=2,
-                      bench=os.path.join(ROOT, "results", "bench.json"), dry_run=False)
+                      bench=os.path.join(ROOT, "results", "bench.json"), dry_run=False, pinned=False)
     return ns
 
 
