@@ -874,6 +874,8 @@ def main(argv=None):
                 raise ValueError("--stages: %r is not a stage of %s; its stages are %s" % (
                     s, "the LAMMPS engine" if allowed is LAMMPS_STAGE_IDS else "the campaign",
                     ", ".join(map(str, sorted(allowed)))))
+        if getattr(a, "backend", "local") == "slurm" and not a.margin > 0:
+            raise ValueError("--margin %g: allowed > 0 (a task's time limit = estimate x margin + 10 min)" % a.margin)
         left = getattr(a, "time_left", None) or getattr(a, "time_limit", None)
         left_s = None if left is None else run_batch.duration_s(left)
     except ValueError as exc:

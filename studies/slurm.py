@@ -243,6 +243,10 @@ def main(argv=None):
     st.add_argument("results")
     st.add_argument("--scene-kind", default="lebc", choices=sorted(SCENES))
     a = ap.parse_args(argv)
+    if a.cmd == "submit" and not a.margin > 0:
+        print("granshear: --margin %g: allowed > 0 (a task's time limit = estimate x margin + 10 min);"
+              " nothing was submitted" % a.margin)
+        return 2
     if a.cmd == "status":
         return 1 if run_batch.summary(P.check_table(a.table, a.scene_kind), a.results) else 0
     if a.cmd == "wait":

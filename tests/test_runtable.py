@@ -1172,7 +1172,7 @@ def test_the_campaign_on_slurm_submits_every_missing_line_pinned_and_collects(tm
     results = tmp_path / "res"
     results.mkdir()
     monkeypatch.setitem(campaign.ENGINES, "yade", dict(campaign.ENGINES["yade"], table=str(tmp_path / "t.jsonl")))
-    seen, collected = {}, []
+    seen, collected, real_main = {}, [], slurm.main
     monkeypatch.setattr(slurm, "main", lambda argv: seen.setdefault("argv", argv) and 0)
     monkeypatch.setattr(campaign, "collect", lambda res, engine="yade": collected.append(res) or [])
     assert campaign.main(["run", str(results), "--stages", "1", "--backend", "slurm", "--margin", "2",
@@ -1185,4 +1185,6 @@ def test_the_campaign_on_slurm_submits_every_missing_line_pinned_and_collects(tm
     assert len(collected) == 2
     seen.clear()
     assert campaign.main(["run", str(results), "--engine", "lammps", "--stages", "1", "--backend", "slurm"]) == 2
+    assert campaign.main(["run", str(results), "--stages", "1", "--backend", "slurm", "--margin", "0"]) == 2
     assert "argv" not in seen
+    assert real_main(["submit", str(results / "study.table"), str(results), "--margin", "-1"]) == 2
