@@ -1004,8 +1004,12 @@ def fluctuation_text(fluct):
         k2 = float(np.nanmax(g[["k2_tau", "k2_sigma"]].to_numpy())) if g[["k2_tau", "k2_sigma"]].notna().any().any() \
             else math.nan
         rsd = ("%.3f" % g.block_rsd.min()) + ("-%.3f" % g.block_rsd.max() if len(g) > 1 else "")
-        lines.append("%s at mu_r %g: robust SD %s over mu_s %s; slips in %d of %d runs%s%s" % (
+        both = g[g.n_phi_both > 0] if "n_phi_both" in g else g.iloc[:0]
+        lines.append("%s at mu_r %g: robust SD %s over mu_s %s; slips in %d of %d runs%s%s%s" % (
             law, mu_r, rsd, "/".join("%g" % m for m in g.mu_s), k, n, " (mu_s %s)" % at if k else "",
+            "".join("; at mu_s %g, where a phi has runs of both kinds, the slipping runs' tau/sigma %+.3f +- %.3f "
+                    "from the steady ones' (%d phi)" % (r.mu_s, r.slip_effect, r.slip_effect_se, r.n_phi_both)
+                    for r in both.itertuples()),
             "; k2 up to %.1f" % k2 if math.isfinite(k2) else ""))
         if mu_r > 0:
             (slipping if k else calm).append((law, k, n) if k else law)

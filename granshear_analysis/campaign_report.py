@@ -252,7 +252,13 @@ def fluctuations(rows, col, phi_min=0.60):
     (block_rsd), the mean share of blocks that slip (slip_share: more than runtable.SLIP_DROP
     below the run's median), the share of runs with a slip; beside the series' seed scatter
     factors k2 (column).  Large fluctuations make the seeds scatter beyond their runs' own
-    SEs, and the series needs more seeds for its target (runs_to_target).
+    SEs, and the series needs more seeds for its target (runs_to_target).  Where a phi has
+    runs that slip and runs that do not, the two states' tau/sigma differ by
+
+        slip_effect = < <mu_app>_slipping - <mu_app>_steady >_phi,
+
+    averaged over those phi (n_phi_both), its SE from the runs' own SEs (each mean's
+    <se^2>/n, summed over the phi, over n_phi_both^2).
 
     Parameters
     ----------
@@ -265,7 +271,8 @@ def fluctuations(rows, col, phi_min=0.60):
     Returns
     -------
     DataFrame
-        SERIES, n_runs, block_rsd, slip_share, runs_slipping, k2_tau, k2_sigma.
+        SERIES, n_runs, block_rsd, slip_share, runs_slipping, slip_effect, slip_effect_se,
+        n_phi_both, k2_tau, k2_sigma.
     """
     if not len(rows) or "block_rsd" not in rows:
         return pd.DataFrame()
@@ -275,9 +282,26 @@ def fluctuations(rows, col, phi_min=0.60):
     g = jam.groupby(rt.SERIES)
     out = pd.DataFrame({"n_runs": g.size(), "block_rsd": g.block_rsd.median(), "slip_share": g.slip_share.mean(),
                         "runs_slipping": g.slip_share.apply(lambda x: float((x > 0).mean()))}).reset_index()
+    effect = {key: _slip_effect(h) for key, h in g}
+    out["slip_effect"], out["slip_effect_se"], out["n_phi_both"] = zip(*[effect[tuple(k)] for k in
+                                                                          out[rt.SERIES].itertuples(index=False)])
     if len(col):
         return out.merge(col[rt.SERIES + ["k2_tau", "k2_sigma"]], on=rt.SERIES, how="left")
     return out.assign(k2_tau=math.nan, k2_sigma=math.nan)       # no series fitted yet
+
+
+def _slip_effect(h):
+    """(slip_effect, its SE, n_phi_both) of one series' jammed runs `h` (fluctuations)."""
+    d, var = [], []
+    for _, p in h.groupby("phi"):
+        slip, steady = p[p.slip_share > 0], p[p.slip_share == 0]
+        if len(slip) and len(steady):
+            d.append(slip.mu_app.mean() - steady.mu_app.mean())
+            var.append(sum(float(np.mean(np.maximum(s.mu_app_se, s.mu_app_se_iat) ** 2)) / len(s)
+                           for s in (slip, steady)))
+    if not d:
+        return math.nan, math.nan, 0
+    return float(np.mean(d)), math.sqrt(sum(var)) / len(d), len(d)
 
 
 def shorter_run(rows, strain_end=12.0, cut=8.0):
@@ -532,9 +556,11 @@ def write(rows, out, paper, paper_rel_sd=None, setting_text="", cost_text=(), so
                "From the committed block means (every 0.25 of strain, the main window): `block_rsd` the median over "
                "runs of the blocks' robust SD of tau/sigma (1.4826 x the median absolute deviation), `slip_share` the "
                "mean share of blocks that slip (tau/sigma more than %g below the run's median), `runs_slipping` the "
-               "share of runs with a slip; `k2_tau`, `k2_sigma` the series' seed scatter over its runs' own SEs "
-               "(1: none beyond them). A series whose runs slip scatters from seed to seed and needs more seeds "
-               "for its target." % rt.SLIP_DROP, "", _md(fluct), ""]
+               "share of runs with a slip; `slip_effect` (with its SE, over the `n_phi_both` phi that have runs of "
+               "both kinds) the slipping runs' tau/sigma less the steady runs' at the same phi; `k2_tau`, `k2_sigma` "
+               "the series' seed scatter over its runs' own SEs (1: none beyond them). A series whose runs slip, "
+               "or fall in two states, scatters from seed to seed and needs more seeds for its target."
+               % rt.SLIP_DROP, "", _md(fluct), ""]
         from . import plots
         ffig = plots.fluctuations(fluct, os.path.join(out, "fluctuations.png"), "Campaign: %s. Each series' runs at "
                                   "phi >= 0.60, tau/sigma over its blocks of 0.25 of strain; a slip: a block more than "

@@ -698,14 +698,17 @@ def test_the_fluctuation_text_counts_each_laws_slips_and_names_the_contrast():
         dict(mu_s=0.5, mu_r=0.1, gamma=100.0, contact_law="lammps_paper", n_runs=5, block_rsd=0.030, slip_share=0.06,
              runs_slipping=1.0, k2_tau=1.0, k2_sigma=1.0),
         dict(mu_s=0.9, mu_r=0.1, gamma=100.0, contact_law="lammps_paper", n_runs=5, block_rsd=0.023, slip_share=0.06,
-             runs_slipping=0.6, k2_tau=8.7, k2_sigma=11.6),
+             runs_slipping=0.6, k2_tau=8.7, k2_sigma=11.6, slip_effect=-0.051, slip_effect_se=0.009, n_phi_both=2),
         dict(mu_s=0.3, mu_r=0.1, gamma=100.0, contact_law="lammps_paper", n_runs=5, block_rsd=0.022, slip_share=0.0,
              runs_slipping=0.0, k2_tau=2.7, k2_sigma=2.0),
         dict(mu_s=0.5, mu_r=0.1, gamma=100.0, contact_law="lammps_paper+own_spin+keep", n_runs=5, block_rsd=0.009,
              slip_share=0.0, runs_slipping=0.0, k2_tau=1.0, k2_sigma=1.3)])
     text = attribution_report.fluctuation_text(f)[0]
-    assert "lammps_paper at mu_r 0.1: robust SD 0.022-0.030 over mu_s 0.3/0.5/0.9; slips in 8 of 15 runs (mu_s 0.5, 0.9); k2 up to 11.6" in text
+    assert "lammps_paper at mu_r 0.1: robust SD 0.022-0.030 over mu_s 0.3/0.5/0.9; slips in 8 of 15 runs (mu_s 0.5, 0.9);" in text
+    assert "(2 phi); k2 up to 11.6" in text
     assert "lammps_paper+own_spin+keep at mu_r 0.1: robust SD 0.009 over mu_s 0.5; slips in 0 of 5 runs" in text
+    assert "at mu_s 0.9, where a phi has runs of both kinds, the slipping runs' tau/sigma -0.051 +- 0.009 from the" \
+        " steady ones' (2 phi)" in text and text.count("runs of both kinds") == 1
     assert "does not slip at any mu_s measured" in text
     calm = attribution_report.fluctuation_text(f.assign(runs_slipping=0.0, slip_share=0.0))[0]
     assert "slips in 0 of 15 runs" in calm and "intermittent" not in calm

@@ -1188,3 +1188,23 @@ def test_the_campaign_on_slurm_submits_every_missing_line_pinned_and_collects(tm
     assert campaign.main(["run", str(results), "--stages", "1", "--backend", "slurm", "--margin", "0"]) == 2
     assert "argv" not in seen
     assert real_main(["submit", str(results / "study.table"), str(results), "--margin", "-1"]) == 2
+
+
+def test_the_slip_effect_against_hand_values():
+    """fluctuations' slip_effect: at each phi with slipping and steady runs, the mean tau/sigma
+    of the one less the other's, averaged over those phi; its SE from each mean's <se^2>/n;
+    a phi with one kind only, or a run below phi 0.60, is not counted."""
+    from granshear_analysis import campaign_report as cr
+    base = dict(mu_s=0.9, mu_r=0.1, gamma=100.0, contact_law="lammps_paper", block_rsd=0.03)
+    runs = [(0.61, 0.00, 0.45, 0.004), (0.61, 0.10, 0.40, 0.016),
+            (0.62, 0.00, 0.44, 0.004), (0.62, 0.00, 0.42, 0.006), (0.62, 0.15, 0.39, 0.012),
+            (0.62, 0.05, 0.37, 0.016), (0.60, 0.10, 0.30, 0.010), (0.58, 0.00, 0.90, 0.010)]
+    rows = pd.DataFrame([dict(base, phi=phi, slip_share=sl, mu_app=m, mu_app_se=se, mu_app_se_iat=se / 2)
+                         for phi, sl, m, se in runs])
+    f = cr.fluctuations(rows, pd.DataFrame()).iloc[0]
+    d61, d62 = 0.40 - 0.45, (0.39 + 0.37) / 2 - (0.44 + 0.42) / 2
+    assert f.n_phi_both == 2 and f.slip_effect == pytest.approx((d61 + d62) / 2)
+    v61 = 0.016 ** 2 + 0.004 ** 2
+    v62 = (0.012 ** 2 + 0.016 ** 2) / 2 / 2 + (0.004 ** 2 + 0.006 ** 2) / 2 / 2
+    assert f.slip_effect_se == pytest.approx(math.sqrt(v61 + v62) / 2)
+    assert f.n_runs == 7 and math.isnan(cr.fluctuations(rows[rows.phi == 0.60], pd.DataFrame()).iloc[0].slip_effect)
