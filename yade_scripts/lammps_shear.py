@@ -247,9 +247,12 @@ def main(scene):
         bad = [r["strain"] for r in rows if not all(math.isfinite(r[c]) for c in ("s_zz", "s_yz", "overlap_max_d"))]
         if bad:
             raise harness.GuardTripped("NaN in the LAMMPS samples from gamma*t = %g" % bad[0])
-        over = [r["strain"] for r in rows if r["overlap_max_d"] > p["max_overlap"]]
-        if over:
-            raise harness.GuardTripped("maximum overlap exceeds max_overlap=%g d at gamma*t = %g" % (p["max_overlap"], over[0]))
+        over = [r for r in rows if r["overlap_max_d"] > p["max_overlap"]]
+        if over:                # LAMMPS's samples are checked once its shear has ended: say where it went
+            raise harness.GuardTripped("maximum overlap %.3g d exceeds max_overlap=%g d from gamma*t = %g (peak %.3g d;"
+                                       " checked on LAMMPS's samples after its shear, which ran to gamma*t %g)" % (
+                                           over[0]["overlap_max_d"], p["max_overlap"], over[0]["strain"],
+                                           max(r["overlap_max_d"] for r in over), rows[-1]["strain"]))
         expected = -(-shear_steps // sample_every) + 1          # every sample_every steps, and the last
         if len(rows) != expected:
             raise RuntimeError("LAMMPS logged %d samples, expected %d" % (len(rows), expected))
