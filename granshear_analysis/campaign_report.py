@@ -118,7 +118,7 @@ def to_target(rows, r):
         return 0, ""
     if r.scatter_from == "none" or not r.complete:
         return math.nan, ""
-    g = rows[np.all([rows[c] == getattr(r, c) for c in rt.SERIES], axis=0)]
+    g = rt.series_rows(rows, [getattr(r, c) for c in rt.SERIES])
     added, _ = rt.more_runs(g, r.k2_tau, r.k2_sigma, r.target)
     return sum(added.values()), ", ".join("%.2f x%d" % kv for kv in added.items())
 

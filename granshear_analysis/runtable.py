@@ -1020,6 +1020,16 @@ def runs_to_target(points, target, max_new=200):
     return dict(sorted(added.items())), cur
 
 
+def series_rows(rows, key):
+    """The rows of one series: those whose SERIES columns equal `key` (in SERIES' order).
+
+    Returns
+    -------
+    DataFrame
+    """
+    return rows[np.all([rows[c] == v for c, v in zip(SERIES, key)], axis=0)]
+
+
 def more_runs(g, k2_tau, k2_sigma, target, max_new=200):
     """runs_to_target of one series: its rows `g` as points (series_points, its scatter
     factors from column or scatter_factors).

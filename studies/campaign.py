@@ -207,7 +207,7 @@ def more_seeds(rows, engine="yade", per_round=None):
         target = SE_TARGET[key[1]]
         if r.n_phi < len(PHI) or r.scatter_from == "none" or not r.mu_i_se > target:
             continue
-        have = rows[np.all([rows[c] == v for c, v in zip(runtable.SERIES, key)], axis=0)]
+        have = runtable.series_rows(rows, key)
         added, _ = runtable.more_runs(have, r.k2_tau, r.k2_sigma, target, per_round)
         for phi in sorted(added, reverse=True):
             top = int(have.seed[np.isclose(have.phi, phi)].max())
